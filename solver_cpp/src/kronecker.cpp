@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dnurbs/kronecker.hpp"
+
+#include <cmath>
+
+#include "dnurbs/quadrature.hpp"
+
+namespace dnurbs {
+namespace {
+
+// Factor w_ij = a_i b_j if the weights allow it (to round-off).
+bool separate(const Model& m, Eigen::VectorXd& a, Eigen::VectorXd& b) {
+    const int nu = m.count(0), nv = m.count(1);
+    const Eigen::VectorXd& p = m.p();
+    auto w = [&](int i, int j) { return p[4 * (i * nv + j) + 3]; };
+    a.resize(nu);
+    b.resize(nv);
+    for (int j = 0; j < nv; ++j) b[j] = w(0, j) / w(0, 0);
+    for (int i = 0; i < nu; ++i) a[i] = w(i, 0);
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j)
+            if (std::abs(a[i] * b[j] - w(i, j)) > 1e-14 * w(i, j)) return false;
+    return true;
+}
+
+}  // namespace
+
+bool KroneckerOperator::applicable(const Patch& patch) {
+    if (patch.model.dim() != 2 || !patch.elements.standard()) return false;
+    Eigen::VectorXd a, b;
+    return separate(patch.model, a, b);
+}
+
+KroneckerOperator::Direction KroneckerOperator::build(const Model& model, int d, const Eigen::VectorXd& w1,
+                                                      int nq) {
+    const KnotVector& kv = model.basis(d);
+    const int n = kv.count();
+    Eigen::VectorXd p1 = Eigen::VectorXd::Zero(4 * n);
+    for (int i = 0; i < n; ++i) p1[4 * i + 3] = w1[i];
+    Model line({kv}, p1);
+    const GaussRule& g = gauss_legendre(nq);
+    // Dense accumulation: 1-D nets are small (a few hundred poles at most).
+    Eigen::MatrixXd Md = Eigen::MatrixXd::Zero(n, n), K1 = Md, K2 = Md;
+    LocalJacobian J;
+    const auto& ext = kv.extended();
+    for (int s : kv.spans()) {
+        const double lo = ext[size_t(s)], h = ext[size_t(s + 1)] - lo;
+        for (size_t q = 0; q < g.x.size(); ++q) {
+            double u = lo + h * g.x[q];
+            PointBasis b;
+            b.span[0] = s;
+            Eigen::MatrixXd ders = Eigen::MatrixXd::Zero(3, kv.degree() + 1);
+            kv.evaluate(s, u, std::min(2, kv.degree()), ders.topRows(std::min(2, kv.degree()) + 1));
+            b.ders[0].setZero();
+            b.ders[0].leftCols(kv.degree() + 1) = ders;
+            line.local_jacobian(b, p1, 2, J);
+            const double w = h * g.w[q];
+            for (int i = 0; i < J.nloc(); ++i)
+                for (int j = 0; j < J.nloc(); ++j) {
+                    const int a = J.cp[size_t(i)], c = J.cp[size_t(j)];
+                    Md(a, c) += w * J.R(i, 0) * J.R(j, 0);
+                    K1(a, c) += w * J.R(i, 1) * J.R(j, 1);
+                    K2(a, c) += w * J.R(i, 2) * J.R(j, 2);
+                }
+        }
+    }
+    // Common sparsity: basis functions i and j overlap.
+    const int width = 2 * kv.degree() + 1;
+    auto to_band = [&](const Eigen::MatrixXd& A) {
+        Banded B;
+        B.band.setZero(n, width);
+        B.col.setZero(n, width);
+        for (int i = 0; i < n; ++i)
+            for (int k = 0; k < width; ++k) {
+                int j = i - kv.degree() + k;
+                j = ((j % n) + n) % n;
+                if (!kv.periodic() && (i - kv.degree() + k < 0 || i - kv.degree() + k >= n)) {
+                    B.col(i, k) = i;  // padding with a zero coefficient
+                    continue;
+                }
+                B.col(i, k) = j;
+                B.band(i, k) = A(i, j);
+            }
+        // Periodic nets with fewer than 2p+1 poles alias columns: keep each once.
+        if (kv.periodic() && n < width)
+            for (int i = 0; i < n; ++i)
+                for (int k = 0; k < width; ++k)
+                    for (int k2 = 0; k2 < k; ++k2)
+                        if (B.col(i, k2) == B.col(i, k)) B.band(i, k) = 0.0;
+        return B;
+    };
+    Direction dir;
+    dir.M = to_band(Md);
+    dir.K1 = to_band(K1);
+    dir.K2 = to_band(K2);
+    return dir;
+}
+
+KroneckerOperator::Banded KroneckerOperator::Banded::combined(double a, const Banded& B, double b) const {
+    Banded out = *this;
+    out.band = a * band + b * B.band;
+    return out;
+}
+
+double KroneckerOperator::Banded::diag(int i) const {
+    double d = 0;
+    for (int k = 0; k < band.cols(); ++k)
+        if (col(i, k) == i) d += band(i, k);
+    return d;
+}
+
+KroneckerOperator::KroneckerOperator(const Patch& patch) : mat_(patch.material) {
+    const Model& m = patch.model;
+    nu_ = m.count(0);
+    nv_ = m.count(1);
+    Eigen::VectorXd a, b;
+    separate(m, a, b);
+    u_ = build(m, 0, a, patch.elements.points_per_direction(0));
+    v_ = build(m, 1, b, patch.elements.points_per_direction(1));
+}
+
+// (A ⊗ B) vec(X) = vec(A X Bᵀ): first along v (rows of X), then along u.
+// Each control point's [x y z w] is one 4-lane vector.
+void KroneckerOperator::kron_add(const Banded& A, const Banded& B, const double* x, double* tmp, double* y) const {
+    const int wa = int(A.band.cols()), wb = int(B.band.cols());
+#pragma omp parallel num_threads(threads_)
+    {
+#pragma omp for schedule(static)
+        for (int i = 0; i < nu_; ++i)
+            for (int j = 0; j < nv_; ++j) {
+                double acc[4] = {0, 0, 0, 0};
+                for (int k = 0; k < wb; ++k) {
+                    const double c = B.band(j, k);
+                    const double* xs = x + 4 * (i * nv_ + B.col(j, k));
+                    for (int l = 0; l < 4; ++l) acc[l] += c * xs[l];
+                }
+                double* t = tmp + 4 * (i * nv_ + j);
+                for (int l = 0; l < 4; ++l) t[l] = acc[l];
+            }
+#pragma omp for schedule(static)
+        for (int i = 0; i < nu_; ++i)
+            for (int k = 0; k < wa; ++k) {
+                const double c = A.band(i, k);
+                if (c == 0.0) continue;
+                const double* ts = tmp + 4 * (A.col(i, k) * nv_);
+                double* yr = y + 4 * (i * nv_);
+                for (int j = 0; j < 4 * nv_; ++j) yr[j] += c * ts[j];
+            }
+    }
+}
+
+void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    const double m0 = a * mat_.mu + b * mat_.gamma;
+    const Banded Lu = u_.M.combined(m0, u_.K1, c * mat_.alpha[0]).combined(1.0, u_.K2, c * mat_.beta[0]);
+    const Banded Rv = v_.K1.combined(c * mat_.alpha[1], v_.K2, c * mat_.beta[2]);
+    const double c12 = c * mat_.beta[1];
+    Eigen::VectorXd tmp(x.size());
+    kron_add(Lu, v_.M, x.data(), tmp.data(), y.data());
+    kron_add(u_.M, Rv, x.data(), tmp.data(), y.data());
+    if (c12 != 0.0) {
+        const Banded K1c = u_.K1.combined(c12, u_.K1, 0.0);
+        kron_add(K1c, v_.K1, x.data(), tmp.data(), y.data());
+    }
+    for (Eigen::Index i = 3; i < y.size(); i += 4) y[i] = 0.0;  // weights are frozen
+}
+
+Eigen::VectorXd KroneckerOperator::diagonal(double a, double b, double c) const {
+    const double m0 = a * mat_.mu + b * mat_.gamma;
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(4 * nu_ * nv_);
+    for (int i = 0; i < nu_; ++i)
+        for (int j = 0; j < nv_; ++j) {
+            double mu = u_.M.diag(i), k1u = u_.K1.diag(i), k2u = u_.K2.diag(i);
+            double mv = v_.M.diag(j), k1v = v_.K1.diag(j), k2v = v_.K2.diag(j);
+            double val = (m0 * mu + c * (mat_.alpha[0] * k1u + mat_.beta[0] * k2u)) * mv +
+                         mu * c * (mat_.alpha[1] * k1v + mat_.beta[2] * k2v) + c * mat_.beta[1] * k1u * k1v;
+            for (int x = 0; x < 3; ++x) d[4 * (i * nv_ + j) + x] = val;
+        }
+    return d;
+}
+
+}  // namespace dnurbs

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The separable fast path must equal element-by-element products.
+#include <gtest/gtest.h>
+
+#include "dnurbs/kronecker.hpp"
+#include "test_models.hpp"
+
+using namespace dnurbs;
+
+TEST(Kronecker, MatchesElementProducts) {
+    for (bool periodic : {false, true}) {
+        Model m = test::surface(7, 6, 3, 2, periodic, /*separable_weights=*/true);
+        std::vector<Patch> patches;
+        Material mat;
+        mat.mu = 1.3;
+        mat.gamma = 0.7;
+        mat.alpha = {{0.5, 2.0, 0}};
+        mat.beta = {{0.3, 0.9, 1.7, 0, 0, 0}};
+        patches.emplace_back(m, mat, std::array<int, 3>{{0, 0, 0}});
+        ASSERT_TRUE(KroneckerOperator::applicable(patches[0]));
+        KroneckerOperator kron(patches[0]);
+        Physics dyn(patches, /*frozen=*/false);  // element path, weights columns ignored below
+        dyn.update(m.p(), Physics::Loads());
+        Eigen::VectorXd x = Eigen::VectorXd::Random(m.ndof());
+        for (int i = 3; i < x.size(); i += 4) x[i] = 0;  // frozen weights: no weight motion
+        Eigen::VectorXd y1 = Eigen::VectorXd::Zero(m.ndof()), y2;
+        kron.apply(0.4, 1.1, 2.5, x, y1);
+        dyn.apply(0.4, 1.1, 2.5, x, y2, false);
+        for (int i = 0; i < x.size(); ++i)
+            if (i % 4 != 3) EXPECT_NEAR(y1[i], y2[i], 1e-11 * (1 + std::abs(y2[i]))) << "periodic " << periodic << " i " << i;
+        Eigen::VectorXd d = kron.diagonal(0.4, 1.1, 2.5);
+        SparseMatrix A = dyn.assemble(0.4, 1.1, 2.5, false);
+        for (int i = 0; i < x.size(); ++i)
+            if (i % 4 != 3) EXPECT_NEAR(d[i], A.coeff(i, i), 1e-11 * (1 + std::abs(d[i])));
+    }
+}
