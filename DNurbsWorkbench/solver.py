@@ -519,12 +519,19 @@ class Simulation:
     Options: ``quadrature`` (Gauss points per direction, default degree+2),
     ``threads`` (default 1), ``least_squares`` (meet inconsistent linear
     constraints in the least-squares sense), ``extrapolate`` (eq. 30, default
-    True), ``cg_iterations`` (10) and ``cg_tolerance`` (1e-3).
+    True), ``cg_iterations`` (10) and ``cg_tolerance`` (1e-3); dynamic weights:
+    ``weight_min`` (projection bound of §5.4, default 0.1 x the smallest
+    initial weight), ``weight_penalty`` (c of c |p_w - p_w⁰|², default 0)
+    and ``weight_inertia`` (each weight's own mass and damping as a multiple
+    of its average share of M and D, default 10: weights of control points
+    near the surface, and of planar nets, have almost no inertia of their
+    own; 0 gives the raw equations of the paper). None of these changes an
+    equilibrium.
     """
 
     def __init__(self, model, material=None, constraints=None, dt=0.01, scheme="implicit", weights="dynamic",
                  quadrature=None, threads=1, least_squares=False, extrapolate=True, cg_iterations=10,
-                 cg_tolerance=1e-3):
+                 cg_tolerance=1e-3, weight_min=0.0, weight_penalty=0.0, weight_inertia=10.0):
         self._models_in = _as_models(model)
         self._single = not isinstance(model, (list, tuple))
         frozen = _weights_mode(weights)
@@ -542,7 +549,10 @@ class Simulation:
         self.scheme = scheme
         self._sim = _core().Simulation([m._m for m in self._models_in], _as_materials(material, self._models_in),
                                        constraints._c, _scalar(dt, "dt"), scheme, frozen, bool(least_squares),
-                                       _quadrature(quadrature, self._models_in), _int(threads, "threads", 1))
+                                       _quadrature(quadrature, self._models_in), _int(threads, "threads", 1),
+                                       _scalar(weight_min, "weight_min", 0.0),
+                                       _scalar(weight_penalty, "weight_penalty", 0.0),
+                                       _scalar(weight_inertia, "weight_inertia", 0.0))
         self._sim.extrapolate = bool(extrapolate)
         self._sim.set_cg(_int(cg_iterations, "cg_iterations", 1), _scalar(cg_tolerance, "cg_tolerance"))
         self._force = np.zeros(3)
@@ -555,6 +565,15 @@ class Simulation:
     @p.setter
     def p(self, value):
         self._sim.p = _array(value, "p", ndim=1)
+
+    @property
+    def velocity(self):
+        """ṗ, the backward difference over the last step (zero at rest). Assignable."""
+        return np.array(self._sim.velocity)
+
+    @velocity.setter
+    def velocity(self, value):
+        self._sim.velocity = _array(value, "velocity", ndim=1)
 
     @property
     def model(self):

@@ -18,6 +18,8 @@ add_library(dnurbs_core STATIC
     src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp)
 target_include_directories(dnurbs_core PUBLIC include)
 target_link_libraries(dnurbs_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# Parallelism is ours (over elements); Eigen must not nest its own in small GEMMs.
+target_compile_definitions(dnurbs_core PUBLIC EIGEN_DONT_PARALLELIZE)
 set_target_properties(dnurbs_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(dnurbs_core PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
 if(DNURBS_NATIVE)

@@ -73,6 +73,7 @@ py::dict step_dict(const StepReport& r) {
     d["steps"] = r.steps;
     d["cg_iterations"] = r.cg_iterations;
     d["max_cg_iterations"] = r.max_cg_iterations;
+    d["substeps"] = r.substeps;
     d["residual"] = r.residual;
     d["drift"] = r.drift;
     d["drift_history"] = r.drift_history;
@@ -205,8 +206,12 @@ PYBIND11_MODULE(_dnurbs, m) {
     py::class_<Simulation>(m, "Simulation")
         .def(py::init([](const std::vector<Model>& models, const std::vector<Material>& mats, const Constraints& c,
                          double dt, const std::string& scheme, bool frozen, bool least_squares,
-                         const std::vector<std::vector<int>>& nq, int threads) {
+                         const std::vector<std::vector<int>>& nq, int threads, double weight_min,
+                         double weight_penalty, double weight_inertia) {
                  Settings s;
+                 s.weight_inertia = weight_inertia;
+                 s.weight_min = weight_min;
+                 s.weight_penalty = weight_penalty;
                  s.dt = dt;
                  s.scheme = parse_scheme(scheme);
                  s.frozen = frozen;
@@ -216,8 +221,9 @@ PYBIND11_MODULE(_dnurbs, m) {
              }),
              py::arg("models"), py::arg("materials"), py::arg("constraints"), py::arg("dt"), py::arg("scheme"),
              py::arg("frozen"), py::arg("least_squares") = false, py::arg("quadrature") = std::vector<std::vector<int>>(),
-             py::arg("threads") = 1)
+             py::arg("threads") = 1, py::arg("weight_min") = 0.0, py::arg("weight_penalty") = 0.0, py::arg("weight_inertia") = 10.0)
         .def_property("p", [](const Simulation& s) { return s.p(); }, &Simulation::set_p)
+        .def_property("velocity", &Simulation::velocity, &Simulation::set_velocity)
         .def("model", &Simulation::model)
         .def_property_readonly("patch_count", &Simulation::patch_count)
         .def_property("dt", [](const Simulation& s) { return s.settings().dt; }, &Simulation::set_dt)
@@ -306,7 +312,8 @@ PYBIND11_MODULE(_dnurbs, m) {
             d["potential"] = e.potential;
             d["springs"] = e.springs;
             d["weight_penalty"] = e.weight_penalty;
-            d["total"] = e.kinetic + e.potential + e.springs + e.weight_penalty;
+            d["weight_kinetic"] = e.weight_kinetic;
+            d["total"] = e.kinetic + e.weight_kinetic + e.potential + e.springs + e.weight_penalty;
             return d;
         })
         .def("matrix", &Simulation::matrix);

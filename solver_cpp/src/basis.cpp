@@ -58,17 +58,19 @@ KnotVector::KnotVector(const std::vector<double>& knots, int degree, int n, bool
                 "knots: expected n + degree + 1 = " + std::to_string(n + degree + 1) +
                     " values for " + std::to_string(n) + " poles of degree " + std::to_string(degree) +
                     ", got " + std::to_string(knots.size()));
-        // Interior knots (those strictly inside the domain) may repeat at most p times.
-        int inner = max_run(knots, 1, knots.size() - 1, &where);
-        if (inner > degree) {
-            double v = knots[where];
-            bool at_end = v <= knots[degree] || v >= knots[n];
-            require(at_end && inner <= degree + 1,
-                    "knots: value " + fmt(v) + " has multiplicity " + std::to_string(inner) +
-                        ", more than the degree " + std::to_string(degree) + " allows");
+        // A run of equal knots may be p + 1 long only at either end of the
+        // vector (a clamped end); elsewhere at most p, or some basis function
+        // would have no support inside the domain (or the curve would break).
+        for (size_t i = 0; i < knots.size();) {
+            size_t j = i;
+            while (j < knots.size() && knots[j] == knots[i]) ++j;
+            const int run = int(j - i);
+            const bool end = i == 0 || j == knots.size();
+            require(run <= (end ? degree + 1 : degree),
+                    "knots: value " + fmt(knots[i]) + " has multiplicity " + std::to_string(run) + ", more than " +
+                        (end ? "degree + 1 at an end" : "the degree " + std::to_string(degree) + " allows inside"));
+            i = j;
         }
-        require(max_run(knots, 0, knots.size(), &where) <= degree + 1,
-                "knots: multiplicity above degree + 1 at value " + fmt(knots[where]));
         require(knots[n] > knots[degree], "knots: the parametric domain [t_p, t_n] is empty");
         ext_ = knots;
         end_index_ = n;

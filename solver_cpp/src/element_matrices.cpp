@@ -26,14 +26,37 @@ void Blocks::add_scaled(const Blocks& o, double c) {
     }
 }
 
-void Blocks::apply(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const {
-    y.leftCols<3>().noalias() += S * x.leftCols<3>();
+void Blocks::apply(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y, double scale) const {
+    if (scale == 0.0 || S.size() == 0) return;
+    // Small products: lazy evaluation avoids the GEMM machinery's overhead.
+    y.leftCols<3>().noalias() += scale * S.lazyProduct(x.leftCols<3>());
     if (!has_weights()) return;
     for (int c = 0; c < 3; ++c) {
-        y.col(c).noalias() += P[c] * x.col(3);
-        y.col(3).noalias() += P[c].transpose() * x.col(c);
+        y.col(c).noalias() += scale * P[c].lazyProduct(x.col(3));
+        y.col(3).noalias() += scale * P[c].transpose().lazyProduct(x.col(c));
     }
-    y.col(3).noalias() += Q * x.col(3);
+    y.col(3).noalias() += scale * Q.lazyProduct(x.col(3));
+}
+
+void Blocks::assign_combination(const Blocks* const* terms, const double* coeffs, int count, int nloc, bool weights) {
+    const int m = weights ? nloc : 0;
+    if (S.rows() != nloc) S.resize(nloc, nloc);
+    for (auto& P1 : P)
+        if (P1.rows() != m) P1.resize(m, m);
+    if (Q.rows() != m) Q.resize(m, m);
+    S.setZero();
+    for (auto& P1 : P) P1.setZero();
+    Q.setZero();
+    for (int t = 0; t < count; ++t) {
+        const Blocks& B = *terms[t];
+        const double c = coeffs[t];
+        if (c == 0.0 || B.S.size() == 0) continue;
+        S.noalias() += c * B.S;
+        if (weights && B.has_weights()) {
+            for (int x = 0; x < 3; ++x) P[x].noalias() += c * B.P[x];
+            Q.noalias() += c * B.Q;
+        }
+    }
 }
 
 namespace {

@@ -3,6 +3,8 @@
 
 #include <omp.h>
 
+#include <exception>
+
 namespace dnurbs {
 
 FieldEnergy field_energy(const std::vector<Patch>& patches, const Eigen::VectorXd& p, const Eigen::VectorXd& v,
@@ -16,8 +18,10 @@ FieldEnergy field_energy(const std::vector<Patch>& patches, const Eigen::VectorX
         const bool kin = v.size() == p.size();
         const int ne = patch.elements.size();
         double T = 0, U = 0, W = 0;
+        std::exception_ptr error;
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads) reduction(+ : T, U, W)
         for (int e = 0; e < ne; ++e) {
+            try {
             const Element& el = patch.elements.elements()[size_t(e)];
             LocalJacobian J;
             for (int q = 0; q < el.nqp(); ++q) {
@@ -36,7 +40,12 @@ FieldEnergy field_energy(const std::vector<Patch>& patches, const Eigen::VectorX
                     T += 0.5 * w * dens(0) * sdot.squaredNorm();
                 }
             }
+            } catch (...) {
+#pragma omp critical(dnurbs_energy_error)
+                if (!error) error = std::current_exception();
+            }
         }
+        if (error) std::rethrow_exception(error);
         total.kinetic += T;
         total.deformation += U;
         total.work += W;

@@ -68,60 +68,86 @@ void Model::local_jacobian(const PointBasis& b, const Eigen::VectorXd& p, int ma
     }
     out.nterms = nt;
     out.cp.resize(size_t(nl));
-    out.R.resize(nl, nt);
-    out.Wc.resize(nl, 3 * nt);
+    if (out.R.rows() != nl || out.R.cols() != nt) out.R.resize(nl, nt);
+    if (out.Wc.rows() != nl || out.Wc.cols() != 3 * nt) out.Wc.resize(nl, 3 * nt);
     out.s.setZero(nt, 3);
+    double* R = out.R.data();    // column-major: R[k*nl + i]
+    double* Wc = out.Wc.data();  // column-major: Wc[(3k+x)*nl + i]
+    double* S = out.s.data();    // column-major: S[x*nt + k]
+    const double* pp = p.data();
 
     // Tensor-product non-rational derivatives B_δ (stored in R first), and
     // the homogeneous sums W_δ = Σ w_i B_δ,i.
     double Wd[10] = {0};
+    double w_of[216];
     int l = 0;
-    for (int a = 0; a <= deg[0]; ++a)
-        for (int bb = 0; bb <= (D > 1 ? deg[1] : 0); ++bb)
-            for (int c = 0; c <= (D > 2 ? deg[2] : 0); ++c, ++l) {
-                int loc[3] = {a, bb, c};
-                int g = 0;
-                for (int d = 0; d < D; ++d) {
-                    const KnotVector& kv = bases_[size_t(d)];
-                    g = g * n[d] + kv.pole_of(b.span[d] - deg[d] + loc[d]);
-                }
+    const int n1 = D > 1 ? deg[1] : 0, n2 = D > 2 ? deg[2] : 0;
+    for (int a = 0; a <= deg[0]; ++a) {
+        const int g0 = bases_[0].pole_of(b.span[0] - deg[0] + a);
+        for (int bb = 0; bb <= n1; ++bb) {
+            const int g1 = D > 1 ? g0 * n[1] + bases_[1].pole_of(b.span[1] - deg[1] + bb) : g0;
+            for (int c = 0; c <= n2; ++c, ++l) {
+                const int g = D > 2 ? g1 * n[2] + bases_[2].pole_of(b.span[2] - deg[2] + c) : g1;
                 out.cp[size_t(l)] = g;
-                const double w = p[4 * g + 3];
+                const double w = pp[4 * g + 3];
+                w_of[l] = w;
                 for (int k = 0; k < nt; ++k) {
                     const MultiIndex& m = table.terms[size_t(k)];
-                    double v = 1.0;
-                    for (int d = 0; d < D; ++d) v *= b.ders[d](m[size_t(d)], loc[d]);
-                    out.R(l, k) = v;
+                    double v = b.ders[0](m[0], a);
+                    if (D > 1) v *= b.ders[1](m[1], bb);
+                    if (D > 2) v *= b.ders[2](m[2], c);
+                    R[k * nl + l] = v;
                     Wd[k] += w * v;
                 }
             }
+        }
+    }
     const double W = Wd[0];
     if (!(W > 0) || !std::isfinite(W))
         throw NumericalError("model: the rational denominator is not positive at this point");
+    const double invW = 1.0 / W;
 
     // Rational derivatives by Leibniz: R_δ W = w B_δ - Σ C R_δ' W_(δ-δ').
+    for (int k = 0; k < nt; ++k) {
+        double* Rk = R + k * nl;
+        for (int i = 0; i < nl; ++i) Rk[i] *= w_of[i];
+        for (const auto& pr : table.leibniz[size_t(k)]) {
+            const double c = pr.coeff * Wd[pr.rest];
+            const double* Rs = R + pr.sub * nl;
+            for (int i = 0; i < nl; ++i) Rk[i] -= c * Rs[i];
+        }
+        for (int i = 0; i < nl; ++i) Rk[i] *= invW;
+    }
+    // s_δ = Σ R_δ,i p_i.
     for (int i = 0; i < nl; ++i) {
-        const double w = p[4 * out.cp[size_t(i)] + 3];
+        const double* P = pp + 4 * out.cp[size_t(i)];
         for (int k = 0; k < nt; ++k) {
-            double v = w * out.R(i, k);
-            for (const auto& pr : table.leibniz[size_t(k)]) v -= pr.coeff * out.R(i, pr.sub) * Wd[pr.rest];
-            out.R(i, k) = v / W;
+            const double r = R[k * nl + i];
+            S[k] += r * P[0];
+            S[nt + k] += r * P[1];
+            S[2 * nt + k] += r * P[2];
         }
     }
-    for (int i = 0; i < nl; ++i) {
-        const Eigen::Vector3d P = p.segment<3>(4 * out.cp[size_t(i)]);
-        for (int k = 0; k < nt; ++k) out.s.row(k) += out.R(i, k) * P.transpose();
-    }
     // Weight columns: ∂^δ [ (R_i / w_i) (p_i - s) ] (§4.1, derived term by term).
+    double inv_w[216], Px[3][216];
     for (int i = 0; i < nl; ++i) {
-        const int g = out.cp[size_t(i)];
-        const Eigen::Vector3d P = p.segment<3>(4 * g);
-        const double inv_w = 1.0 / p[4 * g + 3];
-        for (int k = 0; k < nt; ++k) {
-            Eigen::Vector3d v = out.R(i, k) * (P - out.s.row(0).transpose());
-            for (const auto& pr : table.leibniz[size_t(k)])
-                v -= pr.coeff * out.R(i, pr.sub) * out.s.row(pr.rest).transpose();
-            out.Wc.block<1, 3>(i, 3 * k) = inv_w * v.transpose();
+        inv_w[i] = 1.0 / w_of[i];
+        const double* P = pp + 4 * out.cp[size_t(i)];
+        for (int x = 0; x < 3; ++x) Px[x][i] = P[x];
+    }
+    for (int k = 0; k < nt; ++k) {
+        const auto& pairs = table.leibniz[size_t(k)];
+        for (int x = 0; x < 3; ++x) {
+            double* col = Wc + (3 * k + x) * nl;
+            const double s0 = S[x * nt];
+            const double* Rk = R + k * nl;
+            for (int i = 0; i < nl; ++i) col[i] = Rk[i] * (Px[x][i] - s0);
+            for (const auto& pr : pairs) {
+                const double c = pr.coeff * S[x * nt + pr.rest];
+                const double* Rs = R + pr.sub * nl;
+                for (int i = 0; i < nl; ++i) col[i] -= c * Rs[i];
+            }
+            for (int i = 0; i < nl; ++i) col[i] *= inv_w[i];
         }
     }
 }

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <exception>
 
 #include "dnurbs/errors.hpp"
 #include "dnurbs/kronecker.hpp"
@@ -48,13 +49,24 @@ int Physics::element_count() const {
     return n;
 }
 
+// Exceptions must not leave an OpenMP region (that aborts the process):
+// the first one is kept and rethrown after the loop.
 template <class F>
 void Physics::for_elements(F&& f) const {
-    for (size_t k = 0; k < patches_.size(); ++k) {
+    std::exception_ptr error;
+    for (size_t k = 0; k < patches_.size() && !error; ++k) {
         const int ne = patches_[k].elements.size();
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
-        for (int e = 0; e < ne; ++e) f(int(k), e, omp_get_thread_num());
+        for (int e = 0; e < ne; ++e) {
+            try {
+                f(int(k), e, omp_get_thread_num());
+            } catch (...) {
+#pragma omp critical(dnurbs_element_error)
+                if (!error) error = std::current_exception();
+            }
+        }
     }
+    if (error) std::rethrow_exception(error);
 }
 
 bool Physics::weights_changed(const Eigen::VectorXd& p) const {
@@ -95,6 +107,9 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
     for (auto& v : part_mp) v.setZero(ndof_);
     for (auto& v : part_load) v.setZero(ndof_);
     for (auto& v : part_cross) v.setZero(ndof_);
+    std::vector<Eigen::VectorXd> pks_prev;
+    if (loads.p_prev)
+        for (const Patch& patch : patches_) pks_prev.push_back(loads.p_prev->segment(patch.offset, patch.model.ndof()));
 
     for_elements([&](int k, int e, int t) {
         const Patch& patch = patches_[size_t(k)];
@@ -107,8 +122,19 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         req.force = loads.force.isZero() ? nullptr : &loads.force;
         req.pressure = loads.pressure;
         if (!refresh && !need_loads) return;
-        if (dyn && loads.cross && s_prev_[size_t(k)][size_t(e)].size() > 0 && !first)
+        Eigen::MatrixXd s_given;
+        if (dyn && loads.cross && s_prev_[size_t(k)][size_t(e)].size() > 0 && !first) {
             req.s_prev = &s_prev_[size_t(k)][size_t(e)];
+        } else if (dyn && loads.cross && loads.p_prev) {
+            // History lost (restart, sub-steps): evaluate s(t - Δt) afresh.
+            s_given.resize(el.nqp(), 3);
+            LocalJacobian J;
+            for (int q = 0; q < el.nqp(); ++q) {
+                patch.model.local_jacobian(el.basis[size_t(q)], pks_prev[size_t(k)], 0, J);
+                s_given.row(q) = J.s.row(0);
+            }
+            req.s_prev = &s_given;
+        }
         ElementResult res;
         element_matrices(patch.model, el, pk, patch.material, req, res);
         if (refresh) {
@@ -163,26 +189,27 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
     history_valid_ = true;
 }
 
-void Physics::combine_into(const ElementState& st, const Patch& patch, double a, double b, double c,
-                           bool extrapolate, Blocks& out) const {
-    (void)patch;
+// The matrices behind a M + b D + c K with their coefficients, extrapolated
+// (eq. 30) when asked and possible: 2 X(t) - X(t - Δt).
+int Physics::terms_of(const ElementState& st, double a, double b, double c, bool extrapolate,
+                      const Blocks** terms, double* coeffs) const {
     const bool ex = extrapolate && have_prev_;
     const ElementResult& now = st.now;
     const double bm = now.damping_scales_mass ? b * now.damping_scale : 0.0;
-    out = Blocks();
+    int n = 0;
     auto add = [&](const Blocks& X, const Blocks& Xprev, double coeff) {
         if (coeff == 0.0 || X.S.size() == 0) return;
+        terms[n] = &X;
+        coeffs[n++] = ex ? 2.0 * coeff : coeff;
         if (ex) {
-            out.add_scaled(X, 2.0 * coeff);
-            out.add_scaled(Xprev, -coeff);
-        } else {
-            out.add_scaled(X, coeff);
+            terms[n] = &Xprev;
+            coeffs[n++] = -coeff;
         }
     };
     add(now.M, st.prev.M, a + bm);
     if (!now.damping_scales_mass) add(now.D, st.prev.D, b);
     add(now.K, st.prev.K, c);
-    if (out.S.size() == 0) out.set_zero(int(now.M.S.rows() ? now.M.S.rows() : now.K.S.rows()), !frozen_);
+    return n;
 }
 
 void Physics::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y,
@@ -197,10 +224,12 @@ void Physics::apply(double a, double b, double c, const Eigen::VectorXd& x, Eige
     for_elements([&](int k, int e, int t) {
         const Patch& patch = patches_[size_t(k)];
         const Element& el = patch.elements.elements()[size_t(e)];
-        Blocks A;
-        combine_into(state_[size_t(k)][size_t(e)], patch, a, b, c, extrapolate, A);
+        const Blocks* terms[6];
+        double coeffs[6];
+        const int n = terms_of(state_[size_t(k)][size_t(e)], a, b, c, extrapolate, terms, coeffs);
+        const Eigen::MatrixXd xl = gather(x, el.cp, patch.offset);
         Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
-        A.apply(gather(x, el.cp, patch.offset), yl);
+        for (int i = 0; i < n; ++i) terms[i]->apply(xl, yl, coeffs[i]);
         scatter(yl, el.cp, patch.offset, scratch_[size_t(t)]);
     });
     for (const auto& v : scratch_) y += v;
@@ -211,8 +240,12 @@ void Physics::combine(double a, double b, double c, bool extrapolate) {
     kron_abc_ = {a, b, c};
     if (kron_) return;
     for_elements([&](int k, int e, int) {
-        combine_into(state_[size_t(k)][size_t(e)], patches_[size_t(k)], a, b, c, extrapolate,
-                     combined_[size_t(k)][size_t(e)]);
+        const Blocks* terms[6];
+        double coeffs[6];
+        const ElementState& st = state_[size_t(k)][size_t(e)];
+        const int n = terms_of(st, a, b, c, extrapolate, terms, coeffs);
+        const int nloc = int(patches_[size_t(k)].elements.elements()[size_t(e)].cp.size());
+        combined_[size_t(k)][size_t(e)].assign_combination(terms, coeffs, n, nloc, !frozen_);
     });
 }
 
@@ -236,6 +269,34 @@ void Physics::apply_combined(const Eigen::VectorXd& x, Eigen::VectorXd& y) const
 Eigen::VectorXd Physics::cross(bool extrapolate) const {
     if (extrapolate && have_prev_ && mp_prev_.size() == ndof_) return 2.0 * cross_ - mp_prev_;
     return cross_;
+}
+
+std::vector<Eigen::Matrix4d> Physics::combined_point_blocks() const {
+    std::vector<Eigen::Matrix4d> blocks(size_t(ndof_ / 4), Eigen::Matrix4d::Zero());
+    if (kron_) {
+        const Eigen::VectorXd d = kron_->diagonal(kron_abc_[0], kron_abc_[1], kron_abc_[2]);
+        for (int i = 0; i < ndof_ / 4; ++i) blocks[size_t(i)].diagonal() = d.segment<4>(4 * i);
+        return blocks;
+    }
+    for (size_t k = 0; k < patches_.size(); ++k) {
+        const Patch& patch = patches_[k];
+        for (int e = 0; e < patch.elements.size(); ++e) {
+            const Element& el = patch.elements.elements()[size_t(e)];
+            const Blocks& A = combined_[k][size_t(e)];
+            for (size_t i = 0; i < el.cp.size(); ++i) {
+                Eigen::Matrix4d& B = blocks[size_t(patch.offset / 4 + el.cp[i])];
+                const Eigen::Index ii = Eigen::Index(i);
+                for (int x = 0; x < 3; ++x) B(x, x) += A.S(ii, ii);
+                if (!A.has_weights()) continue;
+                for (int x = 0; x < 3; ++x) {
+                    B(x, 3) += A.P[x](ii, ii);
+                    B(3, x) += A.P[x](ii, ii);
+                }
+                B(3, 3) += A.Q(ii, ii);
+            }
+        }
+    }
+    return blocks;
 }
 
 Eigen::VectorXd Physics::combined_diagonal() const {
@@ -264,8 +325,11 @@ SparseMatrix Physics::assemble(double a, double b, double c, bool extrapolate) c
         for (int e = 0; e < patch.elements.size(); ++e) {
             const Element& el = patch.elements.elements()[size_t(e)];
             Blocks A;
-            combine_into(state_[k][size_t(e)], patch, a, b, c, extrapolate, A);
+            const Blocks* terms[6];
+            double coeffs[6];
+            const int nt = terms_of(state_[k][size_t(e)], a, b, c, extrapolate, terms, coeffs);
             const int n = int(el.cp.size());
+            A.assign_combination(terms, coeffs, nt, n, !frozen_);
             for (int i = 0; i < n; ++i)
                 for (int j = 0; j < n; ++j) {
                     const int gi = patch.offset + 4 * el.cp[size_t(i)];

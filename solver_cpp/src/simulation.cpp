@@ -30,11 +30,14 @@ Simulation::Simulation(std::vector<Patch> patches, const Constraints& constraint
     set_threads(settings.threads);
     p_.resize(ndof_);
     for (const Patch& patch : patches_) p_.segment(patch.offset, patch.model.ndof()) = patch.model.p();
+    scale_ = 1.0;
+    for (int i = 0; i < ndof_ / 4; ++i) scale_ = std::max(scale_, p_.segment<3>(4 * i).cwiseAbs().maxCoeff());
     w0_.resize(ndof_ / 4);
     for (int i = 0; i < ndof_ / 4; ++i) w0_[i] = p_[4 * i + 3];
     require(std::isfinite(settings.weight_min) && settings.weight_min >= 0, "weight_min: must be >= 0");
     require(std::isfinite(settings.weight_penalty) && settings.weight_penalty >= 0, "weight_penalty: must be >= 0");
-    weight_min_ = settings.weight_min > 0 ? settings.weight_min : 1e-2 * w0_.minCoeff();
+    require(std::isfinite(settings.weight_inertia) && settings.weight_inertia >= 0, "weight_inertia: must be >= 0");
+    weight_min_ = settings.weight_min > 0 ? settings.weight_min : 0.1 * w0_.minCoeff();
     set_baumgarte(settings.baumgarte_a, settings.baumgarte_b);
     reduce_constraints();
     if (set_.scheme == Scheme::Explicit)
@@ -82,6 +85,33 @@ void Simulation::set_material(int k, const Material& m) {
 void Simulation::reduce_constraints() {
     std::vector<LinearRow> rows = linear_rows(patches_, constraints_, p_, set_.frozen, nonlinear_);
     red_ = constraints_.reduce(ndof_, rows, set_.least_squares);
+    // Where each coordinate lives in q, if it is a free coordinate of its own., if it is a free coordinate of its own.
+    weight_slot_.assign(size_t(ndof_ / 4), -1);
+    std::vector<int> column_of(size_t(ndof_), -1);
+    for (size_t j = 0; j < red_.free_dofs.size(); ++j) column_of[size_t(red_.free_dofs[j])] = int(j);
+    for (int i = 0; i < ndof_ / 4; ++i) {
+        const int j = column_of[size_t(4 * i + 3)];
+        // A free weight that no dependent coordinate involves.
+        if (j >= 0 && red_.G.col(j).nonZeros() == 1) weight_slot_[size_t(i)] = j;
+    }
+    point_slots_.assign(size_t(ndof_ / 4), std::array<int, 4>{{-1, -1, -1, -1}});
+    for (int i = 0; i < ndof_ / 4; ++i) {
+        std::array<int, 4> sl{{-1, -1, -1, -1}};
+        bool pure = true;
+        for (int k = 0; k < 4; ++k) {
+            const int j = column_of[size_t(4 * i + k)];
+            pure = pure && j >= 0 && red_.G.col(j).nonZeros() == 1;
+            sl[size_t(k)] = j;
+        }
+        if (pure) point_slots_[size_t(i)] = sl;
+    }
+    gauge_free_.assign(patches_.size(), false);
+    // A weight penalty (§5.4) fixes the scale itself.
+    for (size_t k = 0; k < patches_.size() && !set_.frozen && set_.weight_penalty == 0.0; ++k) {
+        bool all = true;
+        for (int i = 0; i < patches_[k].model.ncp(); ++i) all = all && weight_slot_[size_t(patches_[k].offset / 4 + i)] >= 0;
+        gauge_free_[k] = all;
+    }
     set_p(p_);
 }
 
@@ -102,6 +132,24 @@ void Simulation::set_p(const Eigen::VectorXd& p) {
     fresh_ = true;
     C_prev_.resize(0);
     physics_->reset_history();
+}
+
+void Simulation::set_velocity(const Eigen::VectorXd& v) {
+    require(v.size() == ndof_, "velocity: expected " + std::to_string(ndof_) + " values");
+    require(v.allFinite(), "velocity: must be finite");
+    // Only velocities the constraints allow: project through G.
+    const Eigen::VectorXd q = q_of(p_), dq = q_of(p_ - set_.dt * v);
+    p_prev_ = p_of(dq);
+    for (int i = 3; i < ndof_; i += 4)
+        require(p_prev_[i] > 0, "velocity: the weights would not stay positive one step back");
+    (void)q;
+    fresh_ = false;
+    C_prev_.resize(0);
+    physics_->reset_history();
+}
+
+Eigen::VectorXd Simulation::velocity() const {
+    return fresh_ ? Eigen::VectorXd::Zero(ndof_) : Eigen::VectorXd((p_ - p_prev_) / set_.dt);
 }
 
 Model Simulation::model(int k) const {
@@ -149,12 +197,50 @@ void Simulation::set_pressure(double P) {
     pressure_ = P;
 }
 
+// y = (a M + b D + c K) x including the weights' own inertia and damping.
+void Simulation::apply_system(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                              bool extrapolate) const {
+    physics_->apply(a, b, c, x, y, extrapolate);
+    if (set_.frozen) return;
+    const double e = a * weight_mass_ + b * weight_damping_;
+    if (e != 0.0)
+        for (int i = 3; i < ndof_; i += 4) y[i] += e * x[i];
+}
+
+// Weights have little inertia where the control points lie near the
+// surface, and none at all along whole families of directions when the
+// homogeneous net is degenerate (any planar patch with an affine
+// parametrization: δH = λ H for low-degree λ leaves s unchanged). Motion
+// there costs no energy and the linear systems are singular. A small
+// intrinsic mass and damping of each weight, a fraction of the average
+// weight diagonal of M and D (Settings::weight_inertia), makes them well
+// posed without changing any equilibrium (the terms vanish at rest).
+void Simulation::calibrate_weight_terms() {
+    if (set_.frozen || weight_terms_ready_) return;
+    Eigen::VectorXd dm(ndof_), dd(ndof_);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(ndof_);
+    physics_->combine(1, 0, 0, false);
+    dm = physics_->combined_diagonal();
+    physics_->combine(0, 1, 0, false);
+    dd = physics_->combined_diagonal();
+    double sm = 0, sd = 0;
+    int n = 0;
+    for (int i = 3; i < ndof_; i += 4, ++n) sm += dm[i], sd += dd[i];
+    const double rho = set_.weight_inertia;
+    weight_mass_ = n ? rho * sm / n : 0.0;
+    weight_damping_ = n ? rho * sd / n : 0.0;
+    if (!(weight_mass_ > 0) && !(weight_damping_ > 0)) weight_mass_ = weight_damping_ = 1e-12;
+    weight_terms_ready_ = true;
+}
+
 void Simulation::refresh_physics() {
     Physics::Loads loads;
     loads.force = force_;
     loads.pressure = pressure_;
     loads.cross = !set_.frozen;
+    loads.p_prev = fresh_ ? nullptr : &p_prev_;
     physics_->update(p_, loads);
+    calibrate_weight_terms();
     terms_ = spring_terms(patches_, springs_, p_, !set_.frozen);
 }
 
@@ -166,6 +252,20 @@ Eigen::VectorXd Simulation::loads() const {
 
 void Simulation::project_weights(Eigen::VectorXd& q) const {
     if (set_.frozen) return;
+    // Scaling every weight of a patch leaves its shape unchanged (eq. 5): when
+    // all of them are free, fix that gauge by keeping their mean, so that
+    // the scale cannot drift into the positivity bound.
+    for (size_t k = 0; k < patches_.size(); ++k) {
+        if (!gauge_free_[k]) continue;
+        const Patch& patch = patches_[k];
+        double sum = 0, sum0 = 0;
+        for (int i = 0; i < patch.model.ncp(); ++i) {
+            sum += q[weight_slot_[size_t(patch.offset / 4 + i)]];
+            sum0 += w0_[patch.offset / 4 + i];
+        }
+        if (sum > 0)
+            for (int i = 0; i < patch.model.ncp(); ++i) q[weight_slot_[size_t(patch.offset / 4 + i)]] *= sum0 / sum;
+    }
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) {
         const int dof = red_.free_dofs[j];
         if (dof % 4 == 3 && q[Eigen::Index(j)] < weight_min_) q[Eigen::Index(j)] = weight_min_;
@@ -194,21 +294,17 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     physics_->combine(a, b, c, extrap);
     Eigen::VectorXd diag = physics_->combined_diagonal();
     add_spring_diagonal(terms_, patches_, c, diag);
-    // Weight terms: the penalty of §5.4 (stiffness-like) and a tiny proximal
-    // term that removes the null direction (0, p_w) of M, D and K (eq. 5).
+    // Weight terms: their own small inertia and damping (see
+    // calibrate_weight_terms), the penalty of §5.4, and a proximal term at
+    // round-off level for schemes without inertia.
     double eps_w = 0.0;
-    if (!set_.frozen) {
-        double s = 0;
-        int n = 0;
-        for (int i = 3; i < ndof_; i += 4) s += std::abs(diag[i]), ++n;
-        eps_w = 1e-9 * (n ? s / n : 1.0) + 1e-300;
-    }
+    if (!set_.frozen) eps_w = a * weight_mass_ + b * weight_damping_ + 1e-12 * (weight_mass_ + weight_damping_);
     const double wpen = set_.frozen ? 0.0 : 2.0 * set_.weight_penalty * c;
     Eigen::VectorXd r = r0;
     if (!set_.frozen)
         for (int i = 3; i < ndof_; i += 4) {
             diag[i] += eps_w + wpen;
-            r[i] += eps_w * p_[i] + wpen * w0_[i / 4];
+            r[i] += 1e-12 * (weight_mass_ + weight_damping_) * p_[i] + wpen * w0_[i / 4];
         }
     auto A_full = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
         physics_->apply_combined(x, y);
@@ -218,18 +314,80 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     };
     const SparseMatrix& G = red_.G;
     Eigen::VectorXd tmp_p(ndof_), tmp_y(ndof_);
+    // Coordinates held at their value (weights resting on the positivity
+    // bound) are removed from the solve: the iteration stays where they are 0.
+    const bool masked = held_.size() == size_t(q.size()) &&
+                        std::find(held_.begin(), held_.end(), 1) != held_.end();
+    auto mask = [&](Eigen::VectorXd& v) {
+        if (masked)
+            for (Eigen::Index j = 0; j < v.size(); ++j)
+                if (held_[size_t(j)]) v[j] = 0.0;
+    };
     auto A_q = [&](const Eigen::VectorXd& xq, Eigen::VectorXd& yq) {
         tmp_p.noalias() = G * xq;
         A_full(tmp_p, tmp_y);
         yq.noalias() = G.transpose() * tmp_y;
+        mask(yq);
     };
-    Eigen::VectorXd Aq0(ndof_);
-    A_full(red_.q0, Aq0);
-    const Eigen::VectorXd rhs = G.transpose() * (r - Aq0);
+    // Solve for the correction δ of the guess q: one product gives the
+    // initial residual Gᵀ(r - A (G q + q0)).
+    Eigen::VectorXd p_guess = G * q + red_.q0, Ap(ndof_);
+    A_full(p_guess, Ap);
+    Eigen::VectorXd rhs = G.transpose() * (r - Ap);
+    mask(rhs);
     Eigen::VectorXd dq = G.transpose().cwiseAbs2() * diag;
-    CGReport rep = conjugate_gradients(A_q, rhs, dq, q, max_iter, tol);
+    // Block Jacobi: a control point's x, y, z and w are strongly coupled
+    // through its weight column of J (the P blocks).
+    std::vector<Eigen::Matrix4d> blocks;
+    if (!set_.frozen) {
+        blocks = physics_->combined_point_blocks();
+        add_spring_point_blocks(terms_, patches_, c, blocks);
+        for (auto& B : blocks) B(3, 3) += eps_w + wpen;
+    }
+    std::vector<Eigen::Matrix4d> inv_blocks(blocks.size());
+    std::vector<char> use_block(blocks.size(), 0);
+    for (size_t i = 0; i < blocks.size(); ++i) {
+        if (point_slots_[i][0] < 0) continue;
+        Eigen::LLT<Eigen::Matrix4d> llt(blocks[i]);
+        if (llt.info() != Eigen::Success) continue;
+        inv_blocks[i] = llt.solve(Eigen::Matrix4d::Identity());
+        use_block[i] = 1;
+    }
+    const Eigen::VectorXd inv_d = dq.cwiseAbs().cwiseMax(1e-300).cwiseInverse();
+    auto precond = [&](const Eigen::VectorXd& rq, Eigen::VectorXd& z) {
+        z = inv_d.cwiseProduct(rq);
+        for (size_t i = 0; i < use_block.size(); ++i) {
+            if (!use_block[i]) continue;
+            const auto& sl = point_slots_[i];
+            Eigen::Vector4d v(rq[sl[0]], rq[sl[1]], rq[sl[2]], rq[sl[3]]);
+            Eigen::Vector4d w = inv_blocks[i] * v;
+            for (int k = 0; k < 4; ++k) z[sl[size_t(k)]] = w[k];
+        }
+        mask(z);
+    };
+    Eigen::VectorXd delta = Eigen::VectorXd::Zero(q.size());
+    // Below round-off of the full right-hand side there is nothing to solve.
+    const double floor = 1e-15 * (G.transpose() * r).norm();
+    CGReport rep = preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
     iterations = rep.iterations;
+    // Far from converged (stiff steps): keep iterating rather than take a
+    // step that is not implicit any more.
+    for (int extra = 0; extra < 19 && !rep.indefinite && rep.residual > 0.1; ++extra) {
+        const double before = rep.residual;
+        Eigen::VectorXd rhs2 = rhs;
+        Eigen::VectorXd Ad(q.size());
+        A_q(delta, Ad);
+        rhs2 -= Ad;
+        mask(rhs2);
+        Eigen::VectorXd dd = Eigen::VectorXd::Zero(q.size());
+        rep = preconditioned_cg(A_q, rhs2, precond, dd, max_iter, tol, floor);
+        delta += dd;
+        iterations += rep.iterations;
+        rep.residual *= before;
+    }
+    q += delta;
     residual = rep.residual;
+    if (rep.indefinite) return false;
     if (!with_nonlinear || nonlinear_.empty()) return true;
 
     // Lagrange multipliers for Cp p⁺ = g (eqs. 25–27, linearized per step).
@@ -282,7 +440,11 @@ double Simulation::step_once(StepReport& rep) {
     const bool ex = set_.extrapolate;
     double a = 0, b = 0, c = 0;
     auto cross = [&]() {
-        if (!set_.frozen) return physics_->cross(ex && set_.scheme == Scheme::Implicit);
+        if (!set_.frozen) {
+            Eigen::VectorXd cr = physics_->cross(ex && set_.scheme == Scheme::Implicit);
+            for (int i = 3; i < ndof_; i += 4) cr[i] += weight_mass_ * pm[i];
+            return cr;
+        }
         Eigen::VectorXd mp(ndof_);
         physics_->apply(1, 0, 0, pm, mp, false);
         return mp;
@@ -292,17 +454,25 @@ double Simulation::step_once(StepReport& rep) {
     switch (set_.scheme) {
         case Scheme::Implicit: {  // eq. (29)
             a = 4, b = 2 * h, c = 4 * h * h;
-            physics_->apply(8, 0, 0, p_, r, ex);
-            physics_->apply(-3, 2 * h, 0, pm, y, ex);
-            r += y - cross() + c * F;
+            // Mass terms 4 ∫μ Jᵀ (s⁺ - 2 s + s⁻) with s⁺ ≈ J p⁺ + (s⁻ - J p⁻): the
+            // bracket is the second-order remainder of the linearization, so
+            // the velocity-quadratic force J̇ ṗ of eq. (17) is kept whole. With
+            // frozen weights (cross = M p⁻) this is eq. (29) exactly; the
+            // paper's own form keeps only part of J̇ ṗ and drifts in energy.
+            apply_system(8, 0, 0, p_, r, ex);
+            const bool dyn = !set_.frozen;
+            apply_system(dyn ? 4.0 : -3.0, 2 * h, 0, pm, y, ex);
+            r += y - (dyn ? 8.0 : 1.0) * cross() + c * F;
             guess = 2 * q - qm;
             break;
         }
         case Scheme::Explicit: {  // eq. (47)
             a = 1;
-            physics_->apply(2, -h, -h * h, p_, r, false);
-            physics_->apply(0, h, 0, pm, y, false);
-            r += y - cross() + h * h * F;
+            // As for eq. (29): s⁺ ≈ J p⁺ + (s⁻ - J p⁻) keeps J̇ ṗ whole.
+            apply_system(2, -h, -h * h, p_, r, false);
+            const bool dyn = !set_.frozen;
+            apply_system(dyn ? 1.0 : 0.0, h, 0, pm, y, false);
+            r += y - (dyn ? 2.0 : 1.0) * cross() + h * h * F;
             y.setZero(ndof_);
             apply_springs(terms_, patches_, 1.0, p_, y);
             r -= h * h * y;
@@ -313,7 +483,7 @@ double Simulation::step_once(StepReport& rep) {
         }
         case Scheme::FirstOrder: {  // eq. (34)
             b = 1, c = h;
-            physics_->apply(0, 1, 0, p_, r, false);
+            apply_system(0, 1, 0, p_, r, false);
             r += h * F;
             guess = q;
             break;
@@ -331,11 +501,49 @@ double Simulation::step_once(StepReport& rep) {
     }
     int its = 0;
     double res = 0;
-    solve_reduced(a, b, c, r, guess, set_.cg_max_iterations, set_.cg_tolerance, its, res, C_now.size() > 0,
-                  C_now.size() ? &C_target : nullptr, ex && set_.scheme == Scheme::Implicit);
+    Eigen::VectorXd start = guess;
+    const bool extrap = ex && set_.scheme == Scheme::Implicit && physics_->has_history();
+    const Eigen::VectorXd r_extrap = r;
+    // Positivity of the weights (§5.4) as an active set: a weight that the
+    // step would push below the bound rests on it and the step is solved
+    // again with it held, so that the other coordinates stay consistent.
+    held_.assign(size_t(start.size()), 0);
+    for (int round = 0; round < 4; ++round) {
+        guess = start;
+        int its1 = 0;
+        bool ok = solve_reduced(a, b, c, r_extrap, guess, set_.cg_max_iterations, set_.cg_tolerance, its1, res,
+                                C_now.size() > 0, C_now.size() ? &C_target : nullptr, extrap);
+        its += its1;
+        if (!ok && extrap) {
+            // The extrapolated matrix (eq. 30) lost definiteness in a fast
+            // change: take this step with the current matrices.
+            guess = start;
+            apply_system(8, 0, 0, p_, r, false);
+            apply_system(4, 2 * h, 0, pm, y, false);
+            Eigen::VectorXd cr = physics_->cross(false);
+            for (int i = 3; i < ndof_; i += 4) cr[i] += weight_mass_ * pm[i];
+            r += y - 8.0 * cr + c * F;
+            solve_reduced(a, b, c, r, guess, set_.cg_max_iterations, set_.cg_tolerance, its1, res, C_now.size() > 0,
+                          C_now.size() ? &C_target : nullptr, false);
+            its += its1;
+        }
+        if (set_.frozen) break;
+        bool violated = false;
+        for (size_t i = 0; i < weight_slot_.size(); ++i) {
+            const int j = weight_slot_[i];
+            if (j < 0 || held_[size_t(j)] || guess[j] >= weight_min_) continue;
+            held_[size_t(j)] = 1;
+            start[j] = weight_min_;
+            violated = true;
+        }
+        if (!violated) break;
+    }
+    held_.clear();
     project_weights(guess);
     Eigen::VectorXd p_new = p_of(guess);
-    if (!p_new.allFinite()) throw NumericalError("simulation: the state became non-finite (time step too large?)");
+    if (!p_new.allFinite() || (p_new - p_).cwiseAbs().maxCoeff() > 1e3 * scale_)
+        throw NumericalError("simulation diverged (a step moved the model by more than a thousand times its size): "
+                             "use a smaller dt, more damping, or frozen weights");
     p_prev_ = p_;
     p_ = p_new;
     fresh_ = false;
@@ -349,11 +557,55 @@ double Simulation::step_once(StepReport& rep) {
     return res;
 }
 
+// Largest relative change of a weight between two states.
+static double weight_change(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    double m = 0;
+    for (Eigen::Index i = 3; i < a.size(); i += 4) m = std::max(m, std::abs(a[i] - b[i]) / std::min(a[i], b[i]));
+    return m;
+}
+
+// One step of length h. With dynamic weights a step is linearized in them:
+// when it would change a weight by more than half, it is taken as two steps
+// of h/2 instead (recursively), which keeps stiff weight motion stable.
+void Simulation::advance(double h, int depth, StepReport& rep) {
+    const double dt = set_.dt;
+    if (set_.frozen || depth >= 10) {
+        set_.dt = h;
+        step_once(rep);
+        set_.dt = dt;
+        return;
+    }
+    const Eigen::VectorXd p0 = p_, pm0 = p_prev_, C0 = C_prev_;
+    const bool fresh0 = fresh_;
+    set_.dt = h;
+    bool ok = true;
+    try {
+        step_once(rep);
+        ok = p_.allFinite() && weight_change(p_, p0) <= 0.5;
+    } catch (const NumericalError&) {
+        ok = false;
+    }
+    set_.dt = dt;
+    if (ok) return;
+    // Back to the start, with the velocity kept for the shorter step.
+    p_ = p0;
+    C_prev_ = C0;
+    fresh_ = fresh0;
+    p_prev_ = fresh0 ? p0 : Eigen::VectorXd(p0 - 0.5 * (p0 - pm0));
+    physics_->reset_history();
+    ++rep.substeps;
+    advance(0.5 * h, depth + 1, rep);
+    const Eigen::VectorXd mid = p_;
+    advance(0.5 * h, depth + 1, rep);
+    p_prev_ = p_ - 2.0 * (p_ - mid);  // velocity over the full step h
+    physics_->reset_history();
+}
+
 StepReport Simulation::step(int n) {
     require(n >= 0, "step: the number of steps must be >= 0");
     StepReport rep;
     for (int i = 0; i < n; ++i) {
-        step_once(rep);
+        advance(set_.dt, 0, rep);
         ++rep.steps;
     }
     return rep;
@@ -364,8 +616,10 @@ EnergyReport Simulation::energy() const {
     Eigen::VectorXd v = fresh_ ? Eigen::VectorXd::Zero(ndof_) : Eigen::VectorXd((p_ - p_prev_) / set_.dt);
     FieldEnergy f = field_energy(patches_, p_, v, Eigen::Vector3d::Zero(), set_.threads);
     e.kinetic = f.kinetic;
+    if (!set_.frozen)  // the weights' own inertia is part of the simulated system
+        for (int i = 3; i < ndof_; i += 4) e.weight_kinetic += 0.5 * weight_mass_ * v[i] * v[i];
     e.potential = f.deformation;
-    e.springs = spring_energy(spring_terms(patches_, springs_, p_, !set_.frozen), patches_, p_);
+    e.springs = spring_energy(spring_terms(patches_, springs_, p_, !set_.frozen));
     if (!set_.frozen)
         for (int i = 0; i < ndof_ / 4; ++i)
             e.weight_penalty += set_.weight_penalty * std::pow(p_[4 * i + 3] - w0_[i], 2);
@@ -499,39 +753,43 @@ RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
             rep.converged = true;
             break;
         }
-        // One first-order step (eq. 34) of length τ with a direct solve.
+        // A first-order step (eq. 34) of length τ gives a descent direction
+        // (its matrix D/τ + K is positive definite); weights with little
+        // inertia can make it long, so a backtracking line search keeps Π
+        // decreasing.
         Eigen::VectorXd p_save = p_;
         const Eigen::VectorXd C_target = Eigen::VectorXd::Zero(C.size());
+        Eigen::VectorXd r(ndof_);
+        apply_system(0, 1.0 / tau, 0, p_save, r, false);
+        r += F;
+        Eigen::VectorXd q0v = q_of(p_save), q = q0v;
+        int its = 0;
+        double res = 0;
+        solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, !nonlinear_.empty(),
+                      nonlinear_.empty() ? nullptr : &C_target, false);
+        const Eigen::VectorXd dq = q - q0v;
         bool accepted = false;
-        for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
-            Eigen::VectorXd r(ndof_);
-            physics_->apply(0, 1.0 / tau, 0, p_save, r, false);
-            r += F;
-            // Solve with CG at tight tolerance (matrix-free, constraints included).
-            Eigen::VectorXd q = q_of(p_save);
-            int its = 0;
-            double res = 0;
-            solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, !nonlinear_.empty(),
-                          nonlinear_.empty() ? nullptr : &C_target, false);
-            project_weights(q);
-            p_ = p_of(q);
-            if (!p_.allFinite()) {
-                p_ = p_save;
-                tau *= 0.25;
-                continue;
-            }
+        double alpha = 1.0, taken = 0.0;
+        for (int attempt = 0; attempt < 30 && !accepted; ++attempt, alpha *= 0.5) {
+            Eigen::VectorXd qa = q0v + alpha * dq;
+            project_weights(qa);
+            p_ = p_of(qa);
+            if (!p_.allFinite()) continue;
             const double Pi_new = total_potential();
-            if (std::getenv("DNURBS_DEBUG")) fprintf(stderr, "relax it %d attempt %d tau %g Pi %.15g -> %.15g cg %d res %g\n", it, attempt, tau, Pi, Pi_new, its, res);
-            if (!conservative || !nonlinear_.empty() || Pi_new <= Pi + 1e-12 * std::abs(Pi)) {
+            if (std::getenv("DNURBS_DEBUG"))
+                fprintf(stderr, "relax it %d alpha %g tau %g Pi %.15g -> %.15g cg %d\n", it, alpha, tau, Pi, Pi_new, its);
+            // Near the minimum Π changes below round-off: do not let that stall.
+            if (!conservative || !nonlinear_.empty() || Pi_new <= Pi + 1e-13 * (std::abs(Pi) + 1.0)) {
                 accepted = true;
+                taken = alpha;
                 Pi = Pi_new;
-                tau = std::min(tau * 4.0, 1e12 * set_.dt);
-            } else {
-                p_ = p_save;
-                tau *= 0.25;
             }
         }
-        if (!accepted) break;
+        if (!accepted) {
+            p_ = p_save;
+            break;
+        }
+        tau = taken >= 0.99 ? std::min(tau * 4.0, 1e12 * set_.dt) : std::max(tau * 0.5, 1e-6 * set_.dt);
     }
     return rep;
 }

@@ -20,12 +20,18 @@ void add_point(const LocalJacobian& J, double c, bool weights, Blocks& B) {
     }
 }
 
+// c Jᵀ (d - s) + c J_posᵀ s: the spring force at the current state plus the
+// part the integrator takes back implicitly through c J_posᵀ J_pos p⁺
+// (J_pos p = s because W p_w = 0, eq. 5). Weights respond explicitly: the
+// spring's linearization in them is poor and would let a stiff spring fling
+// them in one step.
 void add_point_load(const LocalJacobian& J, double c, const Eigen::Vector3d& d, bool weights,
                     Eigen::MatrixXd& load) {
     if (load.size() == 0) load.setZero(J.nloc(), 4);
+    const Eigen::Vector3d s = J.s.row(0).transpose();
     load.leftCols<3>().noalias() += (c * J.R.col(0)) * d.transpose();
     if (weights)
-        for (int x = 0; x < 3; ++x) load.col(3) += (c * d[x]) * J.Wc.col(x);
+        for (int x = 0; x < 3; ++x) load.col(3) += (c * (d[x] - s[x])) * J.Wc.col(x);
 }
 
 bool in_domain(const KnotVector& kv, double u) {
@@ -64,9 +70,9 @@ std::vector<SpringTerm> spring_terms(const std::vector<Patch>& patches, const st
             SpringTerm t;
             t.patch = s.patch;
             t.cp = J.cp;
-            add_point(J, s.stiffness, weights, t.B);
+            add_point(J, s.stiffness, false, t.B);
             add_point_load(J, s.stiffness, s.target, weights, t.load);
-            t.energy_const = 0.5 * s.stiffness * s.target.squaredNorm();
+            t.energy = 0.5 * s.stiffness * (s.target - J.s.row(0).transpose()).squaredNorm();
             out.push_back(std::move(t));
             continue;
         }
@@ -105,9 +111,9 @@ std::vector<SpringTerm> spring_terms(const std::vector<Patch>& patches, const st
                 const double g = norm * std::exp(-0.5 * r2 / (sigma * sigma)) * el.qw[q];
                 if (g < 1e-300) continue;
                 m.local_jacobian(el.basis[size_t(q)], pk, 0, J);
-                add_point(J, s.stiffness * g, weights, t.B);
+                add_point(J, s.stiffness * g, false, t.B);
                 add_point_load(J, s.stiffness * g, s.target, weights, t.load);
-                t.energy_const += 0.5 * s.stiffness * g * s.target.squaredNorm();
+                t.energy += 0.5 * s.stiffness * g * (s.target - J.s.row(0).transpose()).squaredNorm();
             }
             if (t.B.S.size()) out.push_back(std::move(t));
         }
@@ -153,6 +159,24 @@ void add_spring_diagonal(const std::vector<SpringTerm>& terms, const std::vector
     }
 }
 
+void add_spring_point_blocks(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches, double c,
+                             std::vector<Eigen::Matrix4d>& blocks) {
+    for (const SpringTerm& t : terms) {
+        const Patch& patch = patches[size_t(t.patch)];
+        for (size_t i = 0; i < t.cp.size(); ++i) {
+            Eigen::Matrix4d& B = blocks[size_t(patch.offset / 4 + t.cp[i])];
+            const Eigen::Index ii = Eigen::Index(i);
+            for (int x = 0; x < 3; ++x) B(x, x) += c * t.B.S(ii, ii);
+            if (!t.B.has_weights()) continue;
+            for (int x = 0; x < 3; ++x) {
+                B(x, 3) += c * t.B.P[x](ii, ii);
+                B(3, x) += c * t.B.P[x](ii, ii);
+            }
+            B(3, 3) += c * t.B.Q(ii, ii);
+        }
+    }
+}
+
 void add_spring_triplets(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches, double c,
                          std::vector<Eigen::Triplet<double>>& trip) {
     for (const SpringTerm& t : terms) {
@@ -172,16 +196,9 @@ void add_spring_triplets(const std::vector<SpringTerm>& terms, const std::vector
     }
 }
 
-double spring_energy(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches,
-                     const Eigen::VectorXd& p) {
+double spring_energy(const std::vector<SpringTerm>& terms) {
     double e = 0;
-    for (const SpringTerm& t : terms) {
-        const Patch& patch = patches[size_t(t.patch)];
-        Eigen::MatrixXd pl = gather_term(t, patch, p);
-        Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(pl.rows(), 4);
-        t.B.apply(pl, yl);
-        e += 0.5 * (pl.array() * yl.array()).sum() - (pl.array() * t.load.array()).sum() + t.energy_const;
-    }
+    for (const SpringTerm& t : terms) e += t.energy;
     return e;
 }
 

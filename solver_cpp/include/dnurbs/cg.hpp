@@ -12,25 +12,31 @@ namespace dnurbs {
 struct CGReport {
     int iterations = 0;
     double residual = 0.0;  // ||r|| / ||r0|| (0 if r0 = 0)
+    bool indefinite = false;  // stopped on a direction of non-positive curvature
 };
 
-template <class Apply>
-CGReport conjugate_gradients(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& diag, Eigen::VectorXd& x,
-                             int max_iter, double tol) {
+// precond(r, z): z = P⁻¹ r for a symmetric positive definite P.
+template <class Apply, class Precond>
+CGReport preconditioned_cg(Apply&& A, const Eigen::VectorXd& b, Precond&& precond, Eigen::VectorXd& x,
+                           int max_iter, double tol, double abs_floor = 0.0) {
     CGReport rep;
-    Eigen::VectorXd Ax(b.size());
-    A(x, Ax);
-    Eigen::VectorXd r = b - Ax;
+    Eigen::VectorXd r = b;
+    if (!x.isZero(0.0)) {  // a zero start needs no product
+        Eigen::VectorXd Ax(b.size());
+        A(x, Ax);
+        r -= Ax;
+    }
     const double r0 = r.norm();
-    if (r0 == 0.0 || !std::isfinite(r0)) {
+    if (r0 <= abs_floor || !std::isfinite(r0)) {
         rep.residual = std::isfinite(r0) ? 0.0 : r0;
         return rep;
     }
-    Eigen::VectorXd inv = diag.cwiseAbs().cwiseMax(1e-300).cwiseInverse();
-    Eigen::VectorXd z = inv.cwiseProduct(r), d = z, Ad(b.size());
+    Eigen::VectorXd z(b.size());
+    precond(r, z);
+    Eigen::VectorXd d = z, Ad(b.size());
     double rz = r.dot(z);
     double rn = r0;
-    while (rep.iterations < max_iter && rn > tol * r0) {
+    while (rep.iterations < max_iter && rn > tol * r0 && rn > abs_floor) {
         A(d, Ad);
         const double dAd = d.dot(Ad);
         if (!(dAd > 0)) break;  // semi-definite direction: nothing more to gain
@@ -39,13 +45,23 @@ CGReport conjugate_gradients(Apply&& A, const Eigen::VectorXd& b, const Eigen::V
         r -= alpha * Ad;
         ++rep.iterations;
         rn = r.norm();
-        z = inv.cwiseProduct(r);
+        precond(r, z);
         const double rz_new = r.dot(z);
         d = z + (rz_new / rz) * d;
         rz = rz_new;
     }
-    rep.residual = rn / r0;
+    rep.residual = rn <= abs_floor ? 0.0 : rn / r0;
+    rep.indefinite = rep.iterations < max_iter && rn > tol * r0 && rn > abs_floor;
     return rep;
+}
+
+// Jacobi-preconditioned conjugate gradients.
+template <class Apply>
+CGReport conjugate_gradients(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& diag, Eigen::VectorXd& x,
+                             int max_iter, double tol, double abs_floor = 0.0) {
+    const Eigen::VectorXd inv = diag.cwiseAbs().cwiseMax(1e-300).cwiseInverse();
+    return preconditioned_cg(A, b, [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { z = inv.cwiseProduct(r); },
+                             x, max_iter, tol, abs_floor);
 }
 
 }  // namespace dnurbs

@@ -45,6 +45,9 @@ public:
         Eigen::Vector3d force = Eigen::Vector3d::Zero();
         double pressure = 0.0;
         bool cross = false;
+        // p(t - Δt) for the cross term when no history is kept (may be null:
+        // then s(t - Δt) = s(t)).
+        const Eigen::VectorXd* p_prev = nullptr;
     };
     void update(const Eigen::VectorXd& p, const Loads& loads);
     // Forget the previous state (no extrapolation on the next step).
@@ -62,6 +65,8 @@ public:
     void combine(double a, double b, double c, bool extrapolate);
     void apply_combined(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
     Eigen::VectorXd combined_diagonal() const;
+    // 4x4 diagonal block [x y z w] of A per control point (block Jacobi).
+    std::vector<Eigen::Matrix4d> combined_point_blocks() const;
 
     // ∫ Jᵀ f + pressure load, and ∫ μ J(t)ᵀ s(t - Δt) (global vectors).
     const Eigen::VectorXd& load() const { return load_; }
@@ -79,8 +84,8 @@ private:
         ElementResult now, prev;
     };
     template <class F> void for_elements(F&& f) const;
-    void combine_into(const ElementState& st, const Patch& patch, double a, double b, double c,
-                      bool extrapolate, Blocks& out) const;
+    int terms_of(const ElementState& st, double a, double b, double c, bool extrapolate, const Blocks** terms,
+                 double* coeffs) const;
     bool weights_changed(const Eigen::VectorXd& p) const;
 
     std::vector<Patch>& patches_;

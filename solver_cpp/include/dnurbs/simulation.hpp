@@ -8,6 +8,7 @@
 // stabilization (eqs. 25–27).
 #pragma once
 #include <Eigen/Dense>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct StepReport {
     int steps = 0;
     int cg_iterations = 0;   // total over the steps
     int max_cg_iterations = 0;
+    int substeps = 0;        // steps split in two because weights changed too fast
     double residual = 0.0;   // relative CG residual of the last step
     double drift = 0.0;      // max |C(p)| of nonlinear constraints after the last step
     std::vector<double> drift_history;  // per step
@@ -39,6 +41,7 @@ struct RelaxReport {
 
 struct EnergyReport {
     double kinetic = 0, potential = 0, springs = 0, weight_penalty = 0;
+    double weight_kinetic = 0;  // ½ m_w |ẇ|² of the weights' own inertia
 };
 
 struct Settings {
@@ -48,8 +51,9 @@ struct Settings {
     bool extrapolate = true;      // eq. (30); false: constant extrapolation
     int cg_max_iterations = 10;   // §6.3
     double cg_tolerance = 1e-3;
-    double weight_min = 0.0;      // projection bound (§5.4); 0 = 1e-2 * smallest initial weight
+    double weight_min = 0.0;      // projection bound (§5.4); 0 = 0.1 * smallest initial weight
     double weight_penalty = 0.0;  // c of c (p_w - p_w⁰)ᵀ(p_w - p_w⁰)
+    double weight_inertia = 10.0; // own mass and damping of each weight, relative to its average in M, D
     double baumgarte_a = 0.0;     // 0 = 1 / (4 Δt) (critical damping with b = a)
     double baumgarte_b = -1.0;    // < 0: b = a
     bool least_squares = false;   // inconsistent linear constraints met in least squares
@@ -71,6 +75,9 @@ public:
     const Eigen::VectorXd& p() const { return p_; }
     // Replace the state (projected onto the linear constraints), at rest.
     void set_p(const Eigen::VectorXd& p);
+    // Velocity ṗ (backward difference over the last step); setting it keeps p.
+    void set_velocity(const Eigen::VectorXd& v);
+    Eigen::VectorXd velocity() const;
     Model model(int patch) const;
     int patch_count() const { return int(patches_.size()); }
     const std::vector<Patch>& patches() const { return patches_; }
@@ -96,10 +103,14 @@ private:
     struct System;  // one linear solve: operator, diagonal, right-hand side
     void reduce_constraints();
     void refresh_physics();
+    void calibrate_weight_terms();
+    void apply_system(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                      bool extrapolate) const;
     Eigen::VectorXd q_of(const Eigen::VectorXd& p) const;
     Eigen::VectorXd p_of(const Eigen::VectorXd& q) const;
     Eigen::VectorXd loads() const;  // constant force + pressure + spring targets at the current terms
     double step_once(StepReport& rep);
+    void advance(double h, int depth, StepReport& rep);
     void project_weights(Eigen::VectorXd& q) const;
     double baumgarte_a() const;
     bool solve_reduced(double a, double b, double c, const Eigen::VectorXd& r, Eigen::VectorXd& q,
@@ -122,6 +133,16 @@ private:
     Eigen::VectorXd p_, p_prev_, w0_;
     Eigen::VectorXd C_prev_;
     double weight_min_ = 0.0;
+    double weight_mass_ = 0.0, weight_damping_ = 0.0;  // intrinsic terms per weight
+    double scale_ = 1.0;  // size of the model, for divergence checks
+    bool weight_terms_ready_ = false;
+    std::vector<int> weight_slot_;   // (ncp total) column of q holding each weight, or -1
+    std::vector<std::array<int, 4>> point_slots_;  // (ncp total) q columns of x, y, z, w, or -1
+    std::vector<bool> gauge_free_;
+    std::vector<char> held_;
+public:
+    double guess_factor_ = 1.0;  // CG warm start q + f (q - q⁻) (experiment)
+private:  // (M) q coordinates held during one solve   // per patch: all weights free, the scale gauge is ours to fix
     int ndof_ = 0;
     bool fresh_ = true;  // no history: p(t - Δt) = p(t)
 };

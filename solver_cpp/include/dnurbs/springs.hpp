@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Hookean springs from material points to targets in space (eq. 19), with a
 // delta kernel or a Gaussian one spread over the parameter domain. A spring's
-// generalized force is linear in p for fixed J:
-//   f_p = k Jᵀ (d - s) = k Jᵀ d - (k JᵀJ) p,
-// so integrators can treat its stiffness k JᵀJ implicitly.
+// generalized force f_p = k Jᵀ (d - s) is split as load - B p with
+// B = k J_posᵀ J_pos (positions only), so that integrators treat its
+// stiffness in the positions implicitly and its pull on the weights
+// explicitly.
 #pragma once
 #include <Eigen/Dense>
 #include <vector>
@@ -25,9 +26,9 @@ struct Spring {
 struct SpringTerm {
     int patch = 0;
     std::vector<int> cp;     // (nloc)
-    Blocks B;                // k JᵀJ (integrated for Gaussian kernels)
-    Eigen::MatrixXd load;    // (nloc, 4) k Jᵀ d
-    double energy_const = 0; // ½ k |d|² (integrated), for the spring energy
+    Blocks B;                // k J_posᵀ J_pos (integrated for Gaussian kernels)
+    Eigen::MatrixXd load;    // (nloc, 4) k Jᵀ (d - s) + B p, at the state the term was built
+    double energy = 0;       // ½ k |d - s|² (integrated) at that state
 };
 
 void validate_spring(const std::vector<Patch>& patches, const Spring& s);
@@ -43,10 +44,11 @@ void add_spring_loads(const std::vector<SpringTerm>& terms, const std::vector<Pa
                       Eigen::VectorXd& f);
 void add_spring_diagonal(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches, double c,
                          Eigen::VectorXd& d);
+void add_spring_point_blocks(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches, double c,
+                             std::vector<Eigen::Matrix4d>& blocks);
 void add_spring_triplets(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches, double c,
                          std::vector<Eigen::Triplet<double>>& trip);
-// Σ ½ k |d - s|² = ½ pᵀBp - loadᵀp + const.
-double spring_energy(const std::vector<SpringTerm>& terms, const std::vector<Patch>& patches,
-                     const Eigen::VectorXd& p);
+// Σ ½ k |d - s|² at the state the terms were built.
+double spring_energy(const std::vector<SpringTerm>& terms);
 
 }  // namespace dnurbs
