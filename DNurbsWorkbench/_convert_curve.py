@@ -18,6 +18,7 @@ import Part
 from ._convert_arrays import curve_dict
 from ._convert_bspline import bspline_curve_dict, build_curve, restrict_curve
 from ._convert_errors import ConversionError, UnsupportedGeometryError
+from ._convert_knots import relabel_turns
 from ._convert_validate import MAX_DEGREE
 
 # Curve types whose NurbsConvert result is exact (checked in tests/convert).
@@ -50,6 +51,13 @@ def curve_arrays(geom_or_edge, param_range=None, max_degree=MAX_DEGREE):
         ``periodic``.
     """
     curve, (first, last) = curve_and_range(geom_or_edge, param_range)
+    if isinstance(curve, _EXACT_VIA_OCCT):
+        own_edge = isinstance(geom_or_edge, Part.Edge) and param_range is None
+        edge = geom_or_edge if own_edge else Part.Edge(curve, first, last)
+        arrays = bspline_curve_dict(edge.toNurbs().Edge1.Curve)
+        arrays["knots"] = relabel_turns(arrays["knots"], arrays["degree"], arrays["periodic"],
+                                        first, last, curve.period() if curve.isPeriodic() else math.inf)
+        return curve_dict(dim=3, max_degree=max_degree, **arrays)
     return bspline_curve_dict(_as_bspline(curve, first, last), max_degree)
 
 
@@ -88,8 +96,6 @@ def _as_bspline(curve, first, last):
         return restrict_curve(curve, first, last)
     if isinstance(curve, Part.BezierCurve):
         return restrict_curve(build_curve(bezier_dict(curve)), first, last)
-    if isinstance(curve, _EXACT_VIA_OCCT):
-        return _nurbs_convert(curve, first, last)
     raise UnsupportedGeometryError(
         f"Part.{type(curve).__name__} has no exact NURBS form here (OpenCASCADE "
         "would approximate it); supported: lines, circles, ellipses, parabolas, "
@@ -105,13 +111,3 @@ def bezier_dict(curve):
     degree = curve.Degree
     knots = [0.0] * (degree + 1) + [1.0] * (degree + 1)
     return curve_dict(poles, curve.getWeights(), knots, degree, False, dim=dim)
-
-
-def _nurbs_convert(curve, first, last):
-    nurbs = curve.toShape(first, last).toNurbs().Edge1.Curve
-    tol = 1e-12 * max(1.0, abs(first), abs(last))
-    if abs(nurbs.FirstParameter - first) > tol or abs(nurbs.LastParameter - last) > tol:
-        raise RuntimeError(
-            f"internal: NurbsConvert of {type(curve).__name__} moved the range "
-            f"[{first}, {last}] to [{nurbs.FirstParameter}, {nurbs.LastParameter}]")
-    return nurbs

@@ -18,6 +18,8 @@ docs/conversion.md). The two conventions therefore map onto each other
 without moving any pole.
 """
 
+import math
+
 import numpy as np
 
 from ._convert_errors import ConversionError
@@ -164,3 +166,42 @@ def _check_periodic(flat, n, degree, name):
             raise ConversionError(
                 f"{name}: periodic knot {knot!r} has multiplicity {mult}, above "
                 f"degree = {degree}")
+
+
+def relabel_turns(knots, degree, periodic, first, last, period=2.0 * math.pi):
+    """Shift knots by the whole periods that OpenCASCADE took off a periodic
+    parameter range [first, last].
+
+    ``BRepBuilderAPI_MakeEdge``/``MakeFace`` fold ranges of periodic curves
+    and surfaces into their base period; the converted NURBS then starts
+    there. Only the labels change: the geometry at t + k * period is the same.
+
+    Parameters
+    ----------
+    knots : numpy.ndarray
+        Solver-convention knots of the converted direction.
+    degree : int
+    periodic : bool
+    first, last : float
+        The range that was asked for.
+    period : float
+        Period of the original geometry in this direction.
+
+    Returns
+    -------
+    numpy.ndarray
+        The knots, shifted so that the domain is exactly [first, last].
+    """
+    lo = knots[0] if periodic else knots[degree]
+    hi = knots[-1] if periodic else knots[len(knots) - degree - 1]
+    shift = first - lo
+    tol = 1e-12 * max(1.0, abs(first), abs(last))
+    turns = round(shift / period)
+    if abs(shift - period * turns) > tol or abs((last - hi) - shift) > tol:
+        raise RuntimeError(
+            f"internal: the conversion moved the range [{first}, {last}] to [{lo}, {hi}]")
+    if shift == 0.0:
+        return knots
+    shifted = knots + shift
+    shifted[knots == lo], shifted[knots == hi] = first, last
+    return shifted

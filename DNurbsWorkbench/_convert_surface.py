@@ -24,6 +24,7 @@ from ._convert_bspline import (bspline_surface_dict, build_surface, domain,
 from ._convert_conic import circular_parameter, hyperbolic_parameter
 from ._convert_curve import check_range
 from ._convert_errors import InexactConversionError, UnsupportedGeometryError
+from ._convert_knots import relabel_turns
 from ._convert_validate import MAX_DEGREE, model_size
 
 _CHECK_TOL = 1e-9  # relative; exact conversions agree to ~1e-15
@@ -79,7 +80,15 @@ def surface_over(surface, bounds):
         return restrict_surface(bezier_surface_dict(surface), bounds), (IDENTITY, IDENTITY)
     kinds = direction_kinds(surface)
     nurbs = surface.toShape(*bounds).toNurbs().Faces[0].Surface
-    arrays = restrict_surface(bspline_surface_dict(nurbs), bounds)
+    arrays = bspline_surface_dict(nurbs)
+    periods = (surface.UPeriod() if surface.isUPeriodic() else None,
+               surface.VPeriod() if surface.isVPeriodic() else None)
+    for period, name, lo, hi in zip(periods, "uv", (u0, v0), (u1, v1)):
+        if period is not None:  # MakeFace folds periodic ranges: undo it
+            arrays["knots_" + name] = relabel_turns(
+                arrays["knots_" + name], arrays["degree_" + name], arrays["periodic_" + name],
+                lo, hi, period)
+    arrays = restrict_surface(arrays, bounds)
     maps = tuple(_direction_map(kind, arrays, name, lo, hi)
                  for kind, name, lo, hi in zip(kinds, "uv", (u0, v0), (u1, v1)))
     check_maps(surface, arrays, maps, bounds)

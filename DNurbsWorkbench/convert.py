@@ -29,7 +29,7 @@ import Part
 from ._convert_arrays import curve_dict, surface_dict
 from ._convert_bspline import build_curve, build_surface
 from ._convert_curve import curve_arrays
-from ._convert_curve2d import curve2d_arrays as _curve2d_arrays
+from ._convert_curve2d import curve2d_arrays
 from ._convert_errors import (ConversionError, InexactConversionError,
                               UnsupportedGeometryError)
 from ._convert_loops import face_loops
@@ -81,25 +81,6 @@ def make_bspline_curve(poles, weights, knots, degree, periodic=False):
     """
     weights = _ones_like_poles(poles, weights, 1)
     return build_curve(curve_dict(poles, weights, knots, degree, periodic, dim=3))
-
-
-def curve2d_arrays(geom2d, param_range=None, max_degree=MAX_DEGREE):
-    """Exact NURBS arrays of a ``Part.Geom2d`` curve.
-
-    Parameters
-    ----------
-    geom2d : Part.Geom2d.Curve2d
-        Line2d (with ``param_range``), Line2dSegment, Circle2d, Ellipse2d,
-        Parabola2d, Hyperbola2d, their arcs, BezierCurve2d, BSplineCurve2d.
-    param_range : (float, float), optional
-    max_degree : int
-
-    Returns
-    -------
-    dict
-        poles (n, 2), weights (n,), knots, degree, periodic.
-    """
-    return _curve2d_arrays(geom2d, param_range, max_degree)
 
 
 def make_bspline_curve2d(poles, weights, knots, degree, periodic=False):

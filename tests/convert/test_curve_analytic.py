@@ -138,6 +138,21 @@ class TestConics(unittest.TestCase):
                 self.assertLess(np.linalg.norm(ref.curve_point(arrays, geom.FirstParameter) - start),
                                 TOL * size_of(arrays["poles"]))
 
+    def test_range_beyond_one_turn_keeps_its_parameters(self):
+        # BRepBuilderAPI_MakeEdge folds such ranges into [0, 2 pi); the arrays
+        # must still be labelled by the requested parameters.
+        circle = Part.Circle(V(1, 0, 0), V(0, 0, 1), 2.0)
+        for first, last in ((10.0, 12.0), (-7.0, -5.5), (2 * math.pi - 1e-14, 2.5 * math.pi)):
+            with self.subTest((first, last)):
+                arrays = convert.curve_arrays(circle, param_range=(first, last))
+                self.assertEqual(ref.domain(arrays["knots"], 2, False), (first, last))
+                for s in list(np.linspace(first, last, 21)) + sorted(set(arrays["knots"])):
+                    point = ref.curve_point(arrays, s)
+                    t = unwrap_near(conic_parameter(circle, point), s)
+                    self.assertLess(np.linalg.norm(xyz(circle.value(t)) - point), TOL * 3)
+                    if s in arrays["knots"]:
+                        self.assertAlmostEqual(t, s, delta=1e-12 * max(1.0, abs(s)))
+
     def test_placed_circle_edge(self):
         edge = Part.makeCircle(2.0, V(0, 0, 0), V(0, 0, 1))
         edge.Placement = FreeCAD.Placement(V(5, 1, -2), FreeCAD.Rotation(V(1, 0, 0), 30))

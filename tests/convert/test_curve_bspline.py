@@ -4,6 +4,7 @@ Cox-de Boor evaluator (solver knot convention) and OpenCASCADE's own value()."""
 
 import math
 import unittest
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -37,48 +38,58 @@ def _case_arrays(distinct, mults, degree, periodic, rational):
     return poles, weights
 
 
+def built_cases():
+    """One namespace per case: name, poles (n, 3), weights (n,), curve (built
+    through FreeCAD's API, not the code under test), distinct, mults, degree,
+    periodic."""
+    cases = []
+    for name, distinct, mults, degree, periodic, rational in CASES:
+        poles, weights = _case_arrays(distinct, mults, degree, periodic, rational)
+        curve = occt_curve(poles, weights, distinct, mults, degree, periodic)
+        cases.append(SimpleNamespace(name=name, poles=poles, weights=weights, curve=curve,
+                                     distinct=distinct, mults=mults, degree=degree,
+                                     periodic=periodic))
+    return cases
+
+
 class TestBSplineCurveCopies(unittest.TestCase):
 
+
     def test_occt_geometry_to_arrays_matches_reference(self):
-        # Curves built through FreeCAD's own API: the arrays, evaluated by the
-        # independent reference, must reproduce OpenCASCADE's value().
-        for name, distinct, mults, degree, periodic, rational in CASES:
-            with self.subTest(name):
-                poles, weights = _case_arrays(distinct, mults, degree, periodic, rational)
-                curve = occt_curve(poles, weights, distinct, mults, degree, periodic)
-                arrays = convert.curve_arrays(curve)
-                self.assertEqual(arrays["periodic"], periodic)
-                self.assertEqual(arrays["degree"], degree)
-                np.testing.assert_array_equal(arrays["poles"], poles)
-                np.testing.assert_array_equal(arrays["weights"], weights)
-                params = ref.sample_parameters(arrays["knots"], degree, periodic)
-                self.assertLess(curve_sample_deviation(arrays, curve.value, params),
-                                TOL * size_of(poles))
+        # The arrays, evaluated by the independent reference, must reproduce
+        # OpenCASCADE's value().
+        for case in built_cases():
+            with self.subTest(case.name):
+                arrays = convert.curve_arrays(case.curve)
+                self.assertEqual(arrays["periodic"], case.periodic)
+                self.assertEqual(arrays["degree"], case.degree)
+                np.testing.assert_array_equal(arrays["poles"], case.poles)
+                np.testing.assert_array_equal(arrays["weights"], case.weights)
+                params = ref.sample_parameters(arrays["knots"], case.degree, case.periodic)
+                self.assertLess(curve_sample_deviation(arrays, case.curve.value, params),
+                                TOL * size_of(case.poles))
 
     def test_knot_vector_layout(self):
-        for name, distinct, mults, degree, periodic, rational in CASES:
-            with self.subTest(name):
-                poles, weights = _case_arrays(distinct, mults, degree, periodic, rational)
-                knots = convert.curve_arrays(occt_curve(poles, weights, distinct, mults,
-                                                        degree, periodic))["knots"]
-                if periodic:
-                    expected = [k for k, m in zip(distinct[:-1], mults[:-1]) for _ in range(m)]
-                    expected.append(distinct[-1])
-                    self.assertEqual(len(knots), len(poles) + 1)
+        for case in built_cases():
+            with self.subTest(case.name):
+                knots = convert.curve_arrays(case.curve)["knots"]
+                pairs = list(zip(case.distinct, case.mults))
+                if case.periodic:
+                    expected = [k for k, m in pairs[:-1] for _ in range(m)] + [case.distinct[-1]]
+                    self.assertEqual(len(knots), len(case.poles) + 1)
                 else:
-                    expected = [k for k, m in zip(distinct, mults) for _ in range(m)]
-                    self.assertEqual(len(knots), len(poles) + degree + 1)
+                    expected = [k for k, m in pairs for _ in range(m)]
+                    self.assertEqual(len(knots), len(case.poles) + case.degree + 1)
                 np.testing.assert_array_equal(knots, expected)
 
     def test_round_trip_keeps_everything(self):
-        for name, distinct, mults, degree, periodic, rational in CASES:
-            with self.subTest(name):
-                poles, weights = _case_arrays(distinct, mults, degree, periodic, rational)
-                original = occt_curve(poles, weights, distinct, mults, degree, periodic)
+        for case in built_cases():
+            with self.subTest(case.name):
+                original = case.curve
                 arrays = convert.curve_arrays(original)
                 rebuilt = convert.make_bspline_curve(**arrays)
-                self.assertEqual(rebuilt.isPeriodic(), periodic)
-                self.assertEqual(rebuilt.Degree, degree)
+                self.assertEqual(rebuilt.isPeriodic(), case.periodic)
+                self.assertEqual(rebuilt.Degree, case.degree)
                 self.assertEqual(rebuilt.getKnots(), original.getKnots())
                 self.assertEqual(rebuilt.getMultiplicities(), original.getMultiplicities())
                 self.assertEqual(rebuilt.getWeights(), original.getWeights())
@@ -103,21 +114,16 @@ class TestBSplineCurveCopies(unittest.TestCase):
     def test_first_span_uses_poles_0_to_degree(self):
         # The convention itself, measured on OpenCASCADE: moving a pole moves
         # the first non-empty span iff the pole index is in 0..degree.
-        for name, distinct, mults, degree, periodic, rational in CASES:
-            if not periodic:
-                continue
-            with self.subTest(name):
-                poles, weights = _case_arrays(distinct, mults, degree, periodic, rational)
-                curve = occt_curve(poles, weights, distinct, mults, degree, periodic)
-                u = 0.5 * (distinct[0] + distinct[1])
+        for case in [c for c in built_cases() if c.periodic]:
+            with self.subTest(case.name):
+                u = 0.5 * (case.distinct[0] + case.distinct[1])
                 moved = []
-                for j in range(len(poles)):
-                    other = curve.copy()
+                for j in range(len(case.poles)):
+                    other = case.curve.copy()
                     other.setPole(j + 1, other.getPole(j + 1) + V(1, 0, 0))
-                    if (other.value(u) - curve.value(u)).Length > 1e-9:
+                    if (other.value(u) - case.curve.value(u)).Length > 1e-9:
                         moved.append(j)
-                self.assertEqual(moved, list(range(degree + 1)) if degree + 1 <= len(poles)
-                                 else sorted(set(j % len(poles) for j in range(degree + 1))))
+                self.assertEqual(moved, list(range(case.degree + 1)))
 
     def test_freecad_made_periodic_curves(self):
         # Periodic curves as FreeCAD users make them: interpolation through

@@ -109,6 +109,21 @@ class TestElementarySurfaces(unittest.TestCase):
         bounded = convert.surface_arrays(Part.Cylinder(), bounds=(0.0, 1.0, -2.0, 2.0))
         self.assertEqual(ref.domain(bounded["knots_v"], 1, False), (-2.0, 2.0))
 
+    def test_bounds_beyond_one_turn_keep_their_parameters(self):
+        # BRepBuilderAPI_MakeFace folds periodic ranges into [0, 2 pi); the
+        # arrays must still be labelled by the requested bounds.
+        for surface, bounds in ((Part.Cylinder(), (6.5, 8.0, -0.5, 0.5)),
+                                (Part.Toroid(), (-5.0, -3.0, 7.0, 9.0)),
+                                (Part.Sphere(), (2 * math.pi - 1e-14, 2.5 * math.pi, -0.5, 0.5))):
+            with self.subTest(type(surface).__name__):
+                arrays = convert.surface_arrays(surface, bounds=bounds)
+                self.assertEqual(ref.domain(arrays["knots_u"], arrays["degree_u"], False), bounds[:2])
+                self.assertEqual(ref.domain(arrays["knots_v"], arrays["degree_v"], False), bounds[2:])
+                for k in sorted(set(arrays["knots_u"])):
+                    point = ref.surface_point(arrays, k, 0.5 * (bounds[2] + bounds[3]))
+                    u, _ = surface.parameter(V(*point))
+                    self.assertAlmostEqual(unwrap_near(u, k), k, delta=1e-12 * max(1.0, abs(k)))
+
     def test_round_trip(self):
         for name, face, _ in _elementary_faces():
             with self.subTest(name):
