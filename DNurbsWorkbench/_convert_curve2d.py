@@ -78,10 +78,11 @@ def _convert(geom, first, last, max_degree, periodic_ok):
 
 def _spline(geom, first, last, max_degree, periodic_ok):
     curve = geom if isinstance(geom, G2.BSplineCurve2d) else build_curve(bezier_dict(geom))
+    curve = restrict_curve(curve, first, last)  # a part of a period comes back clamped
     if curve.isPeriodic() and not periodic_ok:
         curve = curve.copy()
         curve.setNotPeriodic()
-    return bspline_curve_dict(restrict_curve(curve, first, last), max_degree)
+    return bspline_curve_dict(curve, max_degree)
 
 
 def _checked(arrays):

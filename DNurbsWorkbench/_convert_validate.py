@@ -19,9 +19,10 @@ SOLVER_MAX_DEGREE = 5  # limit of the compiled D-NURBS core
 
 def as_degree(degree, name="degree", max_degree=MAX_DEGREE):
     """Return ``degree`` as an int in 1..max_degree or raise ConversionError."""
-    if isinstance(degree, bool) or not isinstance(degree, numbers.Integral):
-        if not (isinstance(degree, numbers.Real) and float(degree).is_integer()):
-            raise ConversionError(f"{name} must be an integer, got {degree!r}")
+    integral = isinstance(degree, numbers.Integral) or (
+        isinstance(degree, numbers.Real) and float(degree).is_integer())
+    if isinstance(degree, (bool, np.bool_)) or not integral:
+        raise ConversionError(f"{name} must be an integer, got {degree!r}")
     degree = int(degree)
     if not 1 <= degree <= max_degree:
         limit = "the solver" if max_degree == SOLVER_MAX_DEGREE else "OpenCASCADE"
@@ -32,7 +33,9 @@ def as_degree(degree, name="degree", max_degree=MAX_DEGREE):
 
 def as_flag(value, name):
     """Return a periodicity flag as bool; only bools and 0/1 are accepted."""
-    if isinstance(value, (bool, np.bool_)) or value in (0, 1):
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, numbers.Integral) and value in (0, 1):
         return bool(value)
     raise ConversionError(f"{name} must be True or False, got {value!r}")
 

@@ -145,6 +145,19 @@ class TestOther2d(unittest.TestCase):
                 self.assertEqual(rebuilt.isPeriodic(), periodic)
                 self.assertEqual(rebuilt.getWeights(), curve.getWeights())
 
+    def test_periodic_bspline2d_as_a_trimming_curve(self):
+        # A piece across the seam and the full period, both clamped.
+        poles = ring_poles(6)[:, :2]
+        curve = G2.BSplineCurve2d()
+        curve.buildFromPolesMultsKnots([V2(*p) for p in poles], [1] * 7, list(range(7)), True, 3)
+        for rng in ((4.5, 7.5), (0.0, 6.0)):
+            with self.subTest(rng):
+                arrays = convert.curve2d_arrays(curve, rng, periodic_ok=False)
+                self.assertFalse(arrays["periodic"])
+                self.assertEqual(ref.domain(arrays["knots"], 3, False), rng)
+                params = ref.sample_parameters(arrays["knots"], 3, False)
+                self.assertLess(deviation(arrays, curve.value, params), TOL * size_of(poles))
+
     def test_bezier2d(self):
         bezier = G2.BezierCurve2d()
         bezier.setPoles([V2(0, 0), V2(1, 2), V2(3, -1)])

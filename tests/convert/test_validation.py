@@ -83,7 +83,9 @@ class TestCurveArrays(unittest.TestCase):
         self.assert_bad(r"degree 26 is outside 1\.\.25", degree=26)
         self.assert_bad("degree must be an integer", degree=2.5)
         self.assert_bad("degree must be an integer", degree="3")
+        self.assert_bad("degree must be an integer", degree=True)
         self.assert_bad("periodic must be True or False", periodic="yes")
+        self.assert_bad("periodic must be True or False", periodic=[True])
         with self.assertRaisesRegex(ValueError, r"degree 6 is outside 1\.\.5 \(the limit of the solver\)"):
             convert.check_curve_arrays(ring_poles(7), np.ones(7), [0] * 7 + [1] * 7, 6,
                                        max_degree=convert.SOLVER_MAX_DEGREE)
