@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+import FreeCAD  # noqa: F401  (loading Part without FreeCAD first crashes)
 import Part
 
 from ._convert_arrays import curve_dict
@@ -54,11 +55,20 @@ def curve_arrays(geom_or_edge, param_range=None, max_degree=MAX_DEGREE):
     if isinstance(curve, _EXACT_VIA_OCCT):
         own_edge = isinstance(geom_or_edge, Part.Edge) and param_range is None
         edge = geom_or_edge if own_edge else Part.Edge(curve, first, last)
-        arrays = bspline_curve_dict(edge.toNurbs().Edge1.Curve)
-        arrays["knots"] = relabel_turns(arrays["knots"], arrays["degree"], arrays["periodic"],
-                                        first, last, curve.period() if curve.isPeriodic() else math.inf)
-        return curve_dict(dim=3, max_degree=max_degree, **arrays)
-    return bspline_curve_dict(_as_bspline(curve, first, last), max_degree)
+        arrays = _nurbs_convert(edge, curve, first, last)
+    else:
+        arrays = bspline_curve_dict(_as_bspline(curve, first, last))
+    return curve_dict(dim=3, max_degree=max_degree, **arrays)
+
+
+def _nurbs_convert(edge, curve, first, last):
+    """Arrays of BRepBuilderAPI_NurbsConvert's exact form of a line or conic
+    edge, labelled by [first, last] (MakeEdge may have folded the range)."""
+    arrays = bspline_curve_dict(edge.toNurbs().Edge1.Curve)
+    period = curve.period() if curve.isPeriodic() else math.inf
+    arrays["knots"] = relabel_turns(arrays["knots"], arrays["degree"], arrays["periodic"],
+                                    first, last, period)
+    return arrays
 
 
 def curve_and_range(obj, param_range):

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+import FreeCAD  # noqa: F401  (loading Part without FreeCAD first crashes)
 import Part
 
 from ._convert_arrays import curve_dict

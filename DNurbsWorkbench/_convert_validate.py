@@ -25,7 +25,8 @@ def as_degree(degree, name="degree", max_degree=MAX_DEGREE):
         raise ConversionError(f"{name} must be an integer, got {degree!r}")
     degree = int(degree)
     if not 1 <= degree <= max_degree:
-        limit = "the solver" if max_degree == SOLVER_MAX_DEGREE else "OpenCASCADE"
+        limit = {MAX_DEGREE: "OpenCASCADE", SOLVER_MAX_DEGREE: "the solver"}.get(
+            max_degree, "the caller")
         raise ConversionError(
             f"{name} {degree} is outside 1..{max_degree} (the limit of {limit})")
     return degree

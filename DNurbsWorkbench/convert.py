@@ -24,6 +24,7 @@ Invalid input raises ConversionError (a ValueError) naming the problem.
 
 import numpy as np
 
+import FreeCAD  # noqa: F401  (loading Part without FreeCAD first crashes)
 import Part
 
 from ._convert_arrays import curve_dict, surface_dict
@@ -141,7 +142,7 @@ def surface_arrays(geom_or_face, bounds=None, loops=True, max_degree=MAX_DEGREE)
 
 
 def make_bspline_surface(poles, weights, knots_u, knots_v, degree_u, degree_v,
-                         periodic_u=False, periodic_v=False):
+                         periodic_u=False, periodic_v=False, loops=None, trimmed=None):
     """Build the ``Part.BSplineSurface`` of NURBS arrays (exact inverse of
     :func:`surface_arrays`).
 
@@ -153,6 +154,9 @@ def make_bspline_surface(poles, weights, knots_u, knots_v, degree_u, degree_v,
         Solver convention per direction (see :func:`make_bspline_curve`).
     degree_u, degree_v : int, 1..25
     periodic_u, periodic_v : bool
+    loops, trimmed
+        Ignored; accepted so that ``make_bspline_surface(**surface_arrays(face))``
+        works.
 
     Returns
     -------
