@@ -122,6 +122,30 @@ class TestFaceLoops(unittest.TestCase):
         for vertex in face.Vertexes:
             self.assertLess(min(np.linalg.norm(xyz(vertex.Point) - c) for c in corners), TOL * 4)
 
+    def test_bspline_face_loops_are_its_pcurves(self):
+        # On a B-spline surface nothing is re-parametrised: every loop segment
+        # is one of the face's pcurves, point for point (reversed or not).
+        surface = Part.BSplineSurface()
+        surface.interpolate([[V(i, j, 0.3 * math.sin(i + 0.7 * j)) for j in range(5)] for i in range(5)])
+        face = surface.toShape().cut(Part.makeCylinder(0.8, 4, V(2, 2, -2))).Faces[0]
+        arrays = convert.surface_arrays(face)
+        self.assertTrue(arrays["trimmed"])
+        self.assertEqual([len(loop) for loop in arrays["loops"]], [4, len(face.Wires[1].Edges)])
+        pcurves = [face.curveOnSurface(e) for e in face.Edges]
+        for segment in (s for loop in arrays["loops"] for s in loop):
+            lo, hi = ref.domain(segment["knots"], segment["degree"], False)
+            ts = np.linspace(lo, hi, 9)
+            points = [ref.curve_point(segment, t) for t in ts]
+
+            def matches(pcurve, flip):
+                c, a, b = pcurve
+                if max(abs(a - lo), abs(b - hi)) > 1e-12:
+                    return False
+                return all(np.linalg.norm(p - [c.value(a + b - t if flip else t).x,
+                                               c.value(a + b - t if flip else t).y]) < TOL * 5
+                           for p, t in zip(points, ts))
+            self.assertTrue(any(matches(pc, flip) for pc in pcurves for flip in (False, True)))
+
     def test_plane_hole_loop_is_the_exact_circle(self):
         face = _plane_with_hole()
         hole = convert.surface_arrays(face)["loops"][1]
