@@ -248,7 +248,7 @@ class Surface(_Model):
     def from_part(cls, geom):
         """Exact conversion from a Part surface or face (non-BSpline via toNurbs)."""
         from . import convert
-        a = convert.surface_arrays(geom)
+        a = convert.surface_arrays(geom, loops=False)  # trimming loops are not part of the model
         return cls(a["poles"], a["weights"], a["knots_u"], a["knots_v"], a["degree_u"], a["degree_v"],
                    a["periodic_u"], a["periodic_v"])
 

@@ -85,9 +85,14 @@ KnotVector::KnotVector(const std::vector<double>& knots, int degree, int n, bool
         require(run <= degree, "knots: a periodic knot (" + fmt(knots[where]) + ") has multiplicity " +
                                    std::to_string(run) + ", more than the degree " +
                                    std::to_string(degree) + " allows");
+        // Put the last copy of t0 at ext index p, so that the first non-empty
+        // span [t0, t1] is influenced by poles 0..p whatever the multiplicity
+        // m0 of t0 (OpenCASCADE's numbering, docs/conversion.md).
+        int m0 = 1;
+        while (m0 < n && knots[size_t(m0)] == knots[0]) ++m0;
         ext_.resize(size_t(n + 2 * degree + 1));
         for (int k = 0; k < int(ext_.size()); ++k) {
-            int j = k - degree;
+            int j = k - degree + (m0 - 1);
             int q = (j >= 0) ? j / n : -((-j + n - 1) / n);
             int r = j - q * n;
             ext_[size_t(k)] = knots[size_t(r)] + q * T;

@@ -75,6 +75,33 @@ class TestSolverModelsFromArrays(unittest.TestCase):
                             for u in params[0] for v in params[1])
                 self.assertLess(worst, TOL * size_of(arrays["poles"]))
 
+    def test_from_part_and_to_part(self):
+        drilled = Part.makeCylinder(2, 6).cut(Part.makeCylinder(0.5, 6, V(-3, 0, 3), V(1, 0, 0)))
+        face = [f for f in drilled.Faces if isinstance(f.Surface, Part.Cylinder)
+                and abs(f.Surface.Radius - 2) < 1e-9][0]
+        for geom in (Part.makeCircle(2.0, V(1, 2, 3), V(0, 1, 1)), face, Part.makeTorus(4, 1).Faces[0]):
+            with self.subTest(type(geom).__name__):
+                is_curve = isinstance(geom, Part.Edge)
+                model = (solver.Curve if is_curve else solver.Surface).from_part(geom)
+                part = model.to_part()
+                original = (convert.make_bspline_curve(**convert.curve_arrays(geom)) if is_curve else
+                            convert.make_bspline_surface(**convert.surface_arrays(geom, loops=False)))
+                getters = (("getKnots", "getMultiplicities", "getWeights", "isPeriodic") if is_curve else
+                           ("getUKnots", "getVKnots", "getUMultiplicities", "getVMultiplicities",
+                            "getWeights", "isUPeriodic", "isVPeriodic"))
+                for getter in getters:
+                    self.assertEqual(getattr(part, getter)(), getattr(original, getter)(), getter)
+                if is_curve:
+                    for u in np.linspace(0, 2 * math.pi, 17):
+                        np.testing.assert_allclose(model.evaluate(u), xyz(original.value(u)),
+                                                   rtol=0, atol=TOL * 5)
+                else:
+                    lo_u, hi_u, lo_v, hi_v = original.bounds()
+                    for u in np.linspace(lo_u, hi_u, 9):
+                        for v in np.linspace(lo_v, hi_v, 5):
+                            np.testing.assert_allclose(model.evaluate(u, v), xyz(original.value(u, v)),
+                                                       rtol=0, atol=TOL * 6)
+
     def test_generalized_coordinates_order(self):
         # model.p is [x, y, z, w] per control point, row-major (v fastest).
         surface = test_surface_bspline.occt_surface(test_surface_bspline.CASES[3])[0]
