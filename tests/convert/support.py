@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Test support: FreeCAD on sys.path and the convert module of this checkout.
 
-The package is loaded from this checkout under a private alias, so the tests
-exercise these files even when another DNurbsWorkbench (an installed copy)
-is importable, and do not depend on the package's __init__.py.
+The package of this checkout comes first on sys.path, so the tests exercise
+these files even when another DNurbsWorkbench (an installed copy) exists.
+It is imported under its real name: a second copy of the compiled module
+under another name would clash with the first (pybind11 registers its types
+once per process).
 """
 
 import importlib
@@ -14,7 +16,6 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 _FREECAD_LIBS = ("/usr/lib/freecad/lib", "/usr/lib/freecad-python3/lib")
-_ALIAS = "_dnurbs_convert_under_test"
 
 
 def _import_freecad():
@@ -27,11 +28,9 @@ def _import_freecad():
 
 
 def _load_convert():
-    if _ALIAS not in sys.modules:
-        spec = importlib.machinery.ModuleSpec(_ALIAS, None, is_package=True)
-        spec.submodule_search_locations = [os.path.join(ROOT, "DNurbsWorkbench")]
-        sys.modules[_ALIAS] = importlib.util.module_from_spec(spec)
-    return importlib.import_module(_ALIAS + ".convert")
+    if ROOT not in sys.path:
+        sys.path.insert(0, ROOT)
+    return importlib.import_module("DNurbsWorkbench.convert")
 
 
 _import_freecad()
