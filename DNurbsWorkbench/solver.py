@@ -556,6 +556,7 @@ class Simulation:
         self._sim.extrapolate = bool(extrapolate)
         self._sim.set_cg(_int(cg_iterations, "cg_iterations", 1), _scalar(cg_tolerance, "cg_tolerance"))
         self._force = np.zeros(3)
+        self._spring_sets = {}
 
     # -- state
     @property
@@ -644,6 +645,69 @@ class Simulation:
     def spring(self, h):
         """(model, params, target, stiffness, spread) of a spring."""
         return self._sim.spring(h)
+
+    def add_springs(self, params, targets, stiffness, model=0):
+        """Many delta springs at once (data fitting): params (k, dim) material
+        points, targets (k, 3), stiffness scalar or (k,). Returns a handle."""
+        params, targets, k = self._spring_arrays(params, targets, stiffness, model)
+        h = self._sim.add_spring_set(model, params, targets, k)
+        self._spring_sets[h] = (params, targets, k)
+        return h
+
+    def update_springs(self, h, params=None, targets=None, stiffness=None, model=0):
+        """Replace parts of a spring set (e.g. re-estimated correspondences)."""
+        old_params, old_targets, old_k = self._spring_sets[h]
+        params = old_params if params is None else params
+        targets = old_targets if targets is None else targets
+        stiffness = old_k if stiffness is None else stiffness
+        params, targets, k = self._spring_arrays(params, targets, stiffness, model)
+        self._sim.update_spring_set(h, params, targets, k)
+        self._spring_sets[h] = (params, targets, k)
+
+    def remove_springs(self, h):
+        self._sim.remove_spring_set(h)
+
+    def _spring_arrays(self, params, targets, stiffness, model):
+        m = self._models_in[model]
+        params = _array(params, "params", ndim=2)
+        if params.shape[1] != m.dim:
+            raise ValueError("params: expected shape (k, %d), got %s" % (m.dim, params.shape))
+        targets = _array(targets, "targets", ndim=2, shape_tail=(3,))
+        if targets.shape[0] != params.shape[0]:
+            raise ValueError("targets: %d rows for %d params" % (targets.shape[0], params.shape[0]))
+        k = np.broadcast_to(_array(stiffness, "stiffness"), (params.shape[0],)).astype(float)
+        if np.any(k < 0):
+            raise ValueError("stiffness: must be >= 0")
+        return params, targets, np.ascontiguousarray(k)
+
+    def set_generalized_force(self, f):
+        """A constant generalized force f_p (N,) added as it is, e.g. forces on a
+        derived surface mapped to these models' coordinates by the chain rule."""
+        self._sim.set_generalized_force(_array(f, "f", ndim=1))
+
+    # -- elements (trimming, sampled densities)
+    def elements(self, model=0):
+        """(n_elements, 2, dim) lower and upper parametric corners of the elements."""
+        return np.array([self._sim.element_box(model, e) for e in range(self._sim.element_count(model))])
+
+    def quadrature(self, element, model=0):
+        """(points (k, dim), weights (k,)) of one element's quadrature rule."""
+        pts, wts = self._sim.element_rule(model, element)
+        return np.array(pts), np.array(wts)
+
+    def set_quadrature(self, element, points, weights, model=0):
+        """Replace one element's rule (points inside its box; empty = no material).
+
+        Restarts the motion from rest (the matrices are re-formed)."""
+        m = self._models_in[model]
+        pts = np.array(points, dtype=float).reshape(-1, m.dim)
+        wts = np.array(weights, dtype=float).ravel()
+        self._sim.set_element_rule(model, element, pts, wts)
+
+    def set_density(self, element, samples, model=0):
+        """Densities at one element's quadrature points: (k, kinds) with kinds
+        mass, damping, tension per parameter, rigidity per second derivative."""
+        self._sim.set_element_density(model, element, _array(samples, "samples", ndim=2))
 
     def add_force(self, f):
         """Add a constant force density f (3,) over the domain: f_p = ∫ Jᵀ f (eq. 18)."""

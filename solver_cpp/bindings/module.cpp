@@ -282,6 +282,30 @@ PYBIND11_MODULE(_dnurbs, m) {
             int dim = s.patches()[size_t(sp.patch)].model.dim();
             return py::make_tuple(sp.patch, std::vector<double>(sp.params, sp.params + dim), sp.target, sp.stiffness, sp.spread);
         })
+        .def("add_spring_set", [](Simulation& s, int patch, const Eigen::MatrixXd& params, const Eigen::MatrixXd& targets,
+                                  const Eigen::VectorXd& k) {
+            SpringSet set;
+            set.patch = patch;
+            set.params = params;
+            set.targets = targets;
+            set.stiffness = k;
+            return s.add_spring_set(set);
+        }, "params (k, dim), targets (k, 3), stiffness (k,)")
+        .def("update_spring_set", [](Simulation& s, int h, const Eigen::MatrixXd& params, const Eigen::MatrixXd& targets,
+                                     const Eigen::VectorXd& k) {
+            SpringSet set = s.spring_set(h);
+            set.params = params;
+            set.targets = targets;
+            set.stiffness = k;
+            s.update_spring_set(h, set);
+        })
+        .def("remove_spring_set", &Simulation::remove_spring_set)
+        .def("set_generalized_force", &Simulation::set_generalized_force)
+        .def("element_count", &Simulation::element_count)
+        .def("element_box", &Simulation::element_box, "(2, dim): lower and upper corner of the element")
+        .def("element_rule", &Simulation::element_rule, "(points (k, dim), weights (k,)) of the element's quadrature")
+        .def("set_element_rule", &Simulation::set_element_rule)
+        .def("set_element_density", &Simulation::set_element_density)
         .def("set_force", &Simulation::set_force)
         .def("set_pressure", &Simulation::set_pressure)
         .def("step", [](Simulation& s, int n) {

@@ -77,9 +77,7 @@ void Simulation::set_material(int k, const Material& m) {
     require(set_.scheme != Scheme::Explicit || m.mu > 0, "material: the explicit scheme needs a positive mass");
     patches_[size_t(k)].material = m;
     // Matrices depend on the material: rebuild (history restarts at rest).
-    physics_ = std::make_unique<Physics>(patches_, set_.frozen);
-    physics_->set_threads(set_.threads);
-    fresh_ = true;
+    rebuild_physics();
 }
 
 void Simulation::reduce_constraints() {
@@ -185,6 +183,76 @@ void Simulation::remove_spring(int h) {
     springs_[size_t(h)].alive = false;
 }
 
+int Simulation::add_spring_set(const SpringSet& s) {
+    validate_spring_set(patches_, s);
+    spring_sets_.push_back(s);
+    return int(spring_sets_.size()) - 1;
+}
+
+const SpringSet& Simulation::spring_set(int h) const {
+    require(h >= 0 && h < int(spring_sets_.size()) && spring_sets_[size_t(h)].alive,
+            "springs: unknown spring set " + std::to_string(h));
+    return spring_sets_[size_t(h)];
+}
+
+void Simulation::update_spring_set(int h, const SpringSet& s) {
+    spring_set(h);
+    validate_spring_set(patches_, s);
+    spring_sets_[size_t(h)] = s;
+}
+
+void Simulation::remove_spring_set(int h) {
+    spring_set(h);
+    spring_sets_[size_t(h)].alive = false;
+}
+
+void Simulation::set_generalized_force(const Eigen::VectorXd& f) {
+    require(f.size() == 0 || f.size() == ndof_,
+            "generalized force: expected " + std::to_string(ndof_) + " values");
+    require(f.allFinite(), "generalized force: must be finite");
+    generalized_force_ = f;
+}
+
+int Simulation::element_count(int k) const {
+    require(k >= 0 && k < int(patches_.size()), "element: model index out of range");
+    return patches_[size_t(k)].elements.size();
+}
+
+Eigen::MatrixXd Simulation::element_box(int k, int e) const {
+    require(e >= 0 && e < element_count(k), "element: index out of range");
+    const Element& el = patches_[size_t(k)].elements.elements()[size_t(e)];
+    const int D = patches_[size_t(k)].model.dim();
+    Eigen::MatrixXd box(2, D);
+    for (int d = 0; d < D; ++d) box(0, d) = el.lo[d], box(1, d) = el.hi[d];
+    return box;
+}
+
+std::pair<Eigen::MatrixXd, Eigen::VectorXd> Simulation::element_rule(int k, int e) const {
+    require(e >= 0 && e < element_count(k), "element: index out of range");
+    const Element& el = patches_[size_t(k)].elements.elements()[size_t(e)];
+    return {el.qp, el.qw};
+}
+
+void Simulation::rebuild_physics() {
+    physics_ = std::make_unique<Physics>(patches_, set_.frozen);
+    physics_->set_threads(set_.threads);
+    weight_terms_ready_ = false;
+    fresh_ = true;
+    p_prev_ = p_;
+}
+
+void Simulation::set_element_rule(int k, int e, const Eigen::MatrixXd& points, const Eigen::VectorXd& weights) {
+    require(e >= 0 && e < element_count(k), "element: index out of range");
+    patches_[size_t(k)].elements.set_rule(patches_[size_t(k)].model, e, points, weights);
+    rebuild_physics();
+}
+
+void Simulation::set_element_density(int k, int e, const Eigen::MatrixXd& samples) {
+    require(e >= 0 && e < element_count(k), "element: index out of range");
+    patches_[size_t(k)].elements.set_density(e, samples, patches_[size_t(k)].model.dim());
+    rebuild_physics();
+}
+
 void Simulation::set_force(const Eigen::Vector3d& f) {
     require(f.allFinite(), "force: must be finite");
     force_ = f;
@@ -242,11 +310,13 @@ void Simulation::refresh_physics() {
     physics_->update(p_, loads);
     calibrate_weight_terms();
     terms_ = spring_terms(patches_, springs_, p_, !set_.frozen);
+    for (const SpringSet& set : spring_sets_) spring_set_terms(patches_, set, p_, !set_.frozen, terms_);
 }
 
 Eigen::VectorXd Simulation::loads() const {
     Eigen::VectorXd f = physics_->load();
     add_spring_loads(terms_, patches_, 1.0, f);
+    if (generalized_force_.size() == ndof_) f += generalized_force_;
     return f;
 }
 
@@ -619,7 +689,10 @@ EnergyReport Simulation::energy() const {
     if (!set_.frozen)  // the weights' own inertia is part of the simulated system
         for (int i = 3; i < ndof_; i += 4) e.weight_kinetic += 0.5 * weight_mass_ * v[i] * v[i];
     e.potential = f.deformation;
-    e.springs = spring_energy(spring_terms(patches_, springs_, p_, !set_.frozen));
+    std::vector<SpringTerm> terms = spring_terms(patches_, springs_, p_, !set_.frozen);
+    for (const SpringSet& set : spring_sets_) spring_set_terms(patches_, set, p_, !set_.frozen, terms);
+    e.springs = spring_energy(terms);
+    if (generalized_force_.size() == ndof_) e.springs -= generalized_force_.dot(p_);  // potential of a constant force
     if (!set_.frozen)
         for (int i = 0; i < ndof_ / 4; ++i)
             e.weight_penalty += set_.weight_penalty * std::pow(p_[4 * i + 3] - w0_[i], 2);

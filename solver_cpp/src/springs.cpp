@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dnurbs/springs.hpp"
 
+#include <array>
 #include <cmath>
+#include <map>
 
 #include "dnurbs/errors.hpp"
 
@@ -119,6 +121,53 @@ std::vector<SpringTerm> spring_terms(const std::vector<Patch>& patches, const st
         }
     }
     return out;
+}
+
+void validate_spring_set(const std::vector<Patch>& patches, const SpringSet& s) {
+    require(s.patch >= 0 && s.patch < int(patches.size()), "springs: model index out of range");
+    const Model& m = patches[size_t(s.patch)].model;
+    const Eigen::Index k = s.params.rows();
+    require(s.params.cols() == m.dim(), "springs: params must be (k, " + std::to_string(m.dim()) + ")");
+    require(s.targets.rows() == k && s.targets.cols() == 3, "springs: targets must be (k, 3)");
+    require(s.stiffness.size() == k, "springs: stiffness must have k values");
+    require(s.targets.allFinite(), "springs: targets must be finite");
+    require(s.stiffness.allFinite() && (s.stiffness.array() >= 0).all(), "springs: stiffness must be finite and >= 0");
+    for (Eigen::Index i = 0; i < k; ++i)
+        for (int d = 0; d < m.dim(); ++d)
+            require(in_domain(m.basis(d), s.params(i, d)),
+                    "springs: parameter of spring " + std::to_string(i) + " lies outside the domain");
+}
+
+void spring_set_terms(const std::vector<Patch>& patches, const SpringSet& set, const Eigen::VectorXd& p,
+                      bool weights, std::vector<SpringTerm>& out) {
+    if (!set.alive) return;
+    const Patch& patch = patches[size_t(set.patch)];
+    const Model& m = patch.model;
+    const Eigen::VectorXd pk = p.segment(patch.offset, m.ndof());
+    std::map<std::array<int, 3>, size_t> cell;  // spans -> index in out
+    LocalJacobian J;
+    PointBasis b;
+    double prm[3] = {0, 0, 0};
+    for (Eigen::Index i = 0; i < set.params.rows(); ++i) {
+        if (set.stiffness[i] == 0.0) continue;
+        for (int d = 0; d < m.dim(); ++d) prm[d] = set.params(i, d);
+        m.point_basis(prm, b);
+        m.local_jacobian(b, pk, 0, J);
+        const std::array<int, 3> key{{b.span[0], b.span[1], b.span[2]}};
+        auto it = cell.find(key);
+        if (it == cell.end()) {
+            SpringTerm t;
+            t.patch = set.patch;
+            t.cp = J.cp;
+            it = cell.emplace(key, out.size()).first;
+            out.push_back(std::move(t));
+        }
+        SpringTerm& t = out[it->second];
+        const Eigen::Vector3d d = set.targets.row(i).transpose();
+        add_point(J, set.stiffness[i], false, t.B);
+        add_point_load(J, set.stiffness[i], d, weights, t.load);
+        t.energy += 0.5 * set.stiffness[i] * (d - J.s.row(0).transpose()).squaredNorm();
+    }
 }
 
 namespace {

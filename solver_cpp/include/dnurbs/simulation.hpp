@@ -89,7 +89,20 @@ public:
     void move_spring(int handle, const Eigen::Vector3d* target, const double* params);
     void remove_spring(int handle);
     const Spring& spring(int handle) const;
+    int add_spring_set(const SpringSet& s);
+    void update_spring_set(int handle, const SpringSet& s);
+    void remove_spring_set(int handle);
+    const SpringSet& spring_set(int handle) const;
     void set_force(const Eigen::Vector3d& f);
+    // A constant generalized force f_p added as it is (ndof), e.g. forces
+    // mapped from a derived surface to its generators by the chain rule.
+    void set_generalized_force(const Eigen::VectorXd& f);
+    // Element quadrature (trimming, sampled densities): boxes, rules.
+    int element_count(int patch) const;
+    Eigen::MatrixXd element_box(int patch, int e) const;  // (2, dim): lo, hi
+    std::pair<Eigen::MatrixXd, Eigen::VectorXd> element_rule(int patch, int e) const;
+    void set_element_rule(int patch, int e, const Eigen::MatrixXd& points, const Eigen::VectorXd& weights);
+    void set_element_density(int patch, int e, const Eigen::MatrixXd& samples);
     void set_pressure(double P);
 
     StepReport step(int n);
@@ -127,6 +140,9 @@ private:
     Reduction red_;
     std::vector<GeometricConstraint> nonlinear_;
     std::vector<Spring> springs_;
+    std::vector<SpringSet> spring_sets_;
+    Eigen::VectorXd generalized_force_;
+    void rebuild_physics();
     std::vector<SpringTerm> terms_;
     Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
     double pressure_ = 0.0;

@@ -22,6 +22,17 @@ struct Spring {
     bool alive = true;
 };
 
+// Many delta springs at once (scattered-data fitting, §7.4): k springs from
+// material points params (k, dim) of one patch to targets (k, 3), summed per
+// knot-span cell into one term each.
+struct SpringSet {
+    int patch = 0;
+    Eigen::MatrixXd params;    // (k, dim)
+    Eigen::MatrixXd targets;   // (k, 3)
+    Eigen::VectorXd stiffness; // (k)
+    bool alive = true;
+};
+
 // One spring's contribution over a set of control points of one patch.
 struct SpringTerm {
     int patch = 0;
@@ -32,6 +43,10 @@ struct SpringTerm {
 };
 
 void validate_spring(const std::vector<Patch>& patches, const Spring& s);
+void validate_spring_set(const std::vector<Patch>& patches, const SpringSet& s);
+// Terms of a spring set, one per touched cell, appended to out.
+void spring_set_terms(const std::vector<Patch>& patches, const SpringSet& set, const Eigen::VectorXd& p,
+                      bool weights, std::vector<SpringTerm>& out);
 
 // Terms of all live springs at coordinates p (global).
 std::vector<SpringTerm> spring_terms(const std::vector<Patch>& patches, const std::vector<Spring>& springs,
