@@ -97,6 +97,11 @@ def _scalar(value, name, low=None):
     return x
 
 
+def _brief(idx, most=8):
+    idx = [int(i) for i in idx]
+    return ", ".join(map(str, idx[:most])) + (" ... (%d in all)" % len(idx) if len(idx) > most else "")
+
+
 # ---------------------------------------------------------------- models
 
 class _Model:
@@ -412,10 +417,22 @@ class Constraints:
     def fix(self, indices, model=0):
         """Keep these control points (positions) where they are now."""
         k = self._model_index(model)
-        p = self.models[k].p
-        for i in np.atleast_1d(indices):
-            i = _int(int(i), "index", 0)
-            self.fix_coordinates(i, "xyz", model=k, _p=p)
+        m = self.models[k]
+        idx = np.atleast_1d(np.asarray(indices))
+        if idx.size == 0:
+            return self
+        if idx.dtype.kind not in "iu" or idx.ndim != 1:
+            raise ValueError("indices: expected integer control point indices")
+        if idx.min() < 0 or idx.max() >= m.ncp:
+            raise ValueError("indices: control point index out of range (model has %d)" % m.ncp)
+        # One row per coordinate, all in one block: p[dof] - value = 0.
+        P = m.p.reshape(-1, 4)
+        dofs = (self._offsets[k] + 4 * idx[:, None] + np.arange(3)[None, :]).ravel()
+        values = P[idx, :3].ravel()
+        lab = self._c.add_label("fix control points %s%s" % (_brief(idx), self._in(k)))
+        n = dofs.size
+        self._c.add_rows(np.arange(n, dtype=np.int32), dofs.astype(np.int32), np.ones(n), -values,
+                         np.full(n, lab, dtype=np.int32))
         return self
 
     def fix_coordinates(self, index, coords="xyz", values=None, model=0, _p=None):
@@ -479,6 +496,156 @@ class Constraints:
                          np.full(b.size, lab, dtype=np.int32))
         return self
 
+    # -- boundaries, continuity, seams (surfaces; rows of _constraint_rows)
+    def _hold_weights(self, cps):
+        """Hold the weights of (model, control point) pairs at their values."""
+        cps = sorted(set(cps))
+        if not cps:
+            return
+        dofs = np.array([self.dof(c, 3, k) for k, c in cps], dtype=np.int32)
+        vals = np.array([self.models[k].p[4 * c + 3] for k, c in cps])
+        lab = self._c.add_label("weights held by a boundary constraint")
+        n = dofs.size
+        self._c.add_rows(np.arange(n, dtype=np.int32), dofs, np.ones(n), -vals, np.full(n, lab, dtype=np.int32))
+
+    def _add(self, rows, b, label):
+        if rows:
+            self._rows(rows, b, label)
+
+    def boundary_curve(self, side, curve, model=0):
+        """The boundary `side` ("u0", "u1", "v0", "v1") of a surface equals `curve`
+        (a dn.solver.Curve or a Part curve/edge), parameters matched linearly.
+
+        Exact when the curve has the boundary's basis (degree, knots, weights
+        up to scale): the boundary row of poles is fixed to the curve's poles.
+        Otherwise the boundary passes through the curve at one sample per
+        pole (Greville sites). The weights involved are held.
+        """
+        from . import _constraint_rows as cr
+        k = self._model_index(model)
+        m = self.models[k]
+        cr.check_side(m, side)
+        c = curve if isinstance(curve, Curve) else Curve.from_part(curve)
+        d = cr.along(side)
+        row = self._row_indices(m, side, 0)
+        if self._same_basis(m, d, c, row):
+            P = c.poles
+            lab = "boundary %s = curve (exact)%s" % (side, self._in(k))
+            rows, b = [], []
+            for i, cp in enumerate(row):
+                for x in range(3):
+                    rows.append([(self.dof(cp, x, k), 1.0)])
+                    b.append(-P[i, x])
+            self._add(rows, b, lab)
+            self._hold_weights((k, cp) for cp in row)
+            return self
+        (a0, a1), (c0, c1) = m.domain(d), c.domain()
+
+        def target(i, t, value):
+            return c.evaluate(c0 + (t - a0) / (a1 - a0) * (c1 - c0))
+        rows, b, cps = cr.rows_of_point_function(m, self._offsets[k], side, 0, target)
+        self._add(rows, b, "boundary %s through curve%s" % (side, self._in(k)))
+        self._hold_weights((k, cp) for cp in cps)
+        return self
+
+    def tangent(self, side, surface, model=0, samples=None):
+        """G1 along `side`: the cross derivative lies in the tangent plane of
+        `surface` (Part surface or face, or dn.solver.Surface) at each boundary
+        sample (Greville sites by default). Use with the boundary on it."""
+        from . import _constraint_rows as cr
+        k = self._model_index(model)
+        m = self.models[k]
+        cr.check_side(m, side)
+        ts = cr.greville(m, cr.along(side)) if samples is None else np.asarray(samples, float)
+        edge = cr.edge_value(m, side)
+        rows, b, cps = [], [], set()
+        for t in ts:
+            prm = cr.params_on(side, t, edge)
+            n, _ = _surface_frame(surface, m.evaluate(*prm))
+            r, _v, cp = cr.derivative_rows(m, self._offsets[k], prm, cr.cross_term(side, 1))
+            rows.append(cr.dotted_row(r, n))
+            b.append(0.0)
+            cps.update(cp)
+        self._add(rows, b, "tangent (G1) along %s%s" % (side, self._in(k)))
+        self._hold_weights((k, cp) for cp in cps)
+        return self
+
+    def curvature(self, side, surface, model=0, samples=None):
+        """G2 along `side` (with G1 and the boundary on `surface`): the normal
+        curvature across the boundary equals the surface's, n·s_cc = II(s_c, s_c)
+        (Pegna-Wolter linkage theorem). Linear with the current cross
+        derivative s_c: exact when the first two rows are held (or re-apply
+        after relaxing)."""
+        from . import _constraint_rows as cr
+        k = self._model_index(model)
+        m = self.models[k]
+        cr.check_side(m, side)
+        ts = cr.greville(m, cr.along(side)) if samples is None else np.asarray(samples, float)
+        edge = cr.edge_value(m, side)
+        rows, b, cps = [], [], set()
+        for t in ts:
+            prm = cr.params_on(side, t, edge)
+            n, second = _surface_frame(surface, m.evaluate(*prm))
+            _r1, sc, _ = cr.derivative_rows(m, self._offsets[k], prm, cr.cross_term(side, 1))
+            r2, _v2, cp = cr.derivative_rows(m, self._offsets[k], prm, cr.cross_term(side, 2))
+            rows.append(cr.dotted_row(r2, n))
+            b.append(-second(sc))
+            cps.update(cp)
+        self._add(rows, b, "curvature (G2) along %s%s" % (side, self._in(k)))
+        self._hold_weights((k, cp) for cp in cps)
+        return self
+
+    def continuity(self, side, other_model, other_side, order=1, model=0, reverse=False):
+        """C0/C1/C2 (order 0-2) between this model's `side` and another model's
+        `other_side` (multi-patch systems): the cross derivatives up to `order`
+        agree along the shared boundary, whose bases must match."""
+        from . import _constraint_rows as cr
+        ka, kb = self._model_index(model), self._model_index(other_model)
+        ma, mb = self.models[ka], self.models[kb]
+        cr.check_side(ma, side)
+        cr.check_side(mb, other_side)
+        if order not in (0, 1, 2):
+            raise ValueError("order: continuity order must be 0, 1 or 2")
+        for j in range(order + 1):
+            rows, b, cps = cr.matching_rows(ma, self._offsets[ka], side, mb, self._offsets[kb], other_side, j,
+                                            reverse)
+            self._add(rows, b, "C%d between %s of model %d and %s of model %d" % (j, side, ka, other_side, kb))
+            self._hold_weights(((ka if w == 0 else kb), c) for w, c in cps)
+        return self
+
+    def seam(self, direction="u", order=1, model=0):
+        """Close a clamped surface on itself: C0..C`order` between the sides
+        "<direction>0" and "<direction>1" (a periodic basis needs none)."""
+        if direction not in ("u", "v"):
+            raise ValueError("direction: 'u' or 'v'")
+        return self.continuity(direction + "0", model, direction + "1", order=order, model=model)
+
+    @staticmethod
+    def _row_indices(m, side, k):
+        nu, nv = m.counts
+        if side == "u0":
+            return [k * nv + j for j in range(nv)]
+        if side == "u1":
+            return [(nu - 1 - k) * nv + j for j in range(nv)]
+        if side == "v0":
+            return [i * nv + k for i in range(nu)]
+        return [i * nv + (nv - 1 - k) for i in range(nu)]
+
+    @staticmethod
+    def _same_basis(m, d, c, row):
+        if c.degree != m._m.degree(d) or c.ncp != len(row) or c.periodic != m._m.periodic(d):
+            return False
+        ta, tc = np.array(m._m.knots(d)), c.knots
+        if ta.size != tc.size:
+            return False
+        na = (ta - ta[0]) / (ta[-1] - ta[0])
+        nc = (tc - tc[0]) / (tc[-1] - tc[0])
+        if np.abs(na - nc).max() > 1e-12:
+            return False
+        w_row = m.p.reshape(-1, 4)[row, 3]
+        ratio = c.weights / w_row
+        return np.abs(ratio - ratio[0]).max() <= 1e-12 * abs(ratio[0])
+
     def reduce(self, least_squares=False, weights=None):
         """``G, q0`` with p = G q + q0 (eq. 21); ``G`` scipy.sparse (N, M).
 
@@ -507,6 +674,53 @@ class Constraints:
             if not (a - 1e-12 * (b - a) <= x <= b + 1e-12 * (b - a)):
                 raise ValueError("%s: parameter %s = %g lies outside the domain [%g, %g]"
                                  % (what, m._names[d], x, a, b))
+
+
+def _surface_frame(surface, point):
+    """Unit normal n at the point of `surface` nearest `point`, and the
+    second fundamental form as a function II(d) = n · (second derivative along
+    the tangent vector d), d given in space (its tangential part is used).
+
+    `surface`: a Part surface or face, or a dn.solver.Surface."""
+    if isinstance(surface, Surface):
+        u, v = _project_to_surface(surface, point)
+        d = surface.derivatives(u, v, order=2)
+        su, sv, suu, suv, svv = d[1], d[2], d[3], d[4], d[5]
+    else:
+        import FreeCAD
+        geom = getattr(surface, "Surface", surface)
+        u, v = geom.parameter(FreeCAD.Vector(*point))
+        su, sv = (np.array(geom.getDN(u, v, 1, 0)), np.array(geom.getDN(u, v, 0, 1)))
+        suu, suv, svv = (np.array(geom.getDN(u, v, 2, 0)), np.array(geom.getDN(u, v, 1, 1)),
+                         np.array(geom.getDN(u, v, 0, 2)))
+    n = np.cross(su, sv)
+    n /= np.linalg.norm(n)
+    L, M, N = suu @ n, suv @ n, svv @ n
+    E = np.array([[su @ su, su @ sv], [su @ sv, sv @ sv]])
+
+    def second(d):
+        a, b = np.linalg.solve(E, [d @ su, d @ sv])
+        return L * a * a + 2 * M * a * b + N * b * b
+    return n, second
+
+
+def _project_to_surface(s, point, iterations=50):
+    """(u, v) of the point of a dn Surface nearest `point` (grid start, Newton)."""
+    (a, b), (c, d) = s.domain(0), s.domain(1)
+    grid = [(u, v) for u in np.linspace(a, b, 15) for v in np.linspace(c, d, 15)]
+    u, v = min(grid, key=lambda q: np.sum((s.evaluate(*q) - point) ** 2))
+    for _ in range(iterations):
+        D = s.derivatives(u, v, order=2)
+        r = D[0] - point
+        g = np.array([r @ D[1], r @ D[2]])
+        H = np.array([[D[1] @ D[1] + r @ D[3], D[1] @ D[2] + r @ D[4]],
+                      [D[1] @ D[2] + r @ D[4], D[2] @ D[2] + r @ D[5]]])
+        step = np.linalg.solve(H, -g)
+        u = float(np.clip(u + step[0], a, b))
+        v = float(np.clip(v + step[1], c, d))
+        if np.abs(step).max() < 1e-14:
+            break
+    return u, v
 
 
 # ---------------------------------------------------------------- simulation
