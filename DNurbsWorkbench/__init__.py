@@ -15,6 +15,8 @@ import importlib
 __version__ = "0.1.0"
 
 _EXPORTS = {
+    # the solver facade over the compiled core (shared/API.md §1)
+    "solver": (".solver", None),
 }
 
 __all__ = sorted(_EXPORTS)
