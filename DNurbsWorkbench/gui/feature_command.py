@@ -66,9 +66,10 @@ class FeatureCommand:
 def solver_problem():
     """Why the solver cannot be used ("DNurbs solver not built: run make"), or None."""
     from .. import solver
+    from ..features._solver import require_solver
 
     try:
-        solver.require_built()
+        require_solver()
     except solver.SolverNotBuilt as error:
         return str(error)
     return None
