@@ -134,8 +134,11 @@ demo: install
 
 # Benchmarks run under the FreeCAD interpreter with this checkout importable;
 # each prints one JSON document on stdout (progress goes to stderr).
+BENCH_SCRIPTS := $(sort $(wildcard bench/*.py))
+
 bench: build
-	@set -e; for f in $(sort $(wildcard bench/*.py)); do \
+	@[ -n "$(BENCH_SCRIPTS)" ] || echo "bench: no bench/*.py yet" >&2
+	@set -e; for f in $(BENCH_SCRIPTS); do \
 	  echo "bench: $$f" >&2; PYTHONPATH="$(REPO_DIR)" $(PYTHON) "$$f"; \
 	done
 
