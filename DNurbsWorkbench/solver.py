@@ -248,7 +248,7 @@ class Surface(_Model):
     def from_part(cls, geom):
         """Exact conversion from a Part surface or face (non-BSpline via toNurbs)."""
         from . import convert
-        a = convert.surface_arrays(geom)
+        a = convert.surface_arrays(geom, loops=False)  # trimming loops are not part of the model
         return cls(a["poles"], a["weights"], a["knots_u"], a["knots_v"], a["degree_u"], a["degree_v"],
                    a["periodic_u"], a["periodic_v"])
 
@@ -519,12 +519,19 @@ class Simulation:
     Options: ``quadrature`` (Gauss points per direction, default degree+2),
     ``threads`` (default 1), ``least_squares`` (meet inconsistent linear
     constraints in the least-squares sense), ``extrapolate`` (eq. 30, default
-    True), ``cg_iterations`` (10) and ``cg_tolerance`` (1e-3).
+    True), ``cg_iterations`` (10) and ``cg_tolerance`` (1e-3); dynamic weights:
+    ``weight_min`` (projection bound of §5.4, default 0.1 x the smallest
+    initial weight), ``weight_penalty`` (c of c |p_w - p_w⁰|², default 0)
+    and ``weight_inertia`` (each weight's own mass and damping as a multiple
+    of its average share of M and D, default 10: weights of control points
+    near the surface, and of planar nets, have almost no inertia of their
+    own; 0 gives the raw equations of the paper). None of these changes an
+    equilibrium.
     """
 
     def __init__(self, model, material=None, constraints=None, dt=0.01, scheme="implicit", weights="dynamic",
                  quadrature=None, threads=1, least_squares=False, extrapolate=True, cg_iterations=10,
-                 cg_tolerance=1e-3):
+                 cg_tolerance=1e-3, weight_min=0.0, weight_penalty=0.0, weight_inertia=10.0):
         self._models_in = _as_models(model)
         self._single = not isinstance(model, (list, tuple))
         frozen = _weights_mode(weights)
@@ -542,10 +549,14 @@ class Simulation:
         self.scheme = scheme
         self._sim = _core().Simulation([m._m for m in self._models_in], _as_materials(material, self._models_in),
                                        constraints._c, _scalar(dt, "dt"), scheme, frozen, bool(least_squares),
-                                       _quadrature(quadrature, self._models_in), _int(threads, "threads", 1))
+                                       _quadrature(quadrature, self._models_in), _int(threads, "threads", 1),
+                                       _scalar(weight_min, "weight_min", 0.0),
+                                       _scalar(weight_penalty, "weight_penalty", 0.0),
+                                       _scalar(weight_inertia, "weight_inertia", 0.0))
         self._sim.extrapolate = bool(extrapolate)
         self._sim.set_cg(_int(cg_iterations, "cg_iterations", 1), _scalar(cg_tolerance, "cg_tolerance"))
         self._force = np.zeros(3)
+        self._spring_sets = {}
 
     # -- state
     @property
@@ -555,6 +566,15 @@ class Simulation:
     @p.setter
     def p(self, value):
         self._sim.p = _array(value, "p", ndim=1)
+
+    @property
+    def velocity(self):
+        """ṗ, the backward difference over the last step (zero at rest). Assignable."""
+        return np.array(self._sim.velocity)
+
+    @velocity.setter
+    def velocity(self, value):
+        self._sim.velocity = _array(value, "velocity", ndim=1)
 
     @property
     def model(self):
@@ -625,6 +645,69 @@ class Simulation:
     def spring(self, h):
         """(model, params, target, stiffness, spread) of a spring."""
         return self._sim.spring(h)
+
+    def add_springs(self, params, targets, stiffness, model=0):
+        """Many delta springs at once (data fitting): params (k, dim) material
+        points, targets (k, 3), stiffness scalar or (k,). Returns a handle."""
+        params, targets, k = self._spring_arrays(params, targets, stiffness, model)
+        h = self._sim.add_spring_set(model, params, targets, k)
+        self._spring_sets[h] = (params, targets, k)
+        return h
+
+    def update_springs(self, h, params=None, targets=None, stiffness=None, model=0):
+        """Replace parts of a spring set (e.g. re-estimated correspondences)."""
+        old_params, old_targets, old_k = self._spring_sets[h]
+        params = old_params if params is None else params
+        targets = old_targets if targets is None else targets
+        stiffness = old_k if stiffness is None else stiffness
+        params, targets, k = self._spring_arrays(params, targets, stiffness, model)
+        self._sim.update_spring_set(h, params, targets, k)
+        self._spring_sets[h] = (params, targets, k)
+
+    def remove_springs(self, h):
+        self._sim.remove_spring_set(h)
+
+    def _spring_arrays(self, params, targets, stiffness, model):
+        m = self._models_in[model]
+        params = _array(params, "params", ndim=2)
+        if params.shape[1] != m.dim:
+            raise ValueError("params: expected shape (k, %d), got %s" % (m.dim, params.shape))
+        targets = _array(targets, "targets", ndim=2, shape_tail=(3,))
+        if targets.shape[0] != params.shape[0]:
+            raise ValueError("targets: %d rows for %d params" % (targets.shape[0], params.shape[0]))
+        k = np.broadcast_to(_array(stiffness, "stiffness"), (params.shape[0],)).astype(float)
+        if np.any(k < 0):
+            raise ValueError("stiffness: must be >= 0")
+        return params, targets, np.ascontiguousarray(k)
+
+    def set_generalized_force(self, f):
+        """A constant generalized force f_p (N,) added as it is, e.g. forces on a
+        derived surface mapped to these models' coordinates by the chain rule."""
+        self._sim.set_generalized_force(_array(f, "f", ndim=1))
+
+    # -- elements (trimming, sampled densities)
+    def elements(self, model=0):
+        """(n_elements, 2, dim) lower and upper parametric corners of the elements."""
+        return np.array([self._sim.element_box(model, e) for e in range(self._sim.element_count(model))])
+
+    def quadrature(self, element, model=0):
+        """(points (k, dim), weights (k,)) of one element's quadrature rule."""
+        pts, wts = self._sim.element_rule(model, element)
+        return np.array(pts), np.array(wts)
+
+    def set_quadrature(self, element, points, weights, model=0):
+        """Replace one element's rule (points inside its box; empty = no material).
+
+        Restarts the motion from rest (the matrices are re-formed)."""
+        m = self._models_in[model]
+        pts = np.array(points, dtype=float).reshape(-1, m.dim)
+        wts = np.array(weights, dtype=float).ravel()
+        self._sim.set_element_rule(model, element, pts, wts)
+
+    def set_density(self, element, samples, model=0):
+        """Densities at one element's quadrature points: (k, kinds) with kinds
+        mass, damping, tension per parameter, rigidity per second derivative."""
+        self._sim.set_element_density(model, element, _array(samples, "samples", ndim=2))
 
     def add_force(self, f):
         """Add a constant force density f (3,) over the domain: f_p = ∫ Jᵀ f (eq. 18)."""

@@ -58,17 +58,19 @@ KnotVector::KnotVector(const std::vector<double>& knots, int degree, int n, bool
                 "knots: expected n + degree + 1 = " + std::to_string(n + degree + 1) +
                     " values for " + std::to_string(n) + " poles of degree " + std::to_string(degree) +
                     ", got " + std::to_string(knots.size()));
-        // Interior knots (those strictly inside the domain) may repeat at most p times.
-        int inner = max_run(knots, 1, knots.size() - 1, &where);
-        if (inner > degree) {
-            double v = knots[where];
-            bool at_end = v <= knots[degree] || v >= knots[n];
-            require(at_end && inner <= degree + 1,
-                    "knots: value " + fmt(v) + " has multiplicity " + std::to_string(inner) +
-                        ", more than the degree " + std::to_string(degree) + " allows");
+        // A run of equal knots may be p + 1 long only at either end of the
+        // vector (a clamped end); elsewhere at most p, or some basis function
+        // would have no support inside the domain (or the curve would break).
+        for (size_t i = 0; i < knots.size();) {
+            size_t j = i;
+            while (j < knots.size() && knots[j] == knots[i]) ++j;
+            const int run = int(j - i);
+            const bool end = i == 0 || j == knots.size();
+            require(run <= (end ? degree + 1 : degree),
+                    "knots: value " + fmt(knots[i]) + " has multiplicity " + std::to_string(run) + ", more than " +
+                        (end ? "degree + 1 at an end" : "the degree " + std::to_string(degree) + " allows inside"));
+            i = j;
         }
-        require(max_run(knots, 0, knots.size(), &where) <= degree + 1,
-                "knots: multiplicity above degree + 1 at value " + fmt(knots[where]));
         require(knots[n] > knots[degree], "knots: the parametric domain [t_p, t_n] is empty");
         ext_ = knots;
         end_index_ = n;
@@ -85,9 +87,14 @@ KnotVector::KnotVector(const std::vector<double>& knots, int degree, int n, bool
         require(run <= degree, "knots: a periodic knot (" + fmt(knots[where]) + ") has multiplicity " +
                                    std::to_string(run) + ", more than the degree " +
                                    std::to_string(degree) + " allows");
+        // Put the last copy of t0 at ext index p, so that the first non-empty
+        // span [t0, t1] is influenced by poles 0..p whatever the multiplicity
+        // m0 of t0 (OpenCASCADE's numbering, docs/conversion.md).
+        int m0 = 1;
+        while (m0 < n && knots[size_t(m0)] == knots[0]) ++m0;
         ext_.resize(size_t(n + 2 * degree + 1));
         for (int k = 0; k < int(ext_.size()); ++k) {
-            int j = k - degree;
+            int j = k - degree + (m0 - 1);
             int q = (j >= 0) ? j / n : -((-j + n - 1) / n);
             int r = j - q * n;
             ext_[size_t(k)] = knots[size_t(r)] + q * T;
