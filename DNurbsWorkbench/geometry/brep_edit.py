@@ -1,0 +1,81 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Editing a solid's faces around a blend without booleans.
+
+Booleans between a blend and the faces it is tangent to are a weak spot of
+OpenCASCADE, so the rounded solid is assembled instead:
+
+* faces along the edge are split at the contact curves with BRepFeat_SplitShape
+  (``Part.makeSplitShape``), which keeps the topology shared: the contact edge
+  in the split face is the very edge of the blend face;
+* the face at each end of the edge gets its corner replaced by the blend's end
+  curve (``replace_corner``), both for convex ends (the face shrinks) and for
+  concave ones (it grows);
+* the kept faces and the blend faces form one closed shell.
+
+BRepFeat_SplitShape returns the faces on the *left* of each splitting edge (seen
+from outside, walking along the edge) and everything connected to them, so
+every splitting edge is first oriented to have the kept side on its left.
+"""
+
+import numpy as np
+
+
+def _vec(v):
+    return np.array((v.x, v.y, v.z), dtype=float)
+
+
+def left_oriented(edge, face, keep):
+    """``edge`` or its reverse, so that ``face``'s part on its left lies along ``keep``.
+
+    keep : (3,) a direction, at the edge's middle, pointing into the part to keep.
+    """
+    t = 0.5 * (edge.FirstParameter + edge.LastParameter)
+    point = edge.valueAt(t)
+    tangent = _vec(edge.tangentAt(t))
+    if edge.Orientation == "Reversed":
+        tangent = -tangent
+    u, v = face.Surface.parameter(point)
+    left = np.cross(_vec(face.normalAt(u, v)), tangent)
+    return edge if left.dot(keep) > 0 else edge.reversed()
+
+
+def wire_start(edge):
+    """First vertex of an oriented edge as a wire walks it."""
+    return edge.Vertexes[0] if edge.Orientation != "Reversed" else edge.Vertexes[-1]
+
+
+def wire_end(edge):
+    return edge.Vertexes[-1] if edge.Orientation != "Reversed" else edge.Vertexes[0]
+
+
+class CornerMismatch(RuntimeError):
+    """The end curve does not meet the face's edges where they were split."""
+
+
+def replace_corner(face, vertex, cut):
+    """``face`` with the corner at ``vertex`` replaced by the edge ``cut``.
+
+    In the face's wire through ``vertex`` the two edges meeting there, A -> vertex
+    and vertex -> B, are replaced by ``cut`` running A -> B (``cut``'s end vertices
+    must be A and B themselves, i.e. shared with the neighbouring faces).
+    """
+    for wire in face.Wires:
+        if any(v.isSame(vertex) for v in wire.Vertexes):
+            break
+    else:
+        raise CornerMismatch("vertex not on the face")
+    edges = wire.OrderedEdges
+    count = len(edges)
+    incoming = [i for i in range(count) if wire_end(edges[i]).isSame(vertex)]
+    if len(incoming) != 1:
+        raise CornerMismatch("vertex is not a simple corner of the face")
+    k = incoming[0]
+    e_in, e_out = edges[k], edges[(k + 1) % count]
+    a, b = wire_start(e_in), wire_end(e_out)
+    if wire_start(cut).isSame(a) and wire_end(cut).isSame(b):
+        oriented = cut
+    elif wire_start(cut).isSame(b) and wire_end(cut).isSame(a):
+        oriented = cut.reversed()
+    else:
+        raise CornerMismatch("end curve does not meet the split edges")
+    return face.replaceShape([(e_in, oriented)]).removeShape([e_out])

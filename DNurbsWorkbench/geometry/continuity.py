@@ -1,0 +1,155 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Independent measurement of continuity across a seam edge between two faces.
+
+This module deliberately shares no code with the rounding construction: it only
+uses Part's own evaluators (``Surface.parameter``, ``Surface.getDN``,
+``Face.normalAt``) so that it can judge any shape, including OpenCASCADE's own
+fillets.  At each sample point P of the seam edge (tangent t) it projects P onto
+both faces and compares
+
+* G0: the distance between the two foot points (mm),
+* G1: the angle between the two oriented face normals (degrees),
+* G2: the jump of the normal curvature in the direction across the seam,
+  d = n x t, kappa = II(d, d) / I(d, d) (1/mm).  Multiplied by a blend radius r
+  this is the dimensionless ``r_dk``: a rolling-ball fillet meeting a plane
+  gives exactly 1.
+"""
+
+import math
+
+import numpy as np
+import Part
+
+__all__ = ["seam_continuity", "shape_seams", "normal_curvature"]
+
+# Normals further apart than 1 degree anywhere: a sharp edge, curvature not compared.
+_SMOOTH_COS = math.cos(math.radians(1.0))
+
+
+def _vec(v):
+    return np.array((v.x, v.y, v.z), dtype=float)
+
+
+def normal_curvature(surface, u, v, direction, normal):
+    """Normal curvature of ``surface`` at (u, v) in the 3D tangent ``direction``.
+
+    ``normal`` (3,) is the oriented unit normal that gives the curvature its sign.
+    The direction is expressed in the (S_u, S_v) basis by least squares, then
+    kappa = II(w, w) / I(w, w) with the fundamental forms built from getDN.
+    """
+    su = _vec(surface.getDN(u, v, 1, 0))
+    sv = _vec(surface.getDN(u, v, 0, 1))
+    suu = _vec(surface.getDN(u, v, 2, 0))
+    suv = _vec(surface.getDN(u, v, 1, 1))
+    svv = _vec(surface.getDN(u, v, 0, 2))
+    basis = np.column_stack((su, sv))                      # (3, 2)
+    (a, b), *_ = np.linalg.lstsq(basis, direction, rcond=None)
+    first = a * a * su.dot(su) + 2 * a * b * su.dot(sv) + b * b * sv.dot(sv)
+    second = (a * a * suu.dot(normal) + 2 * a * b * suv.dot(normal)
+              + b * b * svv.dot(normal))
+    return second / first
+
+
+def _foot(face, point):
+    """(u, v), foot point (3,) and oriented unit normal (3,) of ``point`` on ``face``."""
+    surface = face.Surface
+    u, v = surface.parameter(point)
+    foot = _vec(surface.value(u, v))
+    normal = _vec(face.normalAt(u, v))
+    return surface, u, v, foot, normal / np.linalg.norm(normal)
+
+
+def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
+    """Measure G0/G1/G2 continuity of ``face_a`` and ``face_b`` along ``edge``.
+
+    Parameters
+    ----------
+    edge : Part.Edge shared by both faces (any edge lying on both works).
+    face_a, face_b : Part.Face.
+    samples : int, number of points, placed at the midpoints of ``samples`` equal
+        parameter intervals (the end vertices are avoided: faces may legitimately
+        meet other faces there).
+    radius : float or None, scale for the dimensionless curvature jump.
+
+    Returns
+    -------
+    dict with ``gap`` (mm), ``angle`` (degrees), ``smooth`` (the normals agree
+    within 1 degree everywhere), ``dk`` (1/mm, max |kappa_a - kappa_b|), ``r_dk``
+    (radius * dk), ``dk_mean`` and the per-sample lists ``kappa_a``, ``kappa_b``
+    (1/mm); the curvature entries are None / empty at a sharp edge.
+    """
+    first, last = edge.ParameterRange
+    gap = angle = dk = 0.0
+    smooth = True
+    kappa_a, kappa_b = [], []
+    for k in range(samples):
+        t = first + (last - first) * (k + 0.5) / samples
+        point = edge.valueAt(t)
+        tangent = _vec(edge.tangentAt(t))
+        surf_a, ua, va, foot_a, n_a = _foot(face_a, point)
+        surf_b, ub, vb, foot_b, n_b = _foot(face_b, point)
+        gap = max(gap, float(np.linalg.norm(foot_a - foot_b)))
+        angle = max(angle, math.degrees(math.atan2(np.linalg.norm(np.cross(n_a, n_b)),
+                                                   float(n_a.dot(n_b)))))
+        if not smooth or float(n_a.dot(n_b)) < _SMOOTH_COS:
+            smooth = False                    # a sharp edge: no common tangent plane
+            continue
+        across = np.cross(n_a, tangent)
+        across /= np.linalg.norm(across)
+        ka = normal_curvature(surf_a, ua, va, across, n_a)
+        kb = normal_curvature(surf_b, ub, vb, across, n_b)
+        kappa_a.append(float(ka))
+        kappa_b.append(float(kb))
+        dk = max(dk, abs(ka - kb))
+    if not smooth:
+        dk = None
+        kappa_a, kappa_b = [], []
+    jumps = np.abs(np.array(kappa_a) - np.array(kappa_b))
+    return {
+        "gap": gap,
+        "angle": angle,
+        "smooth": smooth,
+        "dk": dk,
+        "dk_mean": float(jumps.mean()) if len(jumps) else None,
+        "r_dk": None if radius is None or dk is None else radius * dk,
+        "kappa_a": kappa_a,
+        "kappa_b": kappa_b,
+    }
+
+
+def shape_seams(shape, faces, samples=64, radius=None):
+    """Measure every edge where one of ``faces`` meets another face of ``shape``.
+
+    ``faces`` are faces of ``shape`` (e.g. the blend faces of a rounded solid).
+    Returns a list of dicts as from :func:`seam_continuity`, each with the extra
+    keys ``edge`` (Part.Edge) and ``faces`` (pair of face indices, 1-based like
+    FreeCAD's ``FaceN`` names).  ``smooth`` tells seams from sharp end edges.
+    """
+    all_faces = list(shape.Faces)
+
+    def index_of(face):
+        for i, candidate in enumerate(all_faces):
+            if candidate.isSame(face):
+                return i + 1
+        raise ValueError("face is not part of the shape")
+
+    results = []
+    done = set()
+    for face in faces:
+        for edge in face.Edges:
+            if edge.Degenerated or edge.hashCode() in done:
+                continue
+            done.add(edge.hashCode())
+            owners = shape.ancestorsOfType(edge, Part.Face)
+            distinct = []
+            for owner in owners:
+                if not any(owner.isSame(d) for d in distinct):
+                    distinct.append(owner)
+            if len(distinct) != 2:
+                continue                                   # a seam of a periodic face
+            result = seam_continuity(edge, distinct[0], distinct[1], samples, radius)
+            result["edge"] = edge
+            result["faces"] = (index_of(distinct[0]), index_of(distinct[1]))
+            results.append(result)
+    return results
+

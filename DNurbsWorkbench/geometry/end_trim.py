@@ -1,0 +1,85 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Where a blend runs into an end face: the blend's boundary curve on that face.
+
+The blend of an open edge is built a little longer than the edge and then cut
+by the face at each end (the face meeting the edge's vertex).  The cut is found
+in the blend's parameter plane: for each v, t(v) solves
+dist_signed(B(t, v), end face surface) = 0 by Newton's method (d/dt of the
+signed distance is B_t . n).  The 2D curve (t(v), v) is interpolated and refined
+until its image lies on the end face within tolerance.
+"""
+
+import numpy as np
+import FreeCAD
+import Part
+
+from .oriented_surface import OrientedSurface
+from .spline_interp import interpolate, interpolation_basis
+
+
+def _vec(v):
+    return np.array((v.x, v.y, v.z), dtype=float)
+
+
+def _signed_distance(end, x):
+    u, v = end.parameter(x)
+    foot = end.value(u, v)
+    n = end.normal(u, v)
+    return float((x - foot).dot(n)), n
+
+
+def _root(surface, end, v, t, tol, max_iter=50):
+    for _ in range(max_iter):
+        x = _vec(surface.value(t, v))
+        g, n = _signed_distance(end, x)
+        if abs(g) <= tol:
+            return t
+        slope = _vec(surface.getDN(t, v, 1, 0)).dot(n)
+        if abs(slope) < 1e-12:
+            break
+        t -= g / slope
+    raise ArithmeticError("the blend does not cross the end face")
+
+
+class EndCut:
+    """The cut of ``surface`` (Part.BSplineSurface, v in [0, 1]) by ``face``.
+
+    ``curve2d`` : Part.Geom2d.BSplineCurve2d (t(s), s), s in [0, 1];
+    ``t0``, ``t1`` : the blend parameters t where the cut meets v = 0 and v = 1;
+    ``edge`` : the Part.Edge on the blend surface.
+    """
+
+    def __init__(self, surface, face, t_guess, tol=1e-9, max_samples=200):
+        end = OrientedSurface(face)
+        count = 6
+        vs = list(np.linspace(0.0, 1.0, count))
+        ts = {}
+        guess = t_guess
+        while True:
+            for v in vs:
+                if v not in ts:
+                    ts[v] = _root(surface, end, v, guess, tol * 0.1)
+                guess = ts[v]
+            basis = interpolation_basis(vs, 3)
+            poles = interpolate(basis, vs, np.c_[[ts[v] for v in vs], vs])
+            worst, new = 0.0, []
+            for a, b in zip(vs[:-1], vs[1:]):
+                sm = 0.5 * (a + b)
+                t, v = basis.matrix([sm])[0] @ poles
+                g, _ = _signed_distance(end, _vec(surface.value(t, v)))
+                worst = max(worst, abs(g))
+                if abs(g) > tol:
+                    new.append(sm)
+            if not new:
+                break
+            if len(vs) + len(new) > max_samples:
+                raise ArithmeticError("end cut too wiggly (%.2g mm)" % worst)
+            vs = sorted(vs + new)
+        knots, mults = basis.occ_knots()
+        curve = Part.Geom2d.BSplineCurve2d()
+        curve.buildFromPolesMultsKnots([FreeCAD.Base.Vector2d(*p) for p in poles],
+                                       mults, knots, False, basis.degree)
+        self.curve2d = curve
+        self.t0, self.t1 = float(ts[0.0]), float(ts[1.0])
+        self.deviation = worst
+        self.edge = curve.toShape(surface, 0.0, 1.0)

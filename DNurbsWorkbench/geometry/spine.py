@@ -1,0 +1,94 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The rolling ball along one edge: cross-section planes and their contacts.
+
+The spine is parametrized by the edge curve's own parameter t.  The plane of
+section t passes through the edge point e(t) perpendicular to the tangent e'(t);
+beyond the edge's ends the curve (and the faces' surfaces) are extended, so that
+the blend can be cut by the end faces afterwards.
+"""
+
+import bisect
+import math
+
+import numpy as np
+
+from .contact import ContactFailure, solve_ball
+from .edge_kind import edge_shape
+from .oriented_surface import OrientedSurface
+
+
+def _vec(v):
+    return np.array((v.x, v.y, v.z), dtype=float)
+
+
+class Spine:
+    """Rolling ball of ``radius`` between ``face1`` and ``face2`` along ``edge``.
+
+    ``contact(t)`` returns the BallContact in section t (memoised; the nearest
+    solved section seeds Newton's method, so callers may ask in any order).
+    """
+
+    def __init__(self, edge, face1, face2, radius, name="Edge"):
+        self.edge = edge
+        self.curve = edge.Curve
+        self.first, self.last = edge.ParameterRange
+        self.closed = edge.isClosed()
+        self.s1, self.s2 = OrientedSurface(face1), OrientedSurface(face2)
+        self.face1, self.face2 = face1, face2
+        self.radius = float(radius)
+        self.name = name
+        mid = 0.5 * (self.first + self.last)
+        self.shape = edge_shape(edge, face1, face2, mid)
+        self.side = 1.0 if self.shape.convex else -1.0
+        self._params = []
+        self._solutions = []
+
+    @property
+    def period(self):
+        return self.last - self.first
+
+    def plane(self, t):
+        """(origin, unit axis) of section t, both (3,)."""
+        origin = _vec(self.curve.value(t))
+        axis = _vec(self.curve.tangent(t)[0])
+        return origin, axis / np.linalg.norm(axis)
+
+    def speed(self, t):
+        """|e'(t)| in mm per unit parameter."""
+        return float(np.linalg.norm(_vec(self.curve.getD1(t)[1])))
+
+    def _first_guess(self, t):
+        """(u1, v1, u2, v2) from the planar-wedge formula at the nearest edge point."""
+        tc = min(max(t, self.first), self.last)
+        shape = edge_shape(self.edge, self.face1, self.face2, tc)
+        offset = self.radius / math.tan(0.5 * shape.angle)
+        origin, _ = self.plane(t)
+        q1 = origin + offset * shape.m1
+        q2 = origin + offset * shape.m2
+        return np.r_[self.s1.parameter(q1), self.s2.parameter(q2)]
+
+    def contact(self, t):
+        """BallContact in section t; raises ContactFailure if there is no ball."""
+        i = bisect.bisect_left(self._params, t)
+        if i < len(self._params) and self._params[i] == t:
+            return self._solutions[i][0]
+        guesses = []
+        for j in (i - 1, i):
+            if 0 <= j < len(self._params):
+                guesses.append((abs(self._params[j] - t), self._solutions[j][1]))
+        guesses.sort(key=lambda g: g[0])
+        candidates = [g[1] for g in guesses] + [None]
+        origin, axis = self.plane(t)
+        error = None
+        for guess in candidates:
+            if guess is None:
+                guess = self._first_guess(t)
+            try:
+                ball, x = solve_ball(self.s1, self.s2, self.radius, self.side, origin, axis, guess)
+            except ContactFailure as exc:
+                error = exc
+                continue
+            self._params.insert(i, t)
+            self._solutions.insert(i, (ball, x))
+            return ball
+        raise error

@@ -1,0 +1,102 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""B-spline interpolation along the blend's length (one direction of the net).
+
+A blend is sampled at cross-section parameters t_k; every row of section control
+points is interpolated along t with the same basis, so the whole net shares one
+knot vector.  Both clamped (open chains) and periodic (closed rims) splines are
+produced in OpenCASCADE's conventions, ready for ``buildFromPolesMultsKnots``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import BSpline
+
+
+@dataclass
+class SplineBasis:
+    """A 1-D B-spline space.
+
+    degree : int.
+    knots : (n + degree + 1,) full (extended, for periodic) knot vector as scipy uses.
+    count : int, number of independent poles n.
+    periodic : bool; for periodic bases pole i + n is pole i.
+    """
+    degree: int
+    knots: np.ndarray
+    count: int
+    periodic: bool
+
+    @property
+    def domain(self):
+        p = self.degree
+        if self.periodic:
+            return float(self.knots[p]), float(self.knots[p + self.count])
+        return float(self.knots[p]), float(self.knots[self.count])
+
+    def matrix(self, params, derivative=0):
+        """(len(params), count) dense basis matrix (or its derivative) at ``params``."""
+        params = np.asarray(params, dtype=float)
+        p = self.degree
+        if self.periodic:
+            lo, hi = self.domain
+            params = lo + np.mod(params - lo, hi - lo)
+        extended = len(self.knots) - p - 1
+        out = np.zeros((len(params), self.count))
+        for j in range(extended):
+            coeff = np.zeros(extended)
+            coeff[j] = 1.0
+            column = BSpline(self.knots, coeff, p, extrapolate=True)(params, nu=derivative)
+            out[:, j % self.count] += column
+        return out
+
+    def occ_knots(self):
+        """(knots, multiplicities) lists in OpenCASCADE's form."""
+        p = self.degree
+        if self.periodic:
+            flat = self.knots[p:p + self.count + 1]
+        else:
+            flat = self.knots
+        values, mults = [], []
+        for k in flat:
+            if values and abs(k - values[-1]) <= 1e-14 * max(1.0, abs(k)):
+                mults[-1] += 1
+            else:
+                values.append(float(k))
+                mults.append(1)
+        return values, mults
+
+
+def interpolation_basis(params, degree, periodic=False, period=None):
+    """Basis whose collocation at ``params`` (increasing, (N,)) is well posed.
+
+    Open: clamped knots from parameter averaging (The NURBS Book eq. 9.8).
+    Periodic: ``params`` hold one period (the first N samples, period ``period``);
+    knots are placed at the samples for odd degree, midway for even degree
+    (Schoenberg-Whitney), extended periodically.
+    """
+    params = np.asarray(params, dtype=float)
+    n = len(params)
+    p = degree
+    if periodic:
+        if n < p + 1:
+            raise ValueError("need at least degree + 1 samples for a periodic spline")
+        base = params.copy() if p % 2 else 0.5 * (params + np.roll(params, -1) +
+                                                  np.r_[np.zeros(n - 1), period])
+        base = np.sort(base)
+        full = np.concatenate([base[-p:] - period, base, base[:p + 1] + period])
+        return SplineBasis(p, full, n, True)
+    if n < p + 1:
+        raise ValueError("need at least degree + 1 samples")
+    inner = [params[j:j + p].mean() for j in range(1, n - p)]
+    knots = np.concatenate([[params[0]] * (p + 1), inner, [params[-1]] * (p + 1)])
+    return SplineBasis(p, knots, n, False)
+
+
+def interpolate(basis, params, values):
+    """Poles (count, ...) whose spline passes through ``values`` (N, ...) at ``params``."""
+    values = np.asarray(values, dtype=float)
+    shape = values.shape
+    colloc = basis.matrix(params)
+    poles = np.linalg.solve(colloc, values.reshape(shape[0], -1))
+    return poles.reshape((basis.count,) + shape[1:])

@@ -1,0 +1,137 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Topological questions about the edges to round: their faces and end vertices.
+
+Names follow FreeCAD's 1-based sub-element names ("Edge5", "Vertex3", "Face2").
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+import Part
+
+from .errors import RoundError
+
+
+def element_index(shape, sub, kind):
+    """0-based index of sub-shape ``sub`` among ``shape``'s ``kind`` ('Edges', ...)."""
+    for i, candidate in enumerate(getattr(shape, kind)):
+        if candidate.isSame(sub):
+            return i
+    return None
+
+
+def resolve_edges(shape, edges):
+    """List of (name, Part.Edge) for ``edges`` given as names or Part.Edge objects."""
+    out = []
+    all_edges = shape.Edges
+    for item in edges:
+        if isinstance(item, str):
+            name = item.strip()
+            if not name.startswith("Edge") or not name[4:].isdigit():
+                raise RoundError("'%s' is not an edge name such as 'Edge5'" % item)
+            index = int(name[4:]) - 1
+            if not 0 <= index < len(all_edges):
+                raise RoundError("the shape has no %s (it has %d edges)" % (name, len(all_edges)),
+                                 name)
+            out.append((name, all_edges[index]))
+        elif isinstance(item, Part.Edge):
+            index = element_index(shape, item, "Edges")
+            if index is None:
+                raise RoundError("an edge given is not part of the shape")
+            out.append(("Edge%d" % (index + 1), all_edges[index]))
+        else:
+            raise RoundError("edges must be Part.Edge objects or names like 'Edge5', got %r"
+                             % (item,))
+    seen = {}
+    unique = []
+    for name, edge in out:
+        if name not in seen:
+            seen[name] = True
+            unique.append((name, edge))
+    if not unique:
+        raise RoundError("no edges to round")
+    return unique
+
+
+def distinct(shapes):
+    out = []
+    for s in shapes:
+        if not any(s.isSame(o) for o in out):
+            out.append(s)
+    return out
+
+
+def edge_faces(shape, name, edge):
+    """The two distinct faces along ``edge``; RoundError otherwise."""
+    faces = distinct(shape.ancestorsOfType(edge, Part.Face))
+    if len(faces) == 1:
+        raise RoundError("is the seam of a closed face; there is no edge to round there", name)
+    if len(faces) != 2:
+        raise RoundError("is shared by %d faces; only edges between two faces can be rounded"
+                         % len(faces), name)
+    return faces
+
+
+@dataclass
+class EdgeEnd:
+    """One end of an open edge: its vertex and the third face meeting there.
+
+    vertex : Part.Vertex; vertex_name : "VertexN"; face : Part.Face (the end face);
+    param : edge curve parameter at the vertex.
+    """
+    vertex: object
+    vertex_name: str
+    face: object
+    param: float
+
+
+def edge_ends(shape, name, edge, faces):
+    """EdgeEnd for each end of an open ``edge`` between ``faces`` ([] for a closed edge).
+
+    Only trihedral ends are handled: exactly three edges and three faces at the
+    vertex, the third face transverse to the edge.  Anything else is refused with
+    a message naming the vertex.
+    """
+    if edge.isClosed():
+        return []
+    ends = []
+    for vertex in edge.Vertexes:
+        vname = "Vertex%d" % (element_index(shape, vertex, "Vertexes") + 1)
+        vfaces = distinct(shape.ancestorsOfType(vertex, Part.Face))
+        vedges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
+        others = [f for f in vfaces if not any(f.isSame(g) for g in faces)]
+        if len(vfaces) != 3 or len(vedges) != 3 or len(others) != 1:
+            raise RoundError("%d faces and %d edges meet at this end of %s; only ends where "
+                             "exactly three faces meet can be rounded so far"
+                             % (len(vfaces), len(vedges), name), vname)
+        param = edge.parameterAt(vertex)
+        ends.append(EdgeEnd(vertex, vname, others[0], param))
+    return ends
+
+
+def tangent_continuations(shape, edge, vertex, tol_deg=1.0):
+    """Edges other than ``edge`` at ``vertex`` that continue it tangentially."""
+    out = []
+    t0 = _tangent_at_vertex(edge, vertex)
+    for other in distinct(shape.ancestorsOfType(vertex, Part.Edge)):
+        if other.isSame(edge):
+            continue
+        t1 = _tangent_at_vertex(other, vertex)
+        if t0 is None or t1 is None:
+            continue
+        angle = math.degrees(math.acos(max(-1.0, min(1.0, abs(float(t0.dot(t1)))))))
+        if angle < tol_deg:
+            out.append(other)
+    return out
+
+
+def _tangent_at_vertex(edge, vertex):
+    try:
+        t = edge.parameterAt(vertex)
+        d = edge.tangentAt(t)
+    except Exception:
+        return None
+    v = np.array((d.x, d.y, d.z))
+    n = np.linalg.norm(v)
+    return v / n if n > 0 else None
