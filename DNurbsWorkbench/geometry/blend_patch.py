@@ -66,14 +66,16 @@ def _vec(v):
     return np.array((v.x, v.y, v.z), dtype=float)
 
 
-def boundary_errors(surface, t, ends, s1, s2, continuity, radius):
+def boundary_errors(surface, t, sides, continuity, radius):
     """(gap, angle, r_dk) of the surface's two boundaries at u = t against the faces.
 
+    sides : (surface 1, surface 2, curvature 1, curvature 2) from the source.
     The foot point on each face is found by projection (as an independent checker
     would); the blend's curvature is taken across its boundary isoline.
     """
     worst = [0.0, 0.0, 0.0]
-    for v, surf_face, end_point in ((0.0, s1, ends.p1), (1.0, s2, ends.p2)):
+    surf1, surf2, curv1, curv2 = sides
+    for v, surf_face, curv in ((0.0, surf1, curv1), (1.0, surf2, curv2)):
         x = _vec(surface.value(t, v))
         uf, vf = surf_face.parameter(x)
         foot = surf_face.value(uf, vf)
@@ -90,7 +92,7 @@ def boundary_errors(surface, t, ends, s1, s2, continuity, radius):
         if continuity == "G2":
             across = np.cross(n_face, su)
             across /= np.linalg.norm(across)
-            k_face = surf_face.normal_curvature(uf, vf, across)
+            k_face = curv((uf, vf), foot, across)
             k_blend = _surface_curvature(surface, t, v, across, n_b)
             worst[2] = max(worst[2], radius * abs(k_face - k_blend))
     return worst
@@ -107,43 +109,36 @@ def _surface_curvature(surface, u, v, direction, normal):
     return second / (a * a * metric[0, 0] + 2 * a * b * metric[0, 1] + b * b * metric[1, 1])
 
 
-def build_patch(spine, t_lo, t_hi, continuity="G2", fullness=0.9, tol=None,
+def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=None,
                 net_builder=closed_form_net, initial=8):
-    """Adaptively sampled BlendPatch of ``spine`` over [t_lo, t_hi].
+    """Adaptively sampled BlendPatch over [t_lo, t_hi] of the chain parameter.
 
-    For a closed spine [t_lo, t_hi) is one period.  ``net_builder(ends,
-    continuity)`` turns SectionEnds into section control nets; it returns
+    source : ChainSource (section(s, link) -> SectionEnds, sides(s, link)).
+    link : index of the chain link whose faces the sections use.
+    periodic : [t_lo, t_hi) is one period of a closed single-edge chain.
+    net_builder(ends, continuity) turns SectionEnds into section control nets:
     (nets (N, nv, 3), (v knots, v mults), v degree).
-    Raises ContactFailure (from the spine) when the ball cannot roll somewhere.
+    Raises ContactFailure when the ball cannot roll somewhere.
     """
     tol = tol or Tolerances()
-    closed = spine.closed
     count = max(initial, DEGREE_ALONG + 1)
-    if closed:
+    if periodic:
         params = list(t_lo + (t_hi - t_lo) * np.arange(count) / count)
     else:
         params = list(np.linspace(t_lo, t_hi, count))
-    cache = {}
-
-    def ends_at(t):
-        if t not in cache:
-            ball = spine.contact(t)
-            cache[t] = section_ends(ball, spine.s1, spine.s2, spine.radius, spine.side,
-                                    fullness)
-        return cache[t]
-
+    radius = source.radius
     while True:
-        ends = [ends_at(t) for t in params]
+        ends = [source.section(t, link) for t in params]
         nets, v_knots, v_degree = net_builder(ends, continuity)
-        basis = interpolation_basis(params, DEGREE_ALONG, closed, t_hi - t_lo)
+        basis = interpolation_basis(params, DEGREE_ALONG, periodic, t_hi - t_lo)
         poles = interpolate(basis, params, nets)
         surface = make_surface(basis, poles, v_knots, v_degree)
-        bounded = params + ([t_hi] if closed else [])
+        bounded = params + ([t_hi] if periodic else [])
         new, worst = [], [0.0, 0.0, 0.0]
         for a, b in zip(bounded[:-1], bounded[1:]):
             tm = 0.5 * (a + b)
-            errs = boundary_errors(surface, tm, ends_at(tm), spine.s1, spine.s2,
-                                   continuity, spine.radius)
+            source.section(tm, link)
+            errs = boundary_errors(surface, tm, source.sides(tm, link), continuity, radius)
             worst = [max(w, e) for w, e in zip(worst, errs)]
             if errs[0] > tol.gap or errs[1] > tol.angle or errs[2] > tol.curvature:
                 new.append(tm)
@@ -158,4 +153,33 @@ def build_patch(spine, t_lo, t_hi, continuity="G2", fullness=0.9, tol=None,
     sv = _vec(surface.getDN(params[0], 0.0, 0, 1))
     flipped = bool(np.cross(su, sv).dot(e0.n1) < 0)
     report = {"samples": len(params), "gap": worst[0], "angle": worst[1], "r_dk": worst[2]}
-    return BlendPatch(surface, np.array(params), ends, closed, flipped, report)
+    patch = BlendPatch(surface, np.array(params), ends, periodic, flipped, report)
+    patch.basis, patch.poles, patch.v_knots, patch.v_degree = basis, poles, v_knots, v_degree
+    return patch
+
+
+def join_patches(patches):
+    """One Part.BSplineSurface from clamped patches that meet end to start (C0 joints).
+
+    The joint rows of consecutive patches hold the same section, so the shared
+    pole row is kept once and the joint knot gets multiplicity ``degree``.
+    """
+    if len(patches) == 1:
+        return patches[0].surface
+    degree = patches[0].basis.degree
+    poles = [patches[0].poles]
+    knots, mults = patches[0].basis.occ_knots()
+    knots, mults = list(knots), list(mults)
+    for patch in patches[1:]:
+        poles.append(patch.poles[1:])
+        k, m = patch.basis.occ_knots()
+        mults[-1] = degree
+        knots.extend(k[1:])
+        mults.extend(m[1:])
+    net = np.concatenate(poles, axis=0)
+    surf = Part.BSplineSurface()
+    rows = [[FreeCAD.Vector(*p) for p in row] for row in net]
+    vk, vm = patches[0].v_knots
+    surf.buildFromPolesMultsKnots(rows, mults, vm, knots, vk, False, False, degree,
+                                  patches[0].v_degree)
+    return surf

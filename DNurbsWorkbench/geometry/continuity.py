@@ -76,12 +76,13 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
     dict with ``gap`` (mm), ``angle`` (degrees), ``smooth`` (the normals agree
     within 1 degree everywhere), ``dk`` (1/mm, max |kappa_a - kappa_b|), ``r_dk``
     (radius * dk), ``dk_mean`` and the per-sample lists ``kappa_a``, ``kappa_b``
-    (1/mm); the curvature entries are None / empty at a sharp edge.
+    (1/mm) and ``points`` (x, y, z); the curvature entries are None / empty at a
+    sharp edge.
     """
     first, last = edge.ParameterRange
     gap = angle = dk = 0.0
     smooth = True
-    kappa_a, kappa_b = [], []
+    kappa_a, kappa_b, points = [], [], []
     for k in range(samples):
         t = first + (last - first) * (k + 0.5) / samples
         point = edge.valueAt(t)
@@ -100,10 +101,11 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
         kb = normal_curvature(surf_b, ub, vb, across, n_b)
         kappa_a.append(float(ka))
         kappa_b.append(float(kb))
+        points.append((point.x, point.y, point.z))
         dk = max(dk, abs(ka - kb))
     if not smooth:
         dk = None
-        kappa_a, kappa_b = [], []
+        kappa_a, kappa_b, points = [], [], []
     jumps = np.abs(np.array(kappa_a) - np.array(kappa_b))
     return {
         "gap": gap,
@@ -114,6 +116,7 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
         "r_dk": None if radius is None or dk is None else radius * dk,
         "kappa_a": kappa_a,
         "kappa_b": kappa_b,
+        "points": points,
     }
 
 

@@ -15,17 +15,19 @@ import math
 import time
 
 import numpy as np
+import FreeCAD
 import Part
 
 from . import brep_edit
-from .blend_patch import Tolerances, build_patch
+from .blend_patch import Tolerances, build_patch, join_patches
+from .chain import ChainSource, build_chain
 from .contact import ContactFailure
 from .continuity import shape_seams
 from .edge_kind import edge_shape
 from .end_trim import EndCut
 from .errors import RadiusTooLarge, RoundError
 from .spine import Spine
-from .topology import edge_ends, edge_faces, element_index, resolve_edges, tangent_continuations
+from .topology import element_index, resolve_edges
 
 CONTINUITIES = ("G1", "G2")
 
@@ -36,17 +38,19 @@ SEAM_R_DK = 1e-3         # radius * |curvature jump|, G2 only
 
 
 @dataclass
-class EdgeBlend:
-    """Everything built for one selected edge."""
-    name: str
-    edge: object
-    faces: list
-    spine: object
-    ends: list
-    patch: object = None
-    cuts: list = field(default_factory=list)     # (EdgeEnd, EndCut)
-    face: object = None                          # the trimmed blend Part.Face
-    contacts: list = field(default_factory=list)  # (Part.Edge, face index 0/1)
+class ChainBlend:
+    """Everything built for one chain of edges."""
+    chain: object
+    source: object = None
+    patches: list = field(default_factory=list)
+    surface: object = None
+    cuts: list = field(default_factory=list)      # (EdgeEnd, EndCut) at open ends
+    pieces: list = field(default_factory=list)    # blend faces, one per link
+    contacts: list = field(default_factory=list)  # (Part.Edge, face, keep (3,))
+
+    @property
+    def name(self):
+        return self.chain.name
 
 
 def _check_arguments(shape, radius, continuity):
@@ -65,37 +69,39 @@ def _check_arguments(shape, radius, continuity):
     return radius
 
 
-def _check_shared_vertices(shape, named):
-    """Refuse selected edges that meet at a vertex (vertex blends come later)."""
+def _check_shared_vertices(shape, chains):
+    """Refuse chains that meet at a vertex (vertex blends come later)."""
     owner = {}
-    for name, edge in named:
-        for vertex in edge.Vertexes:
-            index = element_index(shape, vertex, "Vertexes")
-            if index in owner and owner[index] != name:
-                raise RoundError("the selected edges %s and %s meet here; rounding edges that "
-                                 "meet at a vertex (vertex blends) is not supported yet"
-                                 % (owner[index], name), "Vertex%d" % (index + 1))
-            owner[index] = name
+    for chain in chains:
+        for link in chain.links:
+            for vertex in link.edge.Vertexes:
+                index = element_index(shape, vertex, "Vertexes")
+                if index in owner and owner[index] is not chain:
+                    raise RoundError("the selected edges %s and %s meet here; rounding edges "
+                                     "that meet at a vertex (vertex blends) is not supported "
+                                     "yet" % (owner[index].name, link.name),
+                                     "Vertex%d" % (index + 1))
+                owner[index] = chain
 
 
-def _check_edge_shape(blend):
-    """Dihedral angle and convexity along the edge."""
-    edge = blend.edge
+def _check_edge_shape(link):
+    """Dihedral angle and convexity along one edge."""
+    edge = link.edge
     first, last = edge.ParameterRange
     kinds = []
     for s in np.linspace(0.1, 0.9, 5):
-        shape = edge_shape(edge, blend.faces[0], blend.faces[1], first + s * (last - first))
+        shape = edge_shape(edge, link.faces[0], link.faces[1], first + s * (last - first))
         angle = math.degrees(shape.angle)
         if angle > 178.0:
             raise RoundError("the faces meet tangentially there (%.1f degrees); there is no "
-                             "sharp edge to round" % angle, blend.name)
+                             "sharp edge to round" % angle, link.name)
         if angle < 2.0:
             raise RoundError("the faces meet at %.1f degrees, too sharp to round" % angle,
-                             blend.name)
+                             link.name)
         kinds.append(shape.convex)
     if len(set(kinds)) != 1:
         raise RoundError("changes from convex to concave along its length; split it first",
-                         blend.name)
+                         link.name)
 
 
 def _inside(face, surf, point, tol):
@@ -117,125 +123,144 @@ def _fits(edge, faces, radius, probes):
     return True
 
 
-def _radius_limit(blend, radius):
+def _radius_limit(link, radius):
     """Raise RadiusTooLarge when the ball leaves the faces; bisect for the limit."""
-    first, last = blend.edge.ParameterRange
+    first, last = link.edge.ParameterRange
     probes = first + (last - first) * np.linspace(0.02, 0.98, 9)
-    if _fits(blend.edge, blend.faces, radius, probes):
+    if _fits(link.edge, link.faces, radius, probes):
         return
     lo, hi = 0.0, radius
     for _ in range(14):
         mid = 0.5 * (lo + hi)
-        if _fits(blend.edge, blend.faces, mid, probes):
+        if _fits(link.edge, link.faces, mid, probes):
             lo = mid
         else:
             hi = mid
-    raise RadiusTooLarge(blend.name, radius, lo if lo > 0 else None)
+    raise RadiusTooLarge(link.name, radius, lo if lo > 0 else None)
 
 
 def _extension(blend):
-    """Parameter length by which to extend the blend beyond each open end."""
-    spine = blend.spine
-    width = spine.radius * (1.0 + 1.0 / math.tan(0.5 * spine.shape.angle))
+    """Arc length by which to extend the blend beyond each open end of the chain."""
+    chain = blend.chain
     out = []
-    for end in blend.ends:
+    for end, link in zip(chain.ends, (chain.links[0], chain.links[-1])):
+        spine = link.spine
+        width = spine.radius * (1.0 + 1.0 / math.tan(0.5 * spine.shape.angle))
         _, axis = spine.plane(end.param)
         u, v = end.face.Surface.parameter(end.vertex.Point)
         n3 = np.array(tuple(end.face.normalAt(u, v)))
         tilt = math.acos(min(1.0, abs(float(n3.dot(axis)))))
         if tilt > math.radians(80):
             raise RoundError("the end face meets %s almost tangentially; the blend cannot be "
-                             "ended there" % blend.name, end.vertex_name)
-        out.append(1.5 * width * (1.0 + math.tan(tilt)) / spine.speed(end.param))
+                             "ended there" % link.name, end.vertex_name)
+        out.append(1.5 * width * (1.0 + math.tan(tilt)))
     return out
 
 
-def _build_edge(blend, continuity, fullness, tol):
-    spine = blend.spine
-    first, last = blend.edge.ParameterRange
-    if blend.edge.isClosed():
-        t_lo, t_hi = first, last
-    else:
-        ext = _extension(blend)
-        lo_end = min(blend.ends, key=lambda e: e.param)
-        ext_lo = ext[blend.ends.index(lo_end)]
-        ext_hi = ext[1 - blend.ends.index(lo_end)]
-        t_lo, t_hi = first - ext_lo, last + ext_hi
-    try:
-        blend.patch = build_patch(spine, t_lo, t_hi, continuity, fullness, tol)
-    except ContactFailure as exc:
-        raise RoundError("the rolling ball cannot follow the faces beyond the edge's ends (%s)"
-                         % exc, blend.name) from None
-    except ArithmeticError as exc:
-        raise RoundError(str(exc), blend.name) from None
-    surface = blend.patch.surface
+def _build_surface(blend, continuity, tol):
+    chain = blend.chain
+    links = chain.links
+    ext = [0.0, 0.0] if chain.closed else _extension(blend)
+    periodic = chain.closed and len(links) == 1
+    for i, link in enumerate(links):
+        lo = link.s0 - (ext[0] if i == 0 else 0.0)
+        hi = link.s1 + (ext[1] if i == len(links) - 1 else 0.0)
+        try:
+            blend.patches.append(build_patch(blend.source, i, lo, hi, periodic, continuity, tol))
+        except ContactFailure as exc:
+            raise RoundError("the rolling ball cannot follow the faces (%s)" % exc,
+                             link.name) from None
+        except ArithmeticError as exc:
+            raise RoundError(str(exc), link.name) from None
+    for left, right in zip(blend.patches[:-1], blend.patches[1:]):
+        if np.abs(left.poles[-1] - right.poles[0]).max() > 1e-9:
+            raise RoundError("the faces along the tangent chain change away from its joints; "
+                             "such chains are not supported yet", blend.name)
+    blend.surface = join_patches(blend.patches)
+
+
+def _isoline_edge(surface, u):
+    line = Part.Geom2d.Line2dSegment(FreeCAD.Base.Vector2d(u, 0.0), FreeCAD.Base.Vector2d(u, 1.0))
+    return line.toShape(surface, 0.0, 1.0)
+
+
+def _build_faces(blend):
+    """Trim the blend at the chain ends, cut it at the joints: one face per link."""
+    chain, surface = blend.chain, blend.surface
     face = Part.Face(surface)
-    if blend.patch.flipped:
+    if blend.patches[0].flipped:
         face.reverse()
-    if blend.ends:
-        t_mid = 0.5 * (first + last)
-        pairs = []
-        for end in blend.ends:
-            try:
-                cut = EndCut(surface, end.face, end.param)
-            except ArithmeticError as exc:
-                raise RoundError("the blend cannot be cut by the end face (%s)" % exc,
-                                 end.vertex_name) from None
-            blend.cuts.append((end, cut))
-            t_cut = 0.5 * (cut.t0 + cut.t1)
-            s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
-            keep = s_u if t_cut < t_mid else -s_u
-            pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
-        pieces = Part.makeSplitShape(face, pairs)[1]
-        if len(pieces) != 1:
-            raise RoundError("the end faces do not cut the blend cleanly", blend.name)
-        face = pieces[0]
-    blend.face = face
-    for edge in face.Edges:
-        if any(edge.isSame(cut.edge) for _, cut in blend.cuts):
-            continue
-        t = 0.5 * (edge.FirstParameter + edge.LastParameter)
-        u, v = surface.parameter(edge.valueAt(t))
-        if abs(v) < 1e-6:
-            blend.contacts.append((edge, 0, u))
-        elif abs(v - 1.0) < 1e-6:
-            blend.contacts.append((edge, 1, u))
-    if len(blend.contacts) != 2:
-        raise RoundError("the blend's contact curves could not be isolated", blend.name)
-
-
-def _split_pairs(blend):
     pairs = []
-    surface = blend.patch.surface
-    for edge, side, u in blend.contacts:
-        s_v = np.array(tuple(surface.getDN(u, float(side), 0, 1)))
-        keep = -s_v if side == 0 else s_v          # away from the blend
-        pairs.append((brep_edit.left_oriented(edge, blend.faces[side], keep), blend.faces[side]))
-    return pairs
+    for end, s_end in zip(chain.ends, (0.0, chain.length)):
+        t_guess = s_end
+        try:
+            cut = EndCut(surface, end.face, t_guess)
+        except ArithmeticError as exc:
+            raise RoundError("the blend cannot be cut by the end face (%s)" % exc,
+                             end.vertex_name) from None
+        blend.cuts.append((end, cut))
+        t_cut = 0.5 * (cut.t0 + cut.t1)
+        s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
+        keep = s_u if s_end == 0.0 else -s_u
+        pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
+    joints = [link.s0 for link in chain.links[1:]]
+    for s_joint in joints:
+        edge = _isoline_edge(surface, s_joint)
+        s_u = np.array(tuple(surface.getDN(s_joint, 0.5, 1, 0)))
+        pairs.append((brep_edit.left_oriented(edge, face, s_u), face))
+    if pairs:
+        left, connected = Part.makeSplitShape(face, pairs)
+        pieces = []
+        for f in list(connected) + list(left):
+            if not any(f.isSame(g) for g in pieces):
+                pieces.append(f)
+    else:
+        pieces = [face]
+    if len(pieces) != len(chain.links):
+        raise RoundError("the blend could not be cut into one face per edge (%d pieces for "
+                         "%d edges)" % (len(pieces), len(chain.links)), blend.name)
+    cut_edges = [cut.edge for _, cut in blend.cuts]
+    for piece in pieces:
+        for edge in piece.Edges:
+            if any(edge.isSame(c) for c in cut_edges):
+                continue
+            t = 0.5 * (edge.FirstParameter + edge.LastParameter)
+            u, v = surface.parameter(edge.valueAt(t))
+            if abs(v) < 1e-6 or abs(v - 1.0) < 1e-6:
+                side = 0 if v < 0.5 else 1
+                link = blend.source.link_index(u)
+                s_v = np.array(tuple(surface.getDN(u, float(side), 0, 1)))
+                keep = -s_v if side == 0 else s_v          # away from the blend
+                blend.contacts.append((edge, chain.links[link].faces[side], keep))
+    if len(blend.contacts) != 2 * len(chain.links):
+        raise RoundError("the blend's contact curves could not be isolated", blend.name)
+    blend.pieces = pieces
 
 
 def _assemble(shape, blends):
-    pairs = [p for b in blends for p in _split_pairs(b)]
+    pairs = [(brep_edit.left_oriented(edge, face, keep), face)
+             for b in blends for edge, face, keep in b.contacts]
     left, connected = Part.makeSplitShape(shape, pairs)
     faces = []
     for f in list(connected) + list(left):
         if not any(f.isSame(g) for g in faces):
             faces.append(f)
+    chain_edges = [link.edge for b in blends for link in b.chain.links]
     kept = []
     for f in faces:
-        if any(e.isSame(b.edge) for b in blends for e in f.Edges):
+        if any(e.isSame(c) for c in chain_edges for e in f.Edges):
             continue                                # the strip between edge and contact curve
         for b in blends:
             for end, cut in b.cuts:
                 if any(v.isSame(end.vertex) for v in f.Vertexes):
-                    blend_cut = [e for e in b.face.Edges if e.isSame(cut.edge)][0]
+                    blend_cut = [e for p in b.pieces for e in p.Edges if e.isSame(cut.edge)][0]
                     try:
                         f = brep_edit.replace_corner(f, end.vertex, blend_cut)
                     except brep_edit.CornerMismatch as exc:
                         raise RoundError("cannot rebuild the end face (%s)" % exc,
                                          end.vertex_name) from None
         kept.append(f)
-    shell = Part.Shell(kept + [b.face for b in blends])
+    shell = Part.Shell(kept + [p for b in blends for p in b.pieces])
     if not shell.isClosed():
         raise RoundError("the rounded faces do not close up (the blends may overlap each "
                          "other or run off their faces)")
@@ -246,24 +271,29 @@ def _assemble(shape, blends):
 
 
 def _validate(solid, blends, radius, continuity, samples):
+    """Measure every seam of the blend faces; raise unless all limits hold.
+
+    Returns the worst numbers; ``r_dk`` excludes the transition zones at chain
+    joints where a face's own curvature jumps (reported as ``r_dk_joints``).
+    """
     if not solid.isValid():
         raise RoundError("the rounded solid is not valid (the blends may overlap each other "
                          "or other faces)")
     if len(solid.Shells) != 1 or not solid.Shells[0].isClosed():
         raise RoundError("the rounded solid is not closed")
-    faces = []
+    worst = {"gap": 0.0, "angle": 0.0, "r_dk": 0.0, "r_dk_joints": 0.0}
     for b in blends:
-        match = [f for f in solid.Faces if f.isSame(b.face)]
-        faces.extend(match)
-    seams = shape_seams(solid, faces, samples=samples, radius=radius)
-    worst = {"gap": 0.0, "angle": 0.0, "r_dk": 0.0}
-    for s in seams:
-        if not s["smooth"]:
-            worst["gap"] = max(worst["gap"], s["gap"])
-            continue
-        worst["gap"] = max(worst["gap"], s["gap"])
-        worst["angle"] = max(worst["angle"], s["angle"])
-        worst["r_dk"] = max(worst["r_dk"], s["r_dk"])
+        pieces = [f for f in solid.Faces if any(f.isSame(p) for p in b.pieces)]
+        for seam in shape_seams(solid, pieces, samples=samples, radius=radius):
+            worst["gap"] = max(worst["gap"], seam["gap"])
+            if not seam["smooth"]:
+                continue
+            worst["angle"] = max(worst["angle"], seam["angle"])
+            for ka, kb, point in zip(seam["kappa_a"], seam["kappa_b"], seam["points"]):
+                jump = radius * abs(ka - kb)
+                zone = any(b.source.in_zone(point, side) for side in (0, 1))
+                key = "r_dk_joints" if zone else "r_dk"
+                worst[key] = max(worst[key], jump)
     if worst["gap"] > SEAM_GAP or worst["angle"] > SEAM_ANGLE or (
             continuity == "G2" and worst["r_dk"] > SEAM_R_DK):
         raise RoundError("the blend misses its continuity limits (gap %.2g mm, angle %.2g deg, "
@@ -301,23 +331,24 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
     tol = options.get("tolerances") or Tolerances()
     solid_in = shape.Solids[0]
     named = resolve_edges(solid_in, edges)
-    _check_shared_vertices(solid_in, named)
-    blends = []
+    names_by_index = {element_index(solid_in, e, "Edges"): n for n, e in named}
+    chains = []
     for name, edge in named:
-        faces = edge_faces(solid_in, name, edge)
-        ends = edge_ends(solid_in, name, edge, faces)
-        for end in ends:
-            for other in tangent_continuations(solid_in, edge, end.vertex):
-                index = element_index(solid_in, other, "Edges")
-                raise RoundError("continues tangentially into Edge%d at %s; tangent chains "
-                                 "are not supported yet" % (index + 1, end.vertex_name), name)
-        blend = EdgeBlend(name, edge, faces, None, ends)
-        _check_edge_shape(blend)
-        _radius_limit(blend, radius)
-        blend.spine = Spine(edge, faces[0], faces[1], radius, name)
+        if any(link.edge.isSame(edge) for c in chains for link in c.links):
+            continue
+        chains.append(build_chain(solid_in, name, edge, names_by_index))
+    _check_shared_vertices(solid_in, chains)
+    blends = []
+    for chain in chains:
+        for link in chain.links:
+            _check_edge_shape(link)
+            _radius_limit(link, radius)
+        blend = ChainBlend(chain)
+        blend.source = ChainSource(chain, radius, fullness, continuity)
         blends.append(blend)
     for blend in blends:
-        _build_edge(blend, continuity, fullness, tol)
+        _build_surface(blend, continuity, tol)
+        _build_faces(blend)
     built = time.perf_counter()
     solid = _assemble(solid_in, blends)
     assembled = time.perf_counter()
@@ -326,6 +357,6 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
         report.update({
             "time_build": built - start, "time_assemble": assembled - built,
             "time_validate": time.perf_counter() - assembled,
-            "seams": worst, "samples": [b.patch.report for b in blends],
+            "seams": worst, "samples": [p.report for b in blends for p in b.patches],
         })
     return solid

@@ -48,16 +48,19 @@ def _across(p_from, p_to, normal):
     return d / np.linalg.norm(d)
 
 
-def section_ends(contact, s1, s2, radius, side, fullness):
-    """SectionEnds from a BallContact on OrientedSurfaces ``s1``, ``s2``.
+def section_ends(contact, curvature1, curvature2, radius, side, fullness):
+    """SectionEnds from a BallContact.
 
+    curvature1, curvature2 : callables (uv (2,), point (3,), direction (3,)) -> the
+        normal curvature the blend must match on that side (the face's own, or a
+        mix of two faces' near a chain joint).
     The tangent magnitudes are ``fullness`` times the length of the ball's arc
     between the contact points, r * angle(n1, n2).
     """
     d1 = _across(contact.p1, contact.p2, contact.n1)
     d2 = _across(contact.p2, contact.p1, contact.n2)
-    k1 = s1.normal_curvature(contact.uv1[0], contact.uv1[1], d1)
-    k2 = s2.normal_curvature(contact.uv2[0], contact.uv2[1], d2)
+    k1 = curvature1(contact.uv1, contact.p1, d1)
+    k2 = curvature2(contact.uv2, contact.p2, d2)
     arc = np.arctan2(np.linalg.norm(np.cross(contact.n1, contact.n2)),
                      float(contact.n1.dot(contact.n2)))
     a = fullness * radius * arc

@@ -1,0 +1,290 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Tangent-continuous chains of edges, rounded as one blend (as Part Fillet does).
+
+A selected edge is extended at each end by the edge that continues it
+tangentially, until the chain closes or ends at a vertex where it turns.  The
+chain is parametrized by s, its arc length; link i covers [s_i, s_{i+1}].
+
+Faces are matched side by side along the chain (side 1 of the next link is the
+face tangent to side 1 of this one at the joint).  Where a side's face changes
+at a joint and its curvature jumps there (a plane running into a tangent
+cylinder), no blend can be curvature continuous with both faces at the joint
+point itself; the curvature the blend matches on that side then passes from one
+face's to the other's over a short zone around the joint (``ChainSource``).
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from .errors import RoundError
+from .oriented_surface import OrientedSurface
+from .section import section_ends
+from .spine import Spine
+from .topology import distinct, edge_ends, edge_faces, element_index, tangent_continuations
+
+
+@dataclass
+class Link:
+    """One edge of a chain, walked from ``start`` to the other end vertex.
+
+    reversed : the walk runs against the edge curve's parameter.
+    faces : [face on side 1, face on side 2]; s0, s1 : global arc-length range.
+    """
+    name: str
+    edge: object
+    reversed: bool
+    faces: list
+    s0: float = 0.0
+    s1: float = 0.0
+    spine: object = None
+
+    def t_of(self, s):
+        a, b = self.edge.ParameterRange
+        frac = (s - self.s0) / (self.s1 - self.s0)
+        return b - frac * (b - a) if self.reversed else a + frac * (b - a)
+
+    def speed(self):
+        """d t / d s."""
+        a, b = self.edge.ParameterRange
+        return (b - a) / (self.s1 - self.s0)
+
+
+@dataclass
+class Chain:
+    links: list
+    closed: bool
+    ends: list          # [EdgeEnd at s = 0, EdgeEnd at s = length] (open chains)
+
+    @property
+    def length(self):
+        return self.links[-1].s1
+
+    @property
+    def name(self):
+        return self.links[0].name
+
+    def joints(self):
+        """Global parameters of the joints between consecutive links (closed: incl. 0)."""
+        out = [link.s0 for link in self.links[1:]]
+        return ([0.0] + out) if self.closed and len(self.links) > 1 else out
+
+
+def _normal_at(face, point):
+    u, v = face.Surface.parameter(point)
+    n = face.normalAt(u, v)
+    return np.array((n.x, n.y, n.z))
+
+
+def _walk_vertex(edge, reversed_):
+    """(start vertex, end vertex) of ``edge`` walked forward or reversed."""
+    first = min(edge.Vertexes, key=lambda v: abs(edge.parameterAt(v) - edge.ParameterRange[0]))
+    last = [v for v in edge.Vertexes if not v.isSame(first)] or [first]
+    return (last[0], first) if reversed_ else (first, last[0])
+
+
+def _orient_next(edge, vertex):
+    """True when ``edge`` must be walked reversed to start at ``vertex``."""
+    return abs(edge.parameterAt(vertex) - edge.ParameterRange[1]) < \
+        abs(edge.parameterAt(vertex) - edge.ParameterRange[0])
+
+
+def _match_sides(previous_faces, faces, vertex):
+    """``faces`` ordered to continue ``previous_faces`` side by side at ``vertex``."""
+    p = vertex.Point
+    out = []
+    for old in previous_faces:
+        n_old = _normal_at(old, p)
+        best = max(faces, key=lambda f: (f.isSame(old), float(n_old.dot(_normal_at(f, p)))))
+        out.append(best)
+    if out[0].isSame(out[1]):
+        raise RoundError("the faces along the tangent chain cannot be matched side by side")
+    return out
+
+
+def build_chain(shape, name, edge, names_by_index):
+    """The Chain through the selected edge ``edge`` (name ``name``).
+
+    names_by_index : {edge index: name} of all selected edges, used for messages.
+    Returns the Chain; its links cover the selected edge and every edge reached by
+    tangent continuation.
+    """
+    faces = edge_faces(shape, name, edge)
+    first = Link(name, edge, False, faces)
+    links = [first]
+    closed = edge.isClosed()
+    if not closed:
+        for direction in (1, -1):
+            while True:
+                tip = links[-1] if direction == 1 else links[0]
+                start, end = _walk_vertex(tip.edge, tip.reversed)
+                vertex = end if direction == 1 else start
+                nexts = tangent_continuations(shape, tip.edge, vertex)
+                nexts = [e for e in nexts if not any(e.isSame(l.edge) for l in links)]
+                if not nexts:
+                    if direction == 1 and any(l.edge.isSame(links[0].edge) for l in links[1:]):
+                        break
+                    # did we come back to the first link?
+                    if direction == 1 and len(links) > 1 and \
+                            _walk_vertex(links[0].edge, links[0].reversed)[0].isSame(vertex):
+                        closed = True
+                    break
+                if len(nexts) > 1:
+                    raise RoundError("the tangent chain through %s branches here" % name,
+                                     "Vertex%d" % (element_index(shape, vertex, "Vertexes") + 1))
+                nxt = nexts[0]
+                index = element_index(shape, nxt, "Edges")
+                nname = names_by_index.get(index, "Edge%d" % (index + 1))
+                nfaces = edge_faces(shape, nname, nxt)
+                rev = _orient_next(nxt, vertex)
+                if direction == -1:
+                    rev = not rev            # walking backwards: the link must end at vertex
+                link = Link(nname, nxt, rev, _match_sides(tip.faces, nfaces, vertex))
+                if direction == 1:
+                    links.append(link)
+                else:
+                    links.insert(0, link)
+            if closed:
+                break
+    s = 0.0
+    for link in links:
+        link.s0, link.s1 = s, s + link.edge.Length
+        s = link.s1
+    ends = []
+    if not closed:
+        start = _walk_vertex(links[0].edge, links[0].reversed)[0]
+        stop = _walk_vertex(links[-1].edge, links[-1].reversed)[1]
+        for link, vertex in ((links[0], start), (links[-1], stop)):
+            for end in edge_ends(shape, link.name, link.edge, link.faces):
+                if end.vertex.isSame(vertex):
+                    ends.append(end)
+        if len(ends) != 2:
+            raise RoundError("cannot find both ends of the chain", name)
+    return Chain(links, closed, ends)
+
+
+class _Curvature:
+    """The normal curvature a blend must match on one side at one section."""
+
+    def __init__(self, surface, other=None, weight=0.0):
+        self.surface, self.other, self.weight = surface, other, weight
+
+    def __call__(self, uv, point, direction):
+        k = self.surface.normal_curvature(uv[0], uv[1], direction)
+        if self.other is None or self.weight == 0.0:
+            return k
+        uo, vo = self.other.parameter(point)
+        ko = self.other.normal_curvature(uo, vo, direction)
+        return (1.0 - self.weight) * k + self.weight * ko
+
+
+def _smoothstep(x):
+    x = min(1.0, max(0.0, x))
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+
+
+class ChainSource:
+    """Section data along a chain for ``build_patch``.
+
+    section(s) -> SectionEnds; sides(s) -> (surface 1, surface 2, curvature 1,
+    curvature 2) for checking.  ``link`` (index) picks the link at a joint.
+    """
+
+    def __init__(self, chain, radius, fullness, continuity, zone=None):
+        self.chain = chain
+        self.radius = float(radius)
+        self.fullness = fullness
+        self.continuity = continuity
+        for link in chain.links:
+            link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name)
+            link.surfaces = [OrientedSurface(f) for f in link.faces]
+        sides = {link.spine.side for link in chain.links}
+        if len(sides) != 1:
+            raise RoundError("the tangent chain through %s changes from convex to concave"
+                             % chain.name, chain.name)
+        self.side = sides.pop()
+        self.zone = zone if zone is not None else 0.5 * radius
+        self.zones = self._zones()
+        self._cache = {}
+
+    def _zones(self):
+        """[(s_joint, side, left link, right link)] where a side's curvature jumps."""
+        out = []
+        if self.continuity != "G2":
+            return out
+        links = self.chain.links
+        count = len(links)
+        pairs = [(i, i + 1) for i in range(count - 1)]
+        if self.chain.closed and count > 1:
+            pairs.append((count - 1, 0))
+        for a, b in pairs:
+            s_joint = links[b].s0
+            for side in (0, 1):
+                if links[a].faces[side].isSame(links[b].faces[side]):
+                    continue
+                out.append((s_joint, side, a, b))
+        return out
+
+    def link_index(self, s, prefer=None):
+        links = self.chain.links
+        if prefer is not None:
+            return prefer
+        for i, link in enumerate(links):
+            if s <= link.s1 or i == len(links) - 1:
+                return i
+        return len(links) - 1
+
+    def zone_weight(self, s, side, link):
+        """(other surface, weight) mixing in the neighbouring face's curvature at s."""
+        length = self.chain.length
+        for s_joint, zside, a, b in self.zones:
+            if zside != side:
+                continue
+            ds = s - s_joint
+            if self.chain.closed:
+                ds = (ds + 0.5 * length) % length - 0.5 * length
+            if abs(ds) >= self.zone:
+                continue
+            sigma = _smoothstep((ds + self.zone) / (2.0 * self.zone))
+            links = self.chain.links
+            if link == a:
+                return links[b].surfaces[side], sigma
+            if link == b:
+                return links[a].surfaces[side], 1.0 - sigma
+        return None, 0.0
+
+    def curvatures(self, s, link):
+        out = []
+        for side in (0, 1):
+            other, weight = self.zone_weight(s, side, link)
+            out.append(_Curvature(self.chain.links[link].surfaces[side], other, weight))
+        return out
+
+    def section(self, s, link=None):
+        i = self.link_index(s, link)
+        key = (i, s)
+        if key not in self._cache:
+            lk = self.chain.links[i]
+            ball = lk.spine.contact(lk.t_of(s))
+            c1, c2 = self.curvatures(s, i)
+            self._cache[key] = section_ends(ball, c1, c2, self.radius, self.side,
+                                            self.fullness)
+        return self._cache[key]
+
+    def sides(self, s, link=None):
+        i = self.link_index(s, link)
+        c1, c2 = self.curvatures(s, i)
+        surfaces = self.chain.links[i].surfaces
+        return surfaces[0], surfaces[1], c1, c2
+
+    def in_zone(self, point, side, tol=1e-9):
+        """True when ``point`` (3,) is within a transition zone on ``side``."""
+        for s_joint, zside, a, b in self.zones:
+            if zside != side:
+                continue
+            joint = self.section(s_joint, b)
+            ref = joint.p1 if side == 0 else joint.p2
+            if np.linalg.norm(np.asarray(point) - ref) < self.zone * 1.2 + tol:
+                return True
+        return False

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""D-NURBS rounding (G1 and G2) against OpenCASCADE's makeFillet on the rounding corpus.
+
+    /usr/bin/python3 bench/round_vs_occt.py [CASE ...] [--repeat N]
+
+Every (case, method) runs in its own subprocess (OpenCASCADE can crash), timed
+inside it around the rounding call only (best of N repeats, after a warm-up on
+a small box).  Each result is measured with the independent seam checker
+(DNurbsWorkbench.geometry.continuity) on the faces the operation created.
+Prints the JSON and writes bench/results/round_vs_occt.{json,md}.
+"""
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+METHODS = ("occt", "dnurbs_G1", "dnurbs_G2")
+TIMEOUT_S = 300
+
+
+def _setup_paths():
+    sys.path.append("/usr/lib/freecad/lib")
+    import FreeCAD  # noqa: F401  (adds FreeCAD's module folders first)
+    sys.path.insert(0, ROOT)
+
+
+def _new_faces(original, result):
+    """Faces of ``result`` that do not lie on any face surface of ``original``."""
+    import FreeCAD
+    out = []
+    for face in result.Faces:
+        u0, u1, v0, v1 = face.ParameterRange
+        probe = face.Surface.value(0.5 * (u0 + u1), 0.5 * (v0 + v1))
+        if not face.isPartOfDomain(0.5 * (u0 + u1), 0.5 * (v0 + v1)):
+            probe = face.CenterOfMass
+        on_old = False
+        for old in original.Faces:
+            uv = old.Surface.parameter(FreeCAD.Vector(probe))
+            if old.Surface.value(*uv).distanceToPoint(probe) < 1e-6:
+                on_old = True
+                break
+        if not on_old:
+            out.append(face)
+    return out
+
+
+def _operate(method, case):
+    from DNurbsWorkbench.geometry import round_edges
+    if method == "occt":
+        edges = [case.shape.getElement(name) for name in case.edges]
+        return case.shape.makeFillet(case.radius, edges)
+    return round_edges(case.shape, case.edges, case.radius, method.split("_")[1])
+
+
+def worker(case_name, method, repeat):
+    _setup_paths()
+    import Part
+    from tests.geometry.corpus import cases
+    from DNurbsWorkbench.geometry.continuity import shape_seams
+    case = {c.name: c for c in cases()}[case_name]
+    warm = Part.makeBox(10, 10, 10)
+    try:
+        if method == "occt":
+            warm.makeFillet(1.0, [warm.Edges[0]])
+        else:
+            from DNurbsWorkbench.geometry import round_edges
+            round_edges(warm, ["Edge1"], 1.0, method.split("_")[1])
+    except Exception:
+        pass
+    out = {"case": case_name, "method": method, "kind": case.kind, "radius": case.radius}
+    times = []
+    try:
+        for _ in range(repeat):
+            start = time.perf_counter()
+            result = _operate(method, case)
+            times.append(time.perf_counter() - start)
+    except Exception as exc:                      # a failure is a result here
+        out.update(success=False, error="%s: %s" % (type(exc).__name__, exc))
+        return out
+    out["time"] = min(times)
+    out["success"] = True
+    solids = result.Solids
+    out["valid"] = bool(result.isValid() and len(solids) == 1 and len(result.Shells) == 1
+                        and result.Shells[0].isClosed())
+    out["volume"] = result.Volume
+    out["removed_volume"] = case.shape.Volume - result.Volume
+    new = _new_faces(case.shape, result)
+    seams = [s for s in shape_seams(result, new, samples=64, radius=case.radius) if s["smooth"]]
+    out["new_faces"] = len(new)
+    out["seams"] = len(seams)
+    if seams:
+        out["gap"] = max(s["gap"] for s in seams)
+        out["angle"] = max(s["angle"] for s in seams)
+        out["r_dk"] = max(s["r_dk"] for s in seams)
+    try:
+        path = os.path.join(ROOT, "bench", "results", "tmp_%s_%s.step" % (case_name, method))
+        result.exportStep(path)
+        out["step"] = os.path.getsize(path) > 0
+        os.remove(path)
+    except Exception as exc:
+        out["step"] = False
+        out["step_error"] = str(exc)
+    return out
+
+
+def _run(case_name, method, repeat):
+    cmd = [sys.executable, os.path.abspath(__file__), "--worker", case_name, method,
+           "--repeat", str(repeat)]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        return {"case": case_name, "method": method, "success": False, "error": "timeout"}
+    for line in reversed(proc.stdout.splitlines()):
+        if line.startswith("{"):
+            return json.loads(line)
+    return {"case": case_name, "method": method, "success": False,
+            "error": "crashed (exit %d): %s" % (proc.returncode, proc.stderr.strip()[-300:])}
+
+
+def _fmt(value, spec):
+    return "" if value is None else format(value, spec)
+
+
+def markdown(rows):
+    lines = ["| case | method | ok | valid | gap mm | angle deg | r*dk | removed mm^3 | time s | x OCCT |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    occt = {r["case"]: r.get("time") for r in rows if r["method"] == "occt"}
+    for r in rows:
+        ratio = None
+        if r.get("time") and occt.get(r["case"]):
+            ratio = r["time"] / occt[r["case"]]
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["case"], r["method"], "yes" if r.get("success") else "NO: " + r.get("error", "")[:60],
+            {True: "yes", False: "NO"}.get(r.get("valid"), ""), _fmt(r.get("gap"), ".1e"),
+            _fmt(r.get("angle"), ".1e"), _fmt(r.get("r_dk"), ".3g"),
+            _fmt(r.get("removed_volume"), ".3f"), _fmt(r.get("time"), ".4f"), _fmt(ratio, ".1f")))
+    return "\n".join(lines)
+
+
+def summary(rows):
+    out = {}
+    occt = {r["case"]: r for r in rows if r["method"] == "occt"}
+    for method in METHODS:
+        mine = [r for r in rows if r["method"] == method]
+        ok = [r for r in mine if r.get("success") and r.get("valid")]
+        ratios = [r["time"] / occt[r["case"]]["time"] for r in ok
+                  if occt.get(r["case"], {}).get("time")]
+        out[method] = {
+            "cases": len(mine), "valid": len(ok),
+            "median_time": statistics.median([r["time"] for r in ok]) if ok else None,
+            "median_time_ratio_vs_occt": statistics.median(ratios) if ratios else None,
+            "max_r_dk": max((r.get("r_dk") or 0.0) for r in ok) if ok else None,
+        }
+    return out
+
+
+def main(argv):
+    if argv[:1] == ["--worker"]:
+        repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+        print(json.dumps(worker(argv[1], argv[2], repeat)))
+        return 0
+    repeat = 3
+    if "--repeat" in argv:
+        i = argv.index("--repeat")
+        repeat = int(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
+    _setup_paths()
+    from tests.geometry.corpus import cases
+    names = argv or [c.name for c in cases()]
+    rows = []
+    for name in names:
+        for method in METHODS:
+            row = _run(name, method, repeat)
+            rows.append(row)
+            print("%-16s %-10s %s" % (name, method, "ok" if row.get("success") else
+                                      row.get("error", "")[:80]), file=sys.stderr)
+    result = {"bench": "round_vs_occt", "rows": rows, "summary": summary(rows)}
+    os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
+    with open(os.path.join(ROOT, "bench", "results", "round_vs_occt.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    with open(os.path.join(ROOT, "bench", "results", "round_vs_occt.md"), "w") as f:
+        f.write(markdown(rows) + "\n\n```\n" + json.dumps(result["summary"], indent=1) + "\n```\n")
+    print(json.dumps(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

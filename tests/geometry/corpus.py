@@ -1,0 +1,150 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Shapes to round, shared by the rounding tests and bench/round_vs_occt.py.
+
+Each case builds a fresh solid and picks its edges by geometry (edge names are
+what a user would pass), so the cases do not depend on OpenCASCADE's numbering.
+"""
+
+from dataclasses import dataclass
+import math
+
+import FreeCAD
+import Part
+
+V = FreeCAD.Vector
+
+
+@dataclass
+class Case:
+    """A solid, the names of the edges to round, the radius (mm) and what it covers."""
+    name: str
+    shape: object
+    edges: list
+    radius: float
+    kind: str
+
+
+def edges_near(shape, point, closed=None, tol=1e-6):
+    """Names of the edges whose centre of mass is at ``point``."""
+    out = []
+    for i, e in enumerate(shape.Edges):
+        if closed is not None and e.isClosed() != closed:
+            continue
+        if (e.CenterOfMass - point).Length < tol:
+            out.append("Edge%d" % (i + 1))
+    if not out:
+        raise LookupError("no edge at %s" % point)
+    slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
+                                         Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
+    top = [("Edge%d" % (i + 1)) for i, e in enumerate(slot.Edges)
+           if abs(e.BoundBox.ZMin - 8) < 1e-9 and abs(e.BoundBox.ZMax - 8) < 1e-9]
+    out.append(Case("slot_rim", slot, top[:1], 1.5,
+                    "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
+    block = Part.makeBox(20, 20, 10)
+    corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
+    rounded = block.makeFillet(6.0, corner)
+    arc = [("Edge%d" % (i + 1)) for i, e in enumerate(rounded.Edges)
+           if hasattr(e.Curve, "Radius") and abs(e.CenterOfMass.z - 10) < 1e-9]
+    out.append(Case("corner_chain", rounded, arc, 2.0,
+                    "tangent chain, open: line, arc, line on a filleted block"))
+    return out
+
+
+def circle_edges(shape, z, radius):
+    """Names of closed circular edges at height ``z`` with ``radius``."""
+    out = []
+    for i, e in enumerate(shape.Edges):
+        c = e.Curve
+        if e.isClosed() and hasattr(c, "Radius") and abs(c.Radius - radius) < 1e-6 and \
+                abs(e.CenterOfMass.z - z) < 1e-6:
+            out.append("Edge%d" % (i + 1))
+    if not out:
+        raise LookupError("no circle r=%g at z=%g" % (radius, z))
+    slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
+                                         Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
+    top = [("Edge%d" % (i + 1)) for i, e in enumerate(slot.Edges)
+           if abs(e.BoundBox.ZMin - 8) < 1e-9 and abs(e.BoundBox.ZMax - 8) < 1e-9]
+    out.append(Case("slot_rim", slot, top[:1], 1.5,
+                    "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
+    block = Part.makeBox(20, 20, 10)
+    corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
+    rounded = block.makeFillet(6.0, corner)
+    arc = [("Edge%d" % (i + 1)) for i, e in enumerate(rounded.Edges)
+           if hasattr(e.Curve, "Radius") and abs(e.CenterOfMass.z - 10) < 1e-9]
+    out.append(Case("corner_chain", rounded, arc, 2.0,
+                    "tangent chain, open: line, arc, line on a filleted block"))
+    return out
+
+
+def prism(points, height):
+    """Extrude the closed polygon ``points`` ((x, y) pairs) by ``height`` along z."""
+    wire = Part.makePolygon([V(x, y, 0) for x, y in points] + [V(*points[0], 0)])
+    return Part.Face(wire).extrude(V(0, 0, height))
+
+
+def wedge(angle_deg, convex=True, length=20.0, arm=15.0):
+    """A prism whose vertical edge through the origin has dihedral ``angle_deg``.
+
+    convex: a triangular prism, interior angle ``angle_deg`` at the origin.
+    Otherwise a block with a notch of opening ``angle_deg`` at the origin: the
+    edge there is concave.
+    """
+    a = math.radians(angle_deg)
+    tip = (arm * math.cos(a), arm * math.sin(a))
+    if convex:
+        pts = [(0.0, 0.0), (arm, 0.0), tip]
+    else:
+        pts = [(0.0, 0.0), (arm, 0.0), (arm, -arm), (-arm, -arm), (-arm, tip[1]), tip]
+    shape = prism(pts, length)
+    return shape, edges_near(shape, V(0, 0, length / 2))
+
+
+def cases():
+    """The rounding corpus: list of Case."""
+    out = []
+    box = Part.makeBox(20, 20, 20)
+    out.append(Case("box_edge", box, edges_near(box, V(10, 0, 20)), 3.0, "plane/plane convex 90"))
+    out.append(Case("box_two_edges", box, edges_near(box, V(10, 0, 20)) +
+                    edges_near(box, V(10, 20, 0)), 3.0, "two separate edges"))
+    cyl = Part.makeCylinder(10, 20)
+    out.append(Case("cylinder_rim", cyl, circle_edges(cyl, 20, 10), 2.0,
+                    "plane/cylinder convex closed"))
+    plate = Part.makeBox(40, 40, 5, V(-20, -20, -5))
+    boss = plate.fuse(Part.makeCylinder(6, 10)).removeSplitter()
+    out.append(Case("boss_on_plate", boss, circle_edges(boss, 0, 6), 2.0,
+                    "plane/cylinder concave closed"))
+    block = Part.makeBox(40, 40, 20, V(-20, -20, -20))
+    pocket = block.cut(Part.makeCylinder(8, 10, V(0, 0, -10))).removeSplitter()
+    out.append(Case("pocket_floor", pocket, circle_edges(pocket, -10, 8), 2.0,
+                    "plane/cylinder concave closed (pocket floor)"))
+    out.append(Case("pocket_rim", pocket, circle_edges(pocket, 0, 8), 2.0,
+                    "plane/cylinder convex closed (hole rim)"))
+    lshape = Part.makeBox(20, 30, 4, V(0, -10, 0)).fuse(
+        Part.makeBox(20, 10, 20, V(0, -10, 0))).removeSplitter()
+    out.append(Case("l_inner", lshape, edges_near(lshape, V(10, 0, 4)), 3.0,
+                    "plane/plane concave 90"))
+    for angle in (30, 60, 120, 150):
+        shape, edges = wedge(angle)
+        out.append(Case("wedge_%d" % angle, shape, edges, 2.0,
+                        "plane/plane convex %d" % angle))
+    for angle in (60, 120):
+        shape, edges = wedge(angle, convex=False)
+        out.append(Case("notch_%d" % angle, shape, edges, 2.0,
+                        "plane/plane concave %d" % angle))
+    cone = Part.makeCone(10, 4, 10)
+    out.append(Case("cone_base", cone, circle_edges(cone, 0, 10), 1.5,
+                    "plane/cone convex closed"))
+    slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
+                                         Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
+    top = [("Edge%d" % (i + 1)) for i, e in enumerate(slot.Edges)
+           if abs(e.BoundBox.ZMin - 8) < 1e-9 and abs(e.BoundBox.ZMax - 8) < 1e-9]
+    out.append(Case("slot_rim", slot, top[:1], 1.5,
+                    "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
+    block = Part.makeBox(20, 20, 10)
+    corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
+    rounded = block.makeFillet(6.0, corner)
+    arc = [("Edge%d" % (i + 1)) for i, e in enumerate(rounded.Edges)
+           if hasattr(e.Curve, "Radius") and abs(e.CenterOfMass.z - 10) < 1e-9]
+    out.append(Case("corner_chain", rounded, arc, 2.0,
+                    "tangent chain, open: line, arc, line on a filleted block"))
+    return out
