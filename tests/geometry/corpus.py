@@ -24,56 +24,25 @@ class Case:
     kind: str
 
 
-def edges_near(shape, point, closed=None, tol=1e-6):
-    """Names of the edges whose centre of mass is at ``point``."""
-    out = []
-    for i, e in enumerate(shape.Edges):
-        if closed is not None and e.isClosed() != closed:
-            continue
-        if (e.CenterOfMass - point).Length < tol:
-            out.append("Edge%d" % (i + 1))
+def edges_where(shape, predicate, what):
+    """Names ("EdgeN") of the edges of ``shape`` for which ``predicate(edge)`` holds."""
+    out = ["Edge%d" % (i + 1) for i, e in enumerate(shape.Edges) if predicate(e)]
     if not out:
-        raise LookupError("no edge at %s" % point)
-    slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
-                                         Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
-    top = [("Edge%d" % (i + 1)) for i, e in enumerate(slot.Edges)
-           if abs(e.BoundBox.ZMin - 8) < 1e-9 and abs(e.BoundBox.ZMax - 8) < 1e-9]
-    out.append(Case("slot_rim", slot, top[:1], 1.5,
-                    "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
-    block = Part.makeBox(20, 20, 10)
-    corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
-    rounded = block.makeFillet(6.0, corner)
-    arc = [("Edge%d" % (i + 1)) for i, e in enumerate(rounded.Edges)
-           if hasattr(e.Curve, "Radius") and abs(e.CenterOfMass.z - 10) < 1e-9]
-    out.append(Case("corner_chain", rounded, arc, 2.0,
-                    "tangent chain, open: line, arc, line on a filleted block"))
+        raise LookupError("no edge %s" % what)
     return out
+
+
+def edges_near(shape, point, tol=1e-6):
+    """Names of the edges whose centre of mass is at ``point``."""
+    return edges_where(shape, lambda e: (e.CenterOfMass - point).Length < tol, "at %s" % point)
 
 
 def circle_edges(shape, z, radius):
     """Names of closed circular edges at height ``z`` with ``radius``."""
-    out = []
-    for i, e in enumerate(shape.Edges):
-        c = e.Curve
-        if e.isClosed() and hasattr(c, "Radius") and abs(c.Radius - radius) < 1e-6 and \
-                abs(e.CenterOfMass.z - z) < 1e-6:
-            out.append("Edge%d" % (i + 1))
-    if not out:
-        raise LookupError("no circle r=%g at z=%g" % (radius, z))
-    slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
-                                         Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
-    top = [("Edge%d" % (i + 1)) for i, e in enumerate(slot.Edges)
-           if abs(e.BoundBox.ZMin - 8) < 1e-9 and abs(e.BoundBox.ZMax - 8) < 1e-9]
-    out.append(Case("slot_rim", slot, top[:1], 1.5,
-                    "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
-    block = Part.makeBox(20, 20, 10)
-    corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
-    rounded = block.makeFillet(6.0, corner)
-    arc = [("Edge%d" % (i + 1)) for i, e in enumerate(rounded.Edges)
-           if hasattr(e.Curve, "Radius") and abs(e.CenterOfMass.z - 10) < 1e-9]
-    out.append(Case("corner_chain", rounded, arc, 2.0,
-                    "tangent chain, open: line, arc, line on a filleted block"))
-    return out
+    def is_circle(e):
+        return (e.isClosed() and hasattr(e.Curve, "Radius") and
+                abs(e.Curve.Radius - radius) < 1e-6 and abs(e.CenterOfMass.z - z) < 1e-6)
+    return edges_where(shape, is_circle, "circle r=%g at z=%g" % (radius, z))
 
 
 def prism(points, height):
@@ -136,15 +105,15 @@ def cases():
                     "plane/cone convex closed"))
     slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
                                          Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
-    top = [("Edge%d" % (i + 1)) for i, e in enumerate(slot.Edges)
-           if abs(e.BoundBox.ZMin - 8) < 1e-9 and abs(e.BoundBox.ZMax - 8) < 1e-9]
+    top = edges_where(slot, lambda e: abs(e.BoundBox.ZMin - 8) < 1e-9 and
+                      abs(e.BoundBox.ZMax - 8) < 1e-9, "on top of the slot")
     out.append(Case("slot_rim", slot, top[:1], 1.5,
                     "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
     block = Part.makeBox(20, 20, 10)
     corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
     rounded = block.makeFillet(6.0, corner)
-    arc = [("Edge%d" % (i + 1)) for i, e in enumerate(rounded.Edges)
-           if hasattr(e.Curve, "Radius") and abs(e.CenterOfMass.z - 10) < 1e-9]
+    arc = edges_where(rounded, lambda e: hasattr(e.Curve, "Radius") and
+                      abs(e.CenterOfMass.z - 10) < 1e-9, "arc on top")
     out.append(Case("corner_chain", rounded, arc, 2.0,
                     "tangent chain, open: line, arc, line on a filleted block"))
     return out
