@@ -17,6 +17,7 @@ import Part
 
 from .section import hermite_quintic, section_ends
 from .spline_interp import interpolate, interpolation_basis
+from .vec3 import vec, cross, norm, angle
 
 DEGREE_ALONG = 5
 
@@ -62,9 +63,6 @@ def make_surface(basis, poles, v_knots, v_degree):
     return surf
 
 
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
-
 
 def boundary_errors(surface, t, sides, continuity, radius):
     """(gap, angle, r_dk) of the surface's two boundaries at u = t against the faces.
@@ -76,22 +74,21 @@ def boundary_errors(surface, t, sides, continuity, radius):
     worst = [0.0, 0.0, 0.0]
     surf1, surf2, curv1, curv2 = sides
     for v, surf_face, curv in ((0.0, surf1, curv1), (1.0, surf2, curv2)):
-        x = _vec(surface.value(t, v))
+        x = vec(surface.value(t, v))
         uf, vf = surf_face.parameter(x)
         foot = surf_face.value(uf, vf)
         n_face = surf_face.normal(uf, vf)
-        su = _vec(surface.getDN(t, v, 1, 0))
-        sv = _vec(surface.getDN(t, v, 0, 1))
-        n_b = np.cross(su, sv)
-        n_b /= np.linalg.norm(n_b)
+        su = vec(surface.getDN(t, v, 1, 0))
+        sv = vec(surface.getDN(t, v, 0, 1))
+        n_b = cross(su, sv)
+        n_b /= norm(n_b)
         if n_b.dot(n_face) < 0:
             n_b = -n_b
-        worst[0] = max(worst[0], float(np.linalg.norm(x - foot)))
-        worst[1] = max(worst[1], math.atan2(np.linalg.norm(np.cross(n_b, n_face)),
-                                            float(n_b.dot(n_face))))
+        worst[0] = max(worst[0], float(norm(x - foot)))
+        worst[1] = max(worst[1], angle(n_b, n_face))
         if continuity == "G2":
-            across = np.cross(n_face, su)
-            across /= np.linalg.norm(across)
+            across = cross(n_face, su)
+            across /= norm(across)
             k_face = curv((uf, vf), foot, across)
             k_blend = _surface_curvature(surface, t, v, across, n_b)
             worst[2] = max(worst[2], radius * abs(k_face - k_blend))
@@ -99,13 +96,13 @@ def boundary_errors(surface, t, sides, continuity, radius):
 
 
 def _surface_curvature(surface, u, v, direction, normal):
-    su = _vec(surface.getDN(u, v, 1, 0))
-    sv = _vec(surface.getDN(u, v, 0, 1))
+    su = vec(surface.getDN(u, v, 1, 0))
+    sv = vec(surface.getDN(u, v, 0, 1))
     metric = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
     a, b = np.linalg.solve(metric, np.array([su.dot(direction), sv.dot(direction)]))
-    second = (a * a * _vec(surface.getDN(u, v, 2, 0)).dot(normal)
-              + 2 * a * b * _vec(surface.getDN(u, v, 1, 1)).dot(normal)
-              + b * b * _vec(surface.getDN(u, v, 0, 2)).dot(normal))
+    second = (a * a * vec(surface.getDN(u, v, 2, 0)).dot(normal)
+              + 2 * a * b * vec(surface.getDN(u, v, 1, 1)).dot(normal)
+              + b * b * vec(surface.getDN(u, v, 0, 2)).dot(normal))
     return second / (a * a * metric[0, 0] + 2 * a * b * metric[0, 1] + b * b * metric[1, 1])
 
 
@@ -149,9 +146,9 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
                                   "angle %.2g rad, r*dk %.2g)" % ((tol.max_samples,) + tuple(worst)))
         params = sorted(params + new)
     e0 = ends[0]
-    su = _vec(surface.getDN(params[0], 0.0, 1, 0))
-    sv = _vec(surface.getDN(params[0], 0.0, 0, 1))
-    flipped = bool(np.cross(su, sv).dot(e0.n1) < 0)
+    su = vec(surface.getDN(params[0], 0.0, 1, 0))
+    sv = vec(surface.getDN(params[0], 0.0, 0, 1))
+    flipped = bool(cross(su, sv).dot(e0.n1) < 0)
     report = {"samples": len(params), "gap": worst[0], "angle": worst[1], "r_dk": worst[2]}
     patch = BlendPatch(surface, np.array(params), ends, periodic, flipped, report)
     patch.basis, patch.poles, patch.v_knots, patch.v_degree = basis, poles, v_knots, v_degree

@@ -19,9 +19,8 @@ every splitting edge is first oriented to have the kept side on its left.
 
 import numpy as np
 
+from .vec3 import vec, cross
 
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
 
 
 def left_oriented(edge, face, keep):
@@ -31,11 +30,11 @@ def left_oriented(edge, face, keep):
     """
     t = 0.5 * (edge.FirstParameter + edge.LastParameter)
     point = edge.valueAt(t)
-    tangent = _vec(edge.tangentAt(t))
+    tangent = vec(edge.tangentAt(t))
     if edge.Orientation == "Reversed":
         tangent = -tangent
     u, v = face.Surface.parameter(point)
-    left = np.cross(_vec(face.normalAt(u, v)), tangent)
+    left = cross(vec(face.normalAt(u, v)), tangent)
     return edge if left.dot(keep) > 0 else edge.reversed()
 
 

@@ -23,6 +23,7 @@ from .oriented_surface import OrientedSurface
 from .section import section_ends
 from .spine import Spine
 from .topology import distinct, edge_ends, edge_faces, element_index, tangent_continuations
+from .vec3 import norm
 
 
 @dataclass
@@ -285,6 +286,6 @@ class ChainSource:
                 continue
             joint = self.section(s_joint, b)
             ref = joint.p1 if side == 0 else joint.p2
-            if np.linalg.norm(np.asarray(point) - ref) < self.zone * 1.2 + tol:
+            if norm(np.asarray(point) - ref) < self.zone * 1.2 + tol:
                 return True
         return False

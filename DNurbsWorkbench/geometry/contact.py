@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .vec3 import norm
+
 
 @dataclass
 class BallContact:
@@ -69,9 +71,9 @@ def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40
     x = np.array(guess, dtype=float)
     scale = max(1.0, radius)
     residual, jac, geo = _residual_and_jacobian(s1, s2, radius, side, origin, axis, x)
-    norm = np.linalg.norm(residual)
+    size = norm(residual)
     for _ in range(max_iter):
-        if norm <= tol * scale:
+        if size <= tol * scale:
             p1, n1, c1, p2, n2 = geo
             return BallContact(c1, p1, x[:2].copy(), n1, p2, x[2:].copy(), n2), x
         try:
@@ -84,13 +86,13 @@ def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40
             trial = x + lam * step
             try:
                 r_t, j_t, g_t = _residual_and_jacobian(s1, s2, radius, side, origin, axis, trial)
-                n_t = np.linalg.norm(r_t)
+                n_t = norm(r_t)
             except ArithmeticError:
                 n_t = np.inf
-            if n_t < norm or lam < 1e-3:
+            if n_t < size or lam < 1e-3:
                 break
             lam *= 0.5
         if not np.isfinite(n_t):
             raise ContactFailure("contact iteration left the surfaces")
-        x, residual, jac, geo, norm = trial, r_t, j_t, g_t, n_t
-    raise ContactFailure("contact iteration did not converge (residual %.3g mm)" % norm)
+        x, residual, jac, geo, size = trial, r_t, j_t, g_t, n_t
+    raise ContactFailure("contact iteration did not converge (residual %.3g mm)" % size)

@@ -50,13 +50,20 @@ def normal_curvature(surface, u, v, direction, normal):
     return second / first
 
 
-def _foot(face, point):
-    """(u, v), foot point (3,) and oriented unit normal (3,) of ``point`` on ``face``."""
-    surface = face.Surface
+def _cross(a, b):
+    return np.array((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]))
+
+
+def _foot(face, surface, point):
+    """(u, v), foot point (3,) and oriented unit normal (3,) of ``point`` on ``face``.
+
+    ``surface`` is ``face.Surface``, fetched once by the caller (each access copies it).
+    """
     u, v = surface.parameter(point)
     foot = _vec(surface.value(u, v))
     normal = _vec(face.normalAt(u, v))
-    return surface, u, v, foot, normal / np.linalg.norm(normal)
+    return u, v, foot, normal / np.linalg.norm(normal)
 
 
 def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
@@ -80,6 +87,7 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
     sharp edge.
     """
     first, last = edge.ParameterRange
+    surf_a, surf_b = face_a.Surface, face_b.Surface
     gap = angle = dk = 0.0
     smooth = True
     kappa_a, kappa_b, points = [], [], []
@@ -87,15 +95,15 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
         t = first + (last - first) * (k + 0.5) / samples
         point = edge.valueAt(t)
         tangent = _vec(edge.tangentAt(t))
-        surf_a, ua, va, foot_a, n_a = _foot(face_a, point)
-        surf_b, ub, vb, foot_b, n_b = _foot(face_b, point)
+        ua, va, foot_a, n_a = _foot(face_a, surf_a, point)
+        ub, vb, foot_b, n_b = _foot(face_b, surf_b, point)
         gap = max(gap, float(np.linalg.norm(foot_a - foot_b)))
-        angle = max(angle, math.degrees(math.atan2(np.linalg.norm(np.cross(n_a, n_b)),
+        angle = max(angle, math.degrees(math.atan2(np.linalg.norm(_cross(n_a, n_b)),
                                                    float(n_a.dot(n_b)))))
         if not smooth or float(n_a.dot(n_b)) < _SMOOTH_COS:
             smooth = False                    # a sharp edge: no common tangent plane
             continue
-        across = np.cross(n_a, tangent)
+        across = _cross(n_a, tangent)
         across /= np.linalg.norm(across)
         ka = normal_curvature(surf_a, ua, va, across, n_a)
         kb = normal_curvature(surf_b, ub, vb, across, n_b)

@@ -14,6 +14,7 @@ import numpy as np
 import FreeCAD
 
 from .oriented_surface import OrientedSurface
+from .vec3 import vec, cross, norm, angle
 
 
 @dataclass
@@ -29,36 +30,33 @@ class EdgeShape:
     angle: float            # interior dihedral angle, radians, in (0, pi)
 
 
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
+
+def face_orientation_of(face, edge):
+    """+1 or -1: the orientation of ``edge`` as it bounds ``face``."""
+    for candidate in face.Edges:
+        if candidate.isSame(edge):
+            return -1.0 if candidate.Orientation == "Reversed" else 1.0
+    raise ValueError("edge does not bound the face")
 
 
-def inward_direction(face, surf, point, tangent, probe):
-    """Unit tangent of ``face`` at ``point`` perpendicular to ``tangent``, into the face.
+def inward_direction(face, surf, point, tangent, orientation):
+    """Unit tangent of ``face`` at ``point`` perpendicular to the edge, into the face.
 
-    ``probe`` (mm) is the step used to ask the face which side is inside.
+    A face lies on the left of its boundary edges walked in their orientation in
+    the face, seen from the outward normal: m = n x (orientation * tangent).
     """
     u, v = surf.parameter(point)
     n = surf.normal(u, v)
-    m = np.cross(n, tangent)
-    m /= np.linalg.norm(m)
-    for sign in (1.0, -1.0):
-        q = point + sign * probe * m
-        uq, vq = surf.parameter(q)
-        if face.isPartOfDomain(uq, vq):
-            return sign * m, n
-    raise ArithmeticError("cannot tell the inside of the face near the edge")
+    m = cross(n, orientation * tangent)
+    return m / norm(m), n
 
 
-def edge_shape(edge, face1, face2, param, probe=None):
+def edge_shape(edge, face1, face2, param):
     """EdgeShape of ``edge`` between ``face1`` and ``face2`` at curve parameter ``param``."""
-    point = _vec(edge.valueAt(param))
-    tangent = _vec(edge.tangentAt(param))
-    tangent /= np.linalg.norm(tangent)
-    if probe is None:
-        probe = max(1e-4, 1e-3 * edge.Length)
+    point = vec(edge.valueAt(param))
+    tangent = vec(edge.tangentAt(param))
+    tangent /= norm(tangent)
     s1, s2 = OrientedSurface(face1), OrientedSurface(face2)
-    m1, n1 = inward_direction(face1, s1, point, tangent, probe)
-    m2, n2 = inward_direction(face2, s2, point, tangent, probe)
-    angle = math.atan2(np.linalg.norm(np.cross(m1, m2)), float(m1.dot(m2)))
-    return EdgeShape(point, tangent, m1, m2, n1, n2, bool(m1.dot(n2) < 0.0), angle)
+    m1, n1 = inward_direction(face1, s1, point, tangent, face_orientation_of(face1, edge))
+    m2, n2 = inward_direction(face2, s2, point, tangent, face_orientation_of(face2, edge))
+    return EdgeShape(point, tangent, m1, m2, n1, n2, bool(m1.dot(n2) < 0.0), angle(m1, m2))

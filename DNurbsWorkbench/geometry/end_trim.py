@@ -15,10 +15,8 @@ import Part
 
 from .oriented_surface import OrientedSurface
 from .spline_interp import interpolate, interpolation_basis
+from .vec3 import vec
 
-
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
 
 
 def _signed_distance(end, x):
@@ -30,11 +28,11 @@ def _signed_distance(end, x):
 
 def _root(surface, end, v, t, tol, max_iter=50):
     for _ in range(max_iter):
-        x = _vec(surface.value(t, v))
+        x = vec(surface.value(t, v))
         g, n = _signed_distance(end, x)
         if abs(g) <= tol:
             return t
-        slope = _vec(surface.getDN(t, v, 1, 0)).dot(n)
+        slope = vec(surface.getDN(t, v, 1, 0)).dot(n)
         if abs(slope) < 1e-12:
             break
         t -= g / slope
@@ -60,13 +58,12 @@ class EndCut:
                 if v not in ts:
                     ts[v] = _root(surface, end, v, guess, tol * 0.1)
                 guess = ts[v]
-            basis = interpolation_basis(vs, 3)
+            basis = interpolation_basis(vs, 5)
             poles = interpolate(basis, vs, np.c_[[ts[v] for v in vs], vs])
             worst, new = 0.0, []
-            for a, b in zip(vs[:-1], vs[1:]):
-                sm = 0.5 * (a + b)
-                t, v = basis.matrix([sm])[0] @ poles
-                g, _ = _signed_distance(end, _vec(surface.value(t, v)))
+            mids = 0.5 * (np.array(vs[:-1]) + np.array(vs[1:]))
+            for sm, (t, v) in zip(mids, basis.matrix(mids) @ poles):
+                g, _ = _signed_distance(end, vec(surface.value(t, v)))
                 worst = max(worst, abs(g))
                 if abs(g) > tol:
                     new.append(sm)

@@ -8,10 +8,13 @@ the rolling ball may touch it slightly outside the face near the edge ends.
 """
 
 import numpy as np
+import FreeCAD
 
+from .vec3 import vec, cross, norm
 
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
+# surfaces whose projection OpenCASCADE does not clamp to a parameter box
+_UNBOUNDED = ("Plane", "Cylinder", "Cone", "Sphere", "Toroid")
+
 
 
 class OrientedSurface:
@@ -24,29 +27,30 @@ class OrientedSurface:
         self.face = face
         self.surface = face.Surface
         self.sign = -1.0 if face.Orientation == "Reversed" else 1.0
+        self.unbounded = type(self.surface).__name__ in _UNBOUNDED
 
     def value(self, u, v):
-        return _vec(self.surface.value(u, v))
+        return vec(self.surface.value(u, v))
 
     def derivatives(self, u, v):
         """(S_u, S_v, S_uu, S_uv, S_vv), each (3,)."""
         s = self.surface
-        return (_vec(s.getDN(u, v, 1, 0)), _vec(s.getDN(u, v, 0, 1)),
-                _vec(s.getDN(u, v, 2, 0)), _vec(s.getDN(u, v, 1, 1)),
-                _vec(s.getDN(u, v, 0, 2)))
+        return (vec(s.getDN(u, v, 1, 0)), vec(s.getDN(u, v, 0, 1)),
+                vec(s.getDN(u, v, 2, 0)), vec(s.getDN(u, v, 1, 1)),
+                vec(s.getDN(u, v, 0, 2)))
 
     def frame(self, u, v):
         """Point, unit outward normal n and its derivatives n_u, n_v (Weingarten)."""
         point = self.value(u, v)
         su, sv, suu, suv, svv = self.derivatives(u, v)
-        cross = np.cross(su, sv)
-        length = np.linalg.norm(cross)
+        normal_vec = cross(su, sv)
+        length = norm(normal_vec)
         if length < 1e-14:
             raise ArithmeticError("degenerate surface point")
-        unit = cross / length
+        unit = normal_vec / length
         # derivative of the unit vector N/|N| is (N' - (N'.m) m) / |N|, N = S_u x S_v
-        dcross_u = np.cross(suu, sv) + np.cross(su, suv)
-        dcross_v = np.cross(suv, sv) + np.cross(su, svv)
+        dcross_u = cross(suu, sv) + cross(su, suv)
+        dcross_v = cross(suv, sv) + cross(su, svv)
         n = self.sign * unit
         n_u = self.sign * (dcross_u - dcross_u.dot(unit) * unit) / length
         n_v = self.sign * (dcross_v - dcross_v.dot(unit) * unit) / length
@@ -54,21 +58,49 @@ class OrientedSurface:
 
     def normal(self, u, v):
         su, sv = self.derivatives(u, v)[:2]
-        cross = np.cross(su, sv)
-        return self.sign * cross / np.linalg.norm(cross)
+        normal_vec = cross(su, sv)
+        return self.sign * normal_vec / norm(normal_vec)
 
     def normal_curvature(self, u, v, direction):
         """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w (3,), outward normal."""
         su, sv, suu, suv, svv = self.derivatives(u, v)
-        cross = np.cross(su, sv)
-        n = self.sign * cross / np.linalg.norm(cross)
+        normal_vec = cross(su, sv)
+        n = self.sign * normal_vec / norm(normal_vec)
         metric = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
         a, b = np.linalg.solve(metric, np.array([su.dot(direction), sv.dot(direction)]))
         first = a * a * metric[0, 0] + 2 * a * b * metric[0, 1] + b * b * metric[1, 1]
         second = a * a * suu.dot(n) + 2 * a * b * suv.dot(n) + b * b * svv.dot(n)
         return second / first
 
-    def parameter(self, point):
-        """(u, v) of the orthogonal projection of ``point`` (3,) onto the surface."""
-        import FreeCAD
-        return self.surface.parameter(FreeCAD.Vector(*point))
+    def parameter(self, point, tol=1e-13, max_iter=12):
+        """(u, v) of the orthogonal projection of ``point`` (3,) onto the surface.
+
+        OpenCASCADE's projection stays inside a bounded surface's domain; the
+        blend is built a little past the edge ends, where it needs the face's
+        surface continued, so for bounded surfaces the foot point is refined by
+        Newton's method on (S - x) . S_u = (S - x) . S_v = 0 without bounds
+        (B-spline evaluation extrapolates the end spans).
+        """
+        u, v = self.surface.parameter(FreeCAD.Vector(*point))
+        if self.unbounded:
+            return u, v
+        x = np.asarray(point, dtype=float)
+        r = self.value(u, v) - x
+        dist = norm(r)
+        for _ in range(max_iter):
+            su, sv = self.derivatives(u, v)[:2]
+            # Gauss-Newton on |S - x|^2, accepted only while the distance decreases
+            h = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
+            try:
+                du, dv = np.linalg.solve(h, -np.array([r.dot(su), r.dot(sv)]))
+            except np.linalg.LinAlgError:
+                break
+            r_new = self.value(u + du, v + dv) - x
+            d_new = norm(r_new)
+            if d_new >= dist:
+                break
+            u, v, r, dist = u + du, v + dv, r_new, d_new
+            if abs(du) * norm(su) + abs(dv) * norm(sv) < \
+                    tol * max(1.0, norm(x)):
+                break
+        return u, v

@@ -153,7 +153,23 @@ def _extension(blend):
         if tilt > math.radians(80):
             raise RoundError("the end face meets %s almost tangentially; the blend cannot be "
                              "ended there" % link.name, end.vertex_name)
-        out.append(1.5 * width * (1.0 + math.tan(tilt)))
+        # the end cut reaches width * tan(tilt) past the vertex's section plane
+        out.append(width * (0.3 + 1.2 * math.tan(tilt)))
+    return out
+
+
+def _pieces(chain, ext):
+    """[(link index, s_lo, s_hi)] patches to build, end to end along the chain.
+
+    Open chains run past their ends by ``ext`` (start, end): the edge curve and
+    the faces' surfaces continue there by their own (polynomial) extrapolation,
+    smoothly, so the fit is not spoiled near the ends.
+    """
+    links = chain.links
+    out = [(i, link.s0, link.s1) for i, link in enumerate(links)]
+    if not chain.closed:
+        out[0] = (0, links[0].s0 - ext[0], out[0][2])
+        out[-1] = (out[-1][0], out[-1][1], links[-1].s1 + ext[1])
     return out
 
 
@@ -162,16 +178,14 @@ def _build_surface(blend, continuity, tol):
     links = chain.links
     ext = [0.0, 0.0] if chain.closed else _extension(blend)
     periodic = chain.closed and len(links) == 1
-    for i, link in enumerate(links):
-        lo = link.s0 - (ext[0] if i == 0 else 0.0)
-        hi = link.s1 + (ext[1] if i == len(links) - 1 else 0.0)
+    for i, lo, hi in _pieces(chain, ext):
         try:
             blend.patches.append(build_patch(blend.source, i, lo, hi, periodic, continuity, tol))
         except ContactFailure as exc:
             raise RoundError("the rolling ball cannot follow the faces (%s)" % exc,
-                             link.name) from None
+                             links[i].name) from None
         except ArithmeticError as exc:
-            raise RoundError(str(exc), link.name) from None
+            raise RoundError(str(exc), links[i].name) from None
     for left, right in zip(blend.patches[:-1], blend.patches[1:]):
         if np.abs(left.poles[-1] - right.poles[0]).max() > 1e-9:
             raise RoundError("the faces along the tangent chain change away from its joints; "
@@ -302,7 +316,7 @@ def _validate(solid, blends, radius, continuity, samples):
 
 
 def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=True,
-                seam_samples=24, report=None, **options):
+                seam_samples=17, report=None, **options):
     """Round ``edges`` of the solid ``shape`` with blends of ``radius`` mm.
 
     Parameters

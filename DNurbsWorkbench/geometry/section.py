@@ -18,6 +18,7 @@ used as the initial net that the D-NURBS relaxation starts from.
 from dataclasses import dataclass
 
 import numpy as np
+from .vec3 import norm, angle
 
 
 @dataclass
@@ -45,7 +46,7 @@ class SectionEnds:
 def _across(p_from, p_to, normal):
     chord = p_to - p_from
     d = chord - chord.dot(normal) * normal
-    return d / np.linalg.norm(d)
+    return d / norm(d)
 
 
 def section_ends(contact, curvature1, curvature2, radius, side, fullness):
@@ -61,8 +62,7 @@ def section_ends(contact, curvature1, curvature2, radius, side, fullness):
     d2 = _across(contact.p2, contact.p1, contact.n2)
     k1 = curvature1(contact.uv1, contact.p1, d1)
     k2 = curvature2(contact.uv2, contact.p2, d2)
-    arc = np.arctan2(np.linalg.norm(np.cross(contact.n1, contact.n2)),
-                     float(contact.n1.dot(contact.n2)))
+    arc = angle(contact.n1, contact.n2)
     a = fullness * radius * arc
     return SectionEnds(contact.p1, contact.n1, d1, float(k1), contact.p2, contact.n2, d2,
                        float(k2), a, a, -side / radius)

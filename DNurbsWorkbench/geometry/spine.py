@@ -15,10 +15,8 @@ import numpy as np
 from .contact import ContactFailure, solve_ball
 from .edge_kind import edge_shape
 from .oriented_surface import OrientedSurface
+from .vec3 import vec, norm
 
-
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
 
 
 class Spine:
@@ -47,15 +45,19 @@ class Spine:
     def period(self):
         return self.last - self.first
 
+    def _curve_point(self, t):
+        """Edge point and derivative (3,), (3,); past the ends the curve extrapolates."""
+        point, d1 = self.curve.getD1(t)[:2]
+        return vec(point), vec(d1)
+
     def plane(self, t):
         """(origin, unit axis) of section t, both (3,)."""
-        origin = _vec(self.curve.value(t))
-        axis = _vec(self.curve.tangent(t)[0])
-        return origin, axis / np.linalg.norm(axis)
+        origin, axis = self._curve_point(t)
+        return origin, axis / norm(axis)
 
     def speed(self, t):
         """|e'(t)| in mm per unit parameter."""
-        return float(np.linalg.norm(_vec(self.curve.getD1(t)[1])))
+        return float(norm(self._curve_point(t)[1]))
 
     def _first_guess(self, t):
         """(u1, v1, u2, v2) from the planar-wedge formula at the nearest edge point."""

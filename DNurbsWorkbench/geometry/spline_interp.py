@@ -34,20 +34,19 @@ class SplineBasis:
             return float(self.knots[p]), float(self.knots[p + self.count])
         return float(self.knots[p]), float(self.knots[self.count])
 
-    def matrix(self, params, derivative=0):
-        """(len(params), count) dense basis matrix (or its derivative) at ``params``."""
-        params = np.asarray(params, dtype=float)
-        p = self.degree
+    def matrix(self, params):
+        """(len(params), count) dense basis matrix at ``params`` (periodic: folded)."""
+        params = np.atleast_1d(np.asarray(params, dtype=float))
         if self.periodic:
             lo, hi = self.domain
             params = lo + np.mod(params - lo, hi - lo)
-        extended = len(self.knots) - p - 1
-        out = np.zeros((len(params), self.count))
-        for j in range(extended):
-            coeff = np.zeros(extended)
-            coeff[j] = 1.0
-            column = BSpline(self.knots, coeff, p, extrapolate=True)(params, nu=derivative)
-            out[:, j % self.count] += column
+        full = BSpline.design_matrix(params, self.knots, self.degree,
+                                     extrapolate=True).toarray()
+        if not self.periodic:
+            return full
+        out = full[:, :self.count].copy()
+        extra = full.shape[1] - self.count
+        out[:, :extra] += full[:, self.count:]
         return out
 
     def occ_knots(self):

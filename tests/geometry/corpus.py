@@ -40,7 +40,7 @@ def edges_near(shape, point, tol=1e-6):
 def circle_edges(shape, z, radius):
     """Names of closed circular edges at height ``z`` with ``radius``."""
     def is_circle(e):
-        return (e.isClosed() and hasattr(e.Curve, "Radius") and
+        return (not e.Degenerated and e.isClosed() and hasattr(e.Curve, "Radius") and
                 abs(e.Curve.Radius - radius) < 1e-6 and abs(e.CenterOfMass.z - z) < 1e-6)
     return edges_where(shape, is_circle, "circle r=%g at z=%g" % (radius, z))
 
@@ -116,4 +116,57 @@ def cases():
                       abs(e.CenterOfMass.z - 10) < 1e-9, "arc on top")
     out.append(Case("corner_chain", rounded, arc, 2.0,
                     "tangent chain, open: line, arc, line on a filleted block"))
+    extruded = bspline_top_prism()
+    out.append(Case("extrusion_top", extruded, edges_where(
+        extruded, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9 and
+        e.BoundBox.ZMax > 8.5, "free-form front top"), 1.5,
+        "surface of extrusion / plane, free-form edge"))
+    loft = bspline_loft()
+    out.append(Case("bspline_face", loft, edges_where(
+        loft, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9 and
+        e.BoundBox.ZMax > 8.5, "free-form front top"), 1.5,
+        "BSpline surface / plane, free-form edge"))
+    vase = revolved_vase()
+    out.append(Case("revolution_rim", vase, circle_edges(vase, 12.0, vase_top_radius()), 1.0,
+                    "plane / surface of revolution, closed"))
+    dome = Part.makeBox(30, 30, 4, V(-15, -15, -4)).fuse(
+        Part.makeSphere(8, V(0, 0, -3))).removeSplitter()
+    ring = math.sqrt(8 ** 2 - 3 ** 2)
+    out.append(Case("sphere_on_plate", dome, circle_edges(dome, 0.0, ring), 1.5,
+                    "plane / sphere concave closed"))
     return out
+
+
+def _top_profile(height_mid):
+    """Closed XZ profile: a 20 mm base, straight sides, a free-form (BSpline) top."""
+    top = Part.BSplineCurve()
+    top.interpolate([V(20, 0, 8), V(14, 0, height_mid), V(7, 0, 9.5), V(0, 0, 7.5)])
+    edges = [Part.makeLine(V(0, 0, 0), V(20, 0, 0)), Part.makeLine(V(20, 0, 0), V(20, 0, 8)),
+             top.toShape(), Part.makeLine(V(0, 0, 7.5), V(0, 0, 0))]
+    return Part.Wire(edges)
+
+
+def bspline_top_prism():
+    """The profile extruded along y: its top is a surface of extrusion."""
+    return Part.Face(_top_profile(11.0)).extrude(V(0, 15, 0))
+
+
+def bspline_loft():
+    """A loft between two different profiles: its top is a BSpline surface."""
+    back = _top_profile(9.0)
+    back.translate(V(0, 15, 0))
+    return Part.makeLoft([_top_profile(11.0), back], True, False)
+
+
+def vase_top_radius():
+    return 7.0
+
+
+def revolved_vase():
+    """A solid of revolution: free-form side (BSpline meridian), flat top and bottom."""
+    side = Part.BSplineCurve()
+    side.interpolate([V(9, 0, 0), V(11, 0, 4), V(8, 0, 9), V(vase_top_radius(), 0, 12)])
+    profile = Part.Wire([Part.makeLine(V(0, 0, 0), V(9, 0, 0)), side.toShape(),
+                         Part.makeLine(V(vase_top_radius(), 0, 12), V(0, 0, 12)),
+                         Part.makeLine(V(0, 0, 12), V(0, 0, 0))])
+    return Part.Face(profile).revolve(V(0, 0, 0), V(0, 0, 1), 360)
