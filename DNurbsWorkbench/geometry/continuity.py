@@ -55,15 +55,56 @@ def _cross(a, b):
                      a[0] * b[1] - a[1] * b[0]))
 
 
-def _foot(face, surface, point):
-    """(u, v), foot point (3,) and oriented unit normal (3,) of ``point`` on ``face``.
+class _Projector:
+    """Orthogonal projection onto one face's surface along a seam.
 
-    ``surface`` is ``face.Surface``, fetched once by the caller (each access copies it).
+    The first point goes through OpenCASCADE's projection; later ones start
+    Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the previous
+    foot point (the seam is sampled in order), falling back to OpenCASCADE's
+    projection when Newton does not converge.  Each Surface.parameter call on a
+    large B-spline surface costs about a millisecond; a Newton step, a few
+    microseconds.
     """
-    u, v = surface.parameter(point)
-    foot = _vec(surface.value(u, v))
-    normal = _vec(face.normalAt(u, v))
-    return u, v, foot, normal / np.linalg.norm(normal)
+
+    def __init__(self, face):
+        self.face = face
+        self.surface = face.Surface        # each access copies the geometry
+        self.uv = None
+
+    def _newton(self, x, u, v):
+        s = self.surface
+        for _ in range(8):
+            r = np.array(tuple(s.value(u, v))) - x
+            su = np.array(tuple(s.getDN(u, v, 1, 0)))
+            sv = np.array(tuple(s.getDN(u, v, 0, 1)))
+            suu = np.array(tuple(s.getDN(u, v, 2, 0)))
+            suv = np.array(tuple(s.getDN(u, v, 1, 1)))
+            svv = np.array(tuple(s.getDN(u, v, 0, 2)))
+            g = np.array((r.dot(su), r.dot(sv)))
+            h = np.array(((su.dot(su) + r.dot(suu), su.dot(sv) + r.dot(suv)),
+                          (su.dot(sv) + r.dot(suv), sv.dot(sv) + r.dot(svv))))
+            du, dv = np.linalg.solve(h, -g)
+            u, v = u + du, v + dv
+            if abs(du) * np.linalg.norm(su) + abs(dv) * np.linalg.norm(sv) < 1e-14 * (
+                    1.0 + np.linalg.norm(x)):
+                return u, v
+        raise ArithmeticError("no convergence")
+
+    def foot(self, point):
+        """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``."""
+        x = np.array((point.x, point.y, point.z))
+        uv = None
+        if self.uv is not None:
+            try:
+                uv = self._newton(x, *self.uv)
+            except (ArithmeticError, np.linalg.LinAlgError):
+                uv = None
+        if uv is None:
+            uv = self.surface.parameter(point)
+        u, v = self.uv = uv
+        foot = np.array(tuple(self.surface.value(u, v)))
+        normal = np.array(tuple(self.face.normalAt(u, v)))
+        return u, v, foot, normal / np.linalg.norm(normal)
 
 
 def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
@@ -87,7 +128,8 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
     sharp edge.
     """
     first, last = edge.ParameterRange
-    surf_a, surf_b = face_a.Surface, face_b.Surface
+    proj_a, proj_b = _Projector(face_a), _Projector(face_b)
+    surf_a, surf_b = proj_a.surface, proj_b.surface
     gap = angle = dk = 0.0
     smooth = True
     kappa_a, kappa_b, points = [], [], []
@@ -95,8 +137,8 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
         t = first + (last - first) * (k + 0.5) / samples
         point = edge.valueAt(t)
         tangent = _vec(edge.tangentAt(t))
-        ua, va, foot_a, n_a = _foot(face_a, surf_a, point)
-        ub, vb, foot_b, n_b = _foot(face_b, surf_b, point)
+        ua, va, foot_a, n_a = proj_a.foot(point)
+        ub, vb, foot_b, n_b = proj_b.foot(point)
         gap = max(gap, float(np.linalg.norm(foot_a - foot_b)))
         angle = max(angle, math.degrees(math.atan2(np.linalg.norm(_cross(n_a, n_b)),
                                                    float(n_a.dot(n_b)))))

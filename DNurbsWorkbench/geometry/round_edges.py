@@ -26,6 +26,7 @@ from .continuity import shape_seams
 from .edge_kind import edge_shape
 from .end_trim import EndCut
 from .errors import RadiusTooLarge, RoundError
+from .revolved import revolved_source
 from .spine import Spine
 from .topology import element_index, resolve_edges
 
@@ -173,9 +174,13 @@ def _pieces(chain, ext):
     return out
 
 
-def _build_surface(blend, continuity, tol):
+def _build_surface(blend, continuity, tol, shortcuts=True):
     chain = blend.chain
     links = chain.links
+    if shortcuts:
+        turned = revolved_source(blend.source)
+        if turned is not None:
+            blend.source = turned
     ext = [0.0, 0.0] if chain.closed else _extension(blend)
     periodic = chain.closed and len(links) == 1
     for i, lo, hi in _pieces(chain, ext):
@@ -331,11 +336,14 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
     validate : measure every new seam with the independent checker and refuse
         to return a solid that misses the limits (recommended).
     report : optional dict filled with timings and measured seam numbers.
+    shortcuts : (option) on rims of solids of revolution, solve the rolling ball
+        once and turn that section round the axis (default True); False solves
+        every section.
 
     Returns a Part.Solid.  Raises RoundError (a ValueError) naming the edge or
     vertex and the reason when rounding is impossible as asked.
     """
-    unknown = set(options) - {"tolerances"}
+    unknown = set(options) - {"tolerances", "shortcuts"}
     if unknown:
         raise RoundError("unknown option(s): %s" % ", ".join(sorted(unknown)))
     start = time.perf_counter()
@@ -361,7 +369,7 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
         blend.source = ChainSource(chain, radius, fullness, continuity)
         blends.append(blend)
     for blend in blends:
-        _build_surface(blend, continuity, tol)
+        _build_surface(blend, continuity, tol, options.get("shortcuts", True))
         _build_faces(blend)
     built = time.perf_counter()
     solid = _assemble(solid_in, blends)
