@@ -107,7 +107,7 @@ def _surface_curvature(surface, u, v, direction, normal):
 
 
 def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=None,
-                net_builder=closed_form_net, initial=8):
+                net_builder=closed_form_net, initial=8, params=None):
     """Adaptively sampled BlendPatch over [t_lo, t_hi] of the chain parameter.
 
     source : ChainSource (section(s, link) -> SectionEnds, sides(s, link)).
@@ -119,7 +119,9 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
     """
     tol = tol or Tolerances()
     count = max(initial, DEGREE_ALONG + 1)
-    if periodic:
+    if params is not None:
+        params = sorted(float(t) for t in params)
+    elif periodic:
         params = list(t_lo + (t_hi - t_lo) * np.arange(count) / count)
     else:
         params = list(np.linspace(t_lo, t_hi, count))
@@ -152,7 +154,92 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
     report = {"samples": len(params), "gap": worst[0], "angle": worst[1], "r_dk": worst[2]}
     patch = BlendPatch(surface, np.array(params), ends, periodic, flipped, report)
     patch.basis, patch.poles, patch.v_knots, patch.v_degree = basis, poles, v_knots, v_degree
+    patch.link, patch.range = link, (t_lo, t_hi)
     return patch
+
+
+def midpoint_errors(surface, patch, source, continuity):
+    """[(t_mid, (gap, angle, r_dk))] half-way between the patch's samples on ``surface``."""
+    params = list(patch.params) + ([patch.range[1]] if patch.closed else [])
+    out = []
+    for a, b in zip(params[:-1], params[1:]):
+        tm = 0.5 * (a + b)
+        source.section(tm, patch.link)
+        out.append((tm, boundary_errors(surface, tm, source.sides(tm, patch.link), continuity,
+                                        source.radius)))
+    return out
+
+
+def orientation_flipped(surface, patch):
+    """True when s_u x s_v of ``surface`` points into the solid at the patch's start."""
+    e0 = patch.ends[0]
+    t0 = float(patch.params[0])
+    su = vec(surface.getDN(t0, 0.0, 1, 0))
+    sv = vec(surface.getDN(t0, 0.0, 0, 1))
+    return bool(cross(su, sv).dot(e0.n1) < 0)
+
+
+def joined_basis(patches, closed=False):
+    """The along-u basis of ``patches`` joined end to end with C0 joints.
+
+    closed : the last patch ends where the first begins (a closed chain of
+        several edges): the joined basis is periodic, every joint (the start
+        included) a knot of multiplicity ``degree``.
+    Returns a dict: ``knots`` (solver convention: the full vector, or the flat
+    knots of one period), ``occ`` ((knots, mults) for OpenCASCADE), ``degree``,
+    ``periodic``, ``count`` and ``offsets`` (joined index of each patch's first pole).
+    """
+    first = patches[0].basis
+    p = first.degree
+    if len(patches) == 1:
+        b = first
+        solver_knots = list(b.knots[p:p + b.count + 1]) if b.periodic else list(b.knots)
+        return {"knots": solver_knots, "occ": b.occ_knots(), "degree": p,
+                "periodic": b.periodic, "count": b.count, "offsets": [0]}
+    offsets, count = [], 0
+    for patch in patches:
+        offsets.append(count)
+        count += patch.basis.count - 1
+    if closed:
+        knots = []
+        for patch in patches:
+            knots.extend(patch.basis.knots[1:-(p + 1)])     # s_m p times, then the inner knots
+        knots.append(float(patches[-1].basis.knots[-1]))      # the start of the next period
+    else:
+        count += 1
+        knots = list(first.knots[:-1])                        # the joint keeps multiplicity p
+        for i, patch in enumerate(patches[1:]):
+            tail = list(patch.basis.knots[p + 1:])
+            knots.extend(tail if i == len(patches) - 2 else tail[:-1])
+    values, mults = [], []
+    for k in knots:
+        if values and abs(k - values[-1]) <= 1e-14 * max(1.0, abs(k)):
+            mults[-1] += 1
+        else:
+            values.append(float(k))
+            mults.append(1)
+    if closed:
+        mults[-1] = mults[0]
+    return {"knots": [float(k) for k in knots], "occ": (values, mults), "degree": p,
+            "periodic": bool(closed), "count": count, "offsets": offsets}
+
+
+def joined_net(blocks, closed):
+    """Concatenate per-patch nets (count_m, nv, 3) sharing their joint rows."""
+    rows = [blocks[0]] + [b[1:] for b in blocks[1:]]
+    net = np.concatenate(rows, axis=0)
+    return net[:-1] if closed else net
+
+
+def surface_from_net(net, joined, v_occ, v_degree):
+    """Part.BSplineSurface from a net (count, nv, 3) on the joined basis."""
+    uk, um = joined["occ"]
+    vk, vm = v_occ
+    surf = Part.BSplineSurface()
+    rows = [[FreeCAD.Vector(*p) for p in row] for row in net]
+    surf.buildFromPolesMultsKnots(rows, um, vm, uk, vk, joined["periodic"], False,
+                                  joined["degree"], v_degree)
+    return surf
 
 
 def join_patches(patches):

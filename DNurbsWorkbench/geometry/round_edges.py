@@ -19,10 +19,12 @@ import FreeCAD
 import Part
 
 from . import brep_edit
-from .blend_patch import Tolerances, build_patch, join_patches
+from .blend_patch import (Tolerances, build_patch, join_patches, joined_basis, midpoint_errors,
+                          orientation_flipped, surface_from_net)
 from .chain import ChainSource, build_chain
 from .contact import ContactFailure
 from .continuity import shape_seams
+from .dnurbs_blend import V_DEGREE, Shape, relax_blend, section_basis
 from .edge_kind import edge_shape
 from .end_trim import EndCut
 from .errors import RadiusTooLarge, RoundError
@@ -47,6 +49,10 @@ class ChainBlend:
     surface: object = None
     cuts: list = field(default_factory=list)      # (EdgeEnd, EndCut) at open ends
     pieces: list = field(default_factory=list)    # blend faces, one per link
+    vb: object = None                             # the v (across) basis of the D-NURBS net
+    flipped: bool = False
+    net: object = None
+    relax: dict = field(default_factory=dict)
     contacts: list = field(default_factory=list)  # (Part.Edge, face, keep (3,))
 
     @property
@@ -174,7 +180,13 @@ def _pieces(chain, ext):
     return out
 
 
-def _build_surface(blend, continuity, tol, shortcuts=True):
+def _build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape=None):
+    """Sample the sections adaptively, then (method "dnurbs") relax the joined net.
+
+    The closed-form quintic sections decide where to sample; the D-NURBS net on
+    those samples is checked half-way between them again and refined until the
+    relaxed surface, too, meets the tolerances.
+    """
     chain = blend.chain
     links = chain.links
     if shortcuts:
@@ -183,19 +195,54 @@ def _build_surface(blend, continuity, tol, shortcuts=True):
             blend.source = turned
     ext = [0.0, 0.0] if chain.closed else _extension(blend)
     periodic = chain.closed and len(links) == 1
-    for i, lo, hi in _pieces(chain, ext):
+
+    def patch_for(i, lo, hi, params=None):
         try:
-            blend.patches.append(build_patch(blend.source, i, lo, hi, periodic, continuity, tol))
+            return build_patch(blend.source, i, lo, hi, periodic, continuity, tol, params=params)
         except ContactFailure as exc:
             raise RoundError("the rolling ball cannot follow the faces (%s)" % exc,
                              links[i].name) from None
         except ArithmeticError as exc:
             raise RoundError(str(exc), links[i].name) from None
+
+    blend.patches = [patch_for(i, lo, hi) for i, lo, hi in _pieces(chain, ext)]
     for left, right in zip(blend.patches[:-1], blend.patches[1:]):
         if np.abs(left.poles[-1] - right.poles[0]).max() > 1e-9:
             raise RoundError("the faces along the tangent chain change away from its joints; "
                              "such chains are not supported yet", blend.name)
-    blend.surface = join_patches(blend.patches)
+    if method == "closed_form":
+        blend.surface = join_patches(blend.patches)
+        blend.flipped = blend.patches[0].flipped
+        return
+    tol = tol or Tolerances()
+    for _ in range(4):
+        joined = joined_basis(blend.patches, chain.closed and len(blend.patches) > 1)
+        try:
+            net, result = relax_blend(blend.patches, joined, continuity, shape, blend.vb,
+                                      chain.closed)
+        except ArithmeticError as exc:
+            raise RoundError(str(exc), blend.name) from None
+        surface = surface_from_net(net, joined, blend.vb.occ, V_DEGREE)
+        refined, worst = [], [0.0, 0.0, 0.0]
+        for patch in blend.patches:
+            bad = []
+            for tm, errs in midpoint_errors(surface, patch, blend.source, continuity):
+                worst = [max(w, e) for w, e in zip(worst, errs)]
+                if errs[0] > tol.gap or errs[1] > tol.angle or errs[2] > tol.curvature:
+                    bad.append(tm)
+            refined.append(bad)
+        if not any(refined):
+            break
+        blend.patches = [patch_for(p.link, p.range[0], p.range[1], list(p.params) + bad)
+                         if bad else p for p, bad in zip(blend.patches, refined)]
+    else:
+        raise RoundError("the relaxed blend misses the tolerances (gap %.2g mm, angle %.2g rad, "
+                         "r*dk %.2g)" % tuple(worst), blend.name)
+    blend.surface = surface
+    blend.net = net
+    blend.relax = {"steps": result["steps"], "residual": result["residual"],
+                   "gap": worst[0], "angle": worst[1], "r_dk": worst[2]}
+    blend.flipped = orientation_flipped(surface, blend.patches[0])
 
 
 def _isoline_edge(surface, u):
@@ -207,7 +254,7 @@ def _build_faces(blend):
     """Trim the blend at the chain ends, cut it at the joints: one face per link."""
     chain, surface = blend.chain, blend.surface
     face = Part.Face(surface)
-    if blend.patches[0].flipped:
+    if blend.flipped:
         face.reverse()
     pairs = []
     for end, s_end in zip(chain.ends, (0.0, chain.length)):
@@ -320,8 +367,8 @@ def _validate(solid, blends, radius, continuity, samples):
     return worst
 
 
-def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=True,
-                seam_samples=17, report=None, **options):
+def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, tension=0.0,
+                validate=True, seam_samples=17, report=None, **options):
     """Round ``edges`` of the solid ``shape`` with blends of ``radius`` mm.
 
     Parameters
@@ -331,11 +378,18 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
     radius : float, mm; the contact curves are where a rolling ball of this
         radius touches the two faces, as for ``shape.makeFillet(radius, edges)``.
     continuity : "G1" (tangent planes agree) or "G2" (normal curvatures too).
-    fullness : float > 0, the section's tangent length relative to the ball's
-        arc (the shape control; larger is fuller).  Default 0.9.
+    fullness : float > 0, the section's tangent length at the contact curves
+        relative to the ball's arc (larger is fuller).  Default 0.9.
+    tension : float >= 0, membrane stiffness relative to bending in the D-NURBS
+        energy (eq. 15); larger pulls the blend flatter between its fixed rows.
+        Default 0 (a thin plate).
     validate : measure every new seam with the independent checker and refuse
         to return a solid that misses the limits (recommended).
     report : optional dict filled with timings and measured seam numbers.
+    method : (option) "dnurbs" (default): the blend is a D-NURBS patch relaxed to
+        minimal energy under the continuity constraints; "closed_form": the
+        fully determined quintic sections (the relaxation's starting net).
+    poles_across : (option) control points across the blend, >= 6 (default 8).
     shortcuts : (option) on rims of solids of revolution, solve the rolling ball
         once and turn that section round the axis (default True); False solves
         every section.
@@ -343,13 +397,18 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
     Returns a Part.Solid.  Raises RoundError (a ValueError) naming the edge or
     vertex and the reason when rounding is impossible as asked.
     """
-    unknown = set(options) - {"tolerances", "shortcuts"}
+    unknown = set(options) - {"tolerances", "shortcuts", "method", "poles_across"}
     if unknown:
         raise RoundError("unknown option(s): %s" % ", ".join(sorted(unknown)))
     start = time.perf_counter()
     radius = _check_arguments(shape, radius, continuity)
     if not fullness > 0:
         raise RoundError("fullness must be positive, got %r" % (fullness,))
+    if not tension >= 0:
+        raise RoundError("tension must be zero or positive, got %r" % (tension,))
+    method = options.get("method", "dnurbs")
+    if method not in ("dnurbs", "closed_form"):
+        raise RoundError("method must be 'dnurbs' or 'closed_form', got %r" % (method,))
     tol = options.get("tolerances") or Tolerances()
     solid_in = shape.Solids[0]
     named = resolve_edges(solid_in, edges)
@@ -366,10 +425,12 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
             _check_edge_shape(link)
             _radius_limit(link, radius)
         blend = ChainBlend(chain)
+        blend.vb = section_basis(options.get("poles_across", 8))
         blend.source = ChainSource(chain, radius, fullness, continuity)
         blends.append(blend)
     for blend in blends:
-        _build_surface(blend, continuity, tol, options.get("shortcuts", True))
+        _build_surface(blend, continuity, tol, options.get("shortcuts", True),
+                       method, Shape(tension))
         _build_faces(blend)
     built = time.perf_counter()
     solid = _assemble(solid_in, blends)
@@ -380,5 +441,6 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, validate=Tr
             "time_build": built - start, "time_assemble": assembled - built,
             "time_validate": time.perf_counter() - assembled,
             "seams": worst, "samples": [p.report for b in blends for p in b.patches],
+            "relax": [b.relax for b in blends],
         })
     return solid

@@ -1,0 +1,186 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The blend as a D-NURBS patch relaxed to minimal thin-plate-under-tension energy.
+
+The net has ``count`` poles along the spine (u: the sampled parameters of the
+patches joined end to end) and ``nv`` poles across (v in [0, 1], degree 5).
+With the weights frozen the continuity conditions along both contact curves
+are linear in the net, so they are handed to the solver as constraints and its
+reduction p = G q + q0 (paper eq. 21) holds them exactly:
+
+* G0 and G1: the first two rows on each side are fixed -- P0 on the contact
+  curve, P1 - P0 along the face's tangent direction d with |s_v| = fullness x
+  the ball's arc -- both interpolated along u through the sampled sections;
+* G2: the third row too, placed so that n . s_vv = kappa |s_v|^2 (the face's
+  normal curvature across the contact curve; rounding notes, Pegna-Wolter).
+  Fixing the whole row keeps this exact between the samples as well: leaving
+  its tangential part to the energy would let it leak into the normal part
+  wherever the face's normal turns along the contact curve;
+* where patches meet (edges of a tangent chain), the free rows keep the
+  tangent plane continuous across the joint (``_joint_rows``), linear again.
+
+Everything else is free and found by the solver's static equilibrium of eq. (15)
+(``Simulation.relax``).  The densities make the energy the same in both
+directions: with W the section's length (mm per unit v), v' = W v gives
+rigidity (beta11, beta12, beta22) = (1, 2 / W^2, 1 / W^4) and tension
+alpha * (1, 1 / W^2).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.interpolate import BSpline
+
+from .section import hermite_quintic
+from .vec3 import cross, norm
+from .spline_interp import interpolate, interpolation_basis
+
+V_DEGREE = 5
+
+
+@dataclass
+class SectionBasis:
+    """The v basis: degree 5, ``count`` poles, uniform interior knots on [0, 1].
+
+    start, end : (3,) second-derivative coefficients N''_j at v = 0 (j = 0, 1, 2)
+    and at v = 1 (j = count-1, count-2, count-3); first : N'_1(0) = -N'_0(0),
+    last : N'_{count-1}(1).
+    """
+    count: int
+    knots: np.ndarray
+    first: float
+    last: float
+    start: np.ndarray
+    end: np.ndarray
+
+    @property
+    def occ(self):
+        inner = list(np.linspace(0.0, 1.0, self.count - V_DEGREE + 1))
+        mults = [V_DEGREE + 1] + [1] * (len(inner) - 2) + [V_DEGREE + 1]
+        return inner, mults
+
+
+def section_basis(count=8):
+    if count < 6:
+        raise ValueError("a G2 section needs at least 6 poles across")
+    inner = np.linspace(0.0, 1.0, count - V_DEGREE + 1)
+    knots = np.concatenate([[0.0] * V_DEGREE, inner, [1.0] * V_DEGREE])
+
+    def derivative(j, x, nu):
+        coeff = np.zeros(count)
+        coeff[j] = 1.0
+        return float(BSpline(knots, coeff, V_DEGREE)(x, nu=nu))
+
+    start = np.array([derivative(j, 0.0, 2) for j in (0, 1, 2)])
+    end = np.array([derivative(j, 1.0, 2) for j in (count - 1, count - 2, count - 3)])
+    return SectionBasis(count, knots, derivative(1, 0.0, 1), derivative(count - 1, 1.0, 1),
+                        start, end)
+
+
+def section_net(ends, vb, continuity):
+    """(count, 3) poles of the closed-form quintic section in the v basis ``vb``.
+
+    The quintic lies in the spline space, so interpolating it at the Greville
+    abscissae reproduces it exactly.
+    """
+    bezier = hermite_quintic(ends, continuity)
+    greville = np.array([vb.knots[j + 1:j + V_DEGREE + 1].mean() for j in range(vb.count)])
+    from math import comb
+    values = np.array([[comb(5, i) * x ** i * (1 - x) ** (5 - i) for i in range(6)]
+                       for x in greville]) @ bezier
+    basis = interpolation_basis(greville, V_DEGREE)
+    basis.knots = vb.knots
+    return interpolate(basis, greville, values)
+
+
+@dataclass
+class Shape:
+    """The shape controls: fullness lives in the sections; tension here (>= 0)."""
+    tension: float = 0.0
+
+
+def _joint_rows(patches, joined, net, free_rows, closed):
+    """(A, b) keeping the tangent plane continuous across every joint between patches.
+
+    At a joint the section plane is square to the chain's tangent T, and every
+    point of a ball section moves along T as the section moves on (it
+    translates along a line, turns about an arc's axis): the rows' u-steps on
+    both sides are parallel to T, but their lengths differ where a contact
+    curve slows down (a line running into an arc).  So each free row j is held
+    to P_J+1 - P_J and P_J - P_J-1 parallel to T (two equations each, along the
+    two directions square to T): then s_u on both sides lies along T at every
+    v, and the tangent plane T x s_v is the same on both sides.
+    """
+    count, nv = net.shape[:2]
+    offsets = joined["offsets"]
+    pairs = list(zip(range(len(patches) - 1), range(1, len(patches))))
+    if closed and len(patches) > 1:
+        pairs.append((len(patches) - 1, 0))
+    row, col, val = [], [], []
+    r = 0
+    for left, right in pairs:
+        ends = patches[right].ends[0]
+        tangent = cross(ends.n1, ends.d1)
+        tangent /= norm(tangent)
+        square = np.linalg.svd(tangent.reshape(1, 3))[2][1:]     # (2, 3) orthonormal, _|_ T
+        joint = offsets[right] % count
+        for other in ((joint - 1) % count, (joint + 1) % count):
+            for j in free_rows:
+                for e in square:
+                    # e . (P_other - P_joint) = 0
+                    for pole, sign in ((other, 1.0), (joint, -1.0)):
+                        for coord in range(3):
+                            row.append(r)
+                            col.append(4 * (pole * nv + j) + coord)
+                            val.append(sign * e[coord])
+                    r += 1
+    return sp.coo_matrix((val, (row, col)), shape=(r, 4 * count * nv)), np.zeros(r)
+
+
+def fixed_rows(nv, continuity):
+    """Rows of the net held by the continuity conditions (G1: two, G2: three a side)."""
+    k = 3 if continuity == "G2" else 2
+    return tuple(range(k)) + tuple(range(nv - k, nv))
+
+
+def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False):
+    """Relax the joined net of ``patches``; returns (poles (count, nv, 3), relax info).
+
+    patches : BlendPatch list (params, ends, basis) joined end to end (C0 knots
+        held C1 by constraints), or one periodic patch.
+    joined : from ``blend_patch.joined_basis`` (knots in the solver's convention).
+    closed : the patches close up (a closed chain of several edges).
+    """
+    from .. import solver as dn_solver
+    from .blend_patch import joined_net
+    shape = shape or Shape()
+    vb = vb or section_basis()
+    nv = vb.count
+    # the starting net: closed-form sections interpolated along u, patch by patch;
+    # its fixed rows are exactly the continuity data
+    blocks = []
+    for patch in patches:
+        nets = np.array([section_net(e, vb, continuity) for e in patch.ends])
+        blocks.append(interpolate(patch.basis, patch.params, nets))
+    net = joined_net(blocks, closed and len(patches) > 1)
+    count = net.shape[0]
+    model = dn_solver.Surface(net, np.ones((count, nv)), joined["knots"], list(vb.knots),
+                              joined["degree"], V_DEGREE, periodic_u=joined["periodic"])
+    cons = dn_solver.Constraints(model)
+    cons.fix_weights()
+    held = fixed_rows(nv, continuity)
+    cons.fix([i * nv + j for i in range(count) for j in held])
+    free = [j for j in range(nv) if j not in held]
+    if len(patches) > 1 and free:
+        A, b = _joint_rows(patches, joined, net, free, closed)
+        cons.linear(A, b, "tangent-plane continuity across the chain's joints")
+    width = float(np.mean([0.5 * (e.a1 + e.a2) for p in patches for e in p.ends]))
+    material = dn_solver.Material(
+        mass=1.0, damping=1.0,
+        tension=(shape.tension, shape.tension / width ** 2),
+        rigidity=(1.0, 2.0 / width ** 2, 1.0 / width ** 4))
+    sim = dn_solver.Simulation(model, material, cons, dt=1e3, weights="frozen")
+    result = sim.relax(tol=1e-12, max_steps=200)
+    if not result["converged"]:
+        raise ArithmeticError("the blend did not settle (residual %.3g)" % result["residual"])
+    return np.asarray(sim.model.poles).reshape(count, nv, 3), result
