@@ -16,7 +16,7 @@ import FreeCAD
 import Part
 
 from .section import hermite_quintic, section_ends
-from .spline_interp import interpolate, interpolation_basis
+from .spline_interp import compress_knots, interpolate, interpolation_basis
 from .vec3 import vec, cross, norm, angle
 
 DEGREE_ALONG = 5
@@ -211,13 +211,7 @@ def joined_basis(patches, closed=False):
         for i, patch in enumerate(patches[1:]):
             tail = list(patch.basis.knots[p + 1:])
             knots.extend(tail if i == len(patches) - 2 else tail[:-1])
-    values, mults = [], []
-    for k in knots:
-        if values and abs(k - values[-1]) <= 1e-14 * max(1.0, abs(k)):
-            mults[-1] += 1
-        else:
-            values.append(float(k))
-            mults.append(1)
+    values, mults = compress_knots(knots)
     if closed:
         mults[-1] = mults[0]
     return {"knots": [float(k) for k in knots], "occ": (values, mults), "degree": p,

@@ -52,18 +52,19 @@ class SplineBasis:
     def occ_knots(self):
         """(knots, multiplicities) lists in OpenCASCADE's form."""
         p = self.degree
-        if self.periodic:
-            flat = self.knots[p:p + self.count + 1]
+        return compress_knots(self.knots[p:p + self.count + 1] if self.periodic else self.knots)
+
+
+def compress_knots(knots):
+    """(distinct values, multiplicities) of a non-decreasing knot sequence."""
+    values, mults = [], []
+    for k in knots:
+        if values and abs(k - values[-1]) <= 1e-14 * max(1.0, abs(k)):
+            mults[-1] += 1
         else:
-            flat = self.knots
-        values, mults = [], []
-        for k in flat:
-            if values and abs(k - values[-1]) <= 1e-14 * max(1.0, abs(k)):
-                mults[-1] += 1
-            else:
-                values.append(float(k))
-                mults.append(1)
-        return values, mults
+            values.append(float(k))
+            mults.append(1)
+    return values, mults
 
 
 def interpolation_basis(params, degree, periodic=False, period=None):
