@@ -29,26 +29,6 @@ def _setup_paths():
     sys.path.insert(0, ROOT)
 
 
-def _new_faces(original, result):
-    """Faces of ``result`` that do not lie on any face surface of ``original``."""
-    import FreeCAD
-    out = []
-    for face in result.Faces:
-        u0, u1, v0, v1 = face.ParameterRange
-        probe = face.Surface.value(0.5 * (u0 + u1), 0.5 * (v0 + v1))
-        if not face.isPartOfDomain(0.5 * (u0 + u1), 0.5 * (v0 + v1)):
-            probe = face.CenterOfMass
-        on_old = False
-        for old in original.Faces:
-            uv = old.Surface.parameter(FreeCAD.Vector(probe))
-            if old.Surface.value(*uv).distanceToPoint(probe) < 1e-6:
-                on_old = True
-                break
-        if not on_old:
-            out.append(face)
-    return out
-
-
 def _operate(method, case):
     from DNurbsWorkbench.geometry import round_edges
     if method == "occt":
@@ -60,7 +40,7 @@ def _operate(method, case):
 def worker(case_name, method, repeat):
     _setup_paths()
     import Part
-    from tests.geometry.corpus import cases
+    from tests.geometry.corpus import cases, new_faces
     from DNurbsWorkbench.geometry.continuity import shape_seams
     case = {c.name: c for c in cases()}[case_name]
     warm = Part.makeBox(10, 10, 10)
@@ -89,7 +69,7 @@ def worker(case_name, method, repeat):
                         and result.Shells[0].isClosed())
     out["volume"] = result.Volume
     out["removed_volume"] = case.shape.Volume - result.Volume
-    new = _new_faces(case.shape, result)
+    new = new_faces(case.shape, result)
     seams = [s for s in shape_seams(result, new, samples=64, radius=case.radius) if s["smooth"]]
     out["new_faces"] = len(new)
     out["seams"] = len(seams)

@@ -24,6 +24,28 @@ class Case:
     kind: str
 
 
+def interior_point(face):
+    """A point of ``face`` inside its trimmed domain (FreeCAD.Vector)."""
+    u0, u1, v0, v1 = face.ParameterRange
+    for fu in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
+        for fv in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
+            u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
+            if face.isPartOfDomain(u, v):
+                return face.Surface.value(u, v)
+    raise LookupError("no interior point found")
+
+
+def new_faces(original, result):
+    """Faces of ``result`` that lie on no face surface of ``original`` (the blends)."""
+    out = []
+    for face in result.Faces:
+        probe = interior_point(face)
+        if all(old.Surface.value(*old.Surface.parameter(probe)).distanceToPoint(probe) > 1e-6
+               for old in original.Faces):
+            out.append(face)
+    return out
+
+
 def edges_where(shape, predicate, what):
     """Names ("EdgeN") of the edges of ``shape`` for which ``predicate(edge)`` holds."""
     out = ["Edge%d" % (i + 1) for i, e in enumerate(shape.Edges) if predicate(e)]
