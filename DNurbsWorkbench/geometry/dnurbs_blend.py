@@ -143,13 +143,18 @@ def fixed_rows(nv, continuity):
     return tuple(range(k)) + tuple(range(nv - k, nv))
 
 
-def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False):
-    """Relax the joined net of ``patches``; returns (poles (count, nv, 3), relax info).
+def blend_material(width, tension=0.0):
+    """Thin plate under tension, the same in both directions for sections W mm long."""
+    from .. import solver as dn_solver
+    return dn_solver.Material(mass=1.0, damping=1.0,
+                              tension=(tension, tension / width ** 2),
+                              rigidity=(1.0, 2.0 / width ** 2, 1.0 / width ** 4))
 
-    patches : BlendPatch list (params, ends, basis) joined end to end (C0 knots
-        held C1 by constraints), or one periodic patch.
-    joined : from ``blend_patch.joined_basis`` (knots in the solver's convention).
-    closed : the patches close up (a closed chain of several edges).
+
+def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False):
+    """The D-NURBS model, its constraints and material for ``patches``.
+
+    Returns (model, constraints, material, start net (count, nv, 3)).
     """
     from .. import solver as dn_solver
     from .blend_patch import joined_net
@@ -175,12 +180,21 @@ def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False):
         A, b = _joint_rows(patches, joined, net, free, closed)
         cons.linear(A, b, "tangent-plane continuity across the chain's joints")
     width = float(np.mean([0.5 * (e.a1 + e.a2) for p in patches for e in p.ends]))
-    material = dn_solver.Material(
-        mass=1.0, damping=1.0,
-        tension=(shape.tension, shape.tension / width ** 2),
-        rigidity=(1.0, 2.0 / width ** 2, 1.0 / width ** 4))
+    return model, cons, blend_material(width, shape.tension), net
+
+
+def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False):
+    """Relax the joined net of ``patches``; returns (poles (count, nv, 3), relax info).
+
+    patches : BlendPatch list (params, ends, basis) joined end to end (C0 knots,
+        tangent planes kept continuous by constraints), or one periodic patch.
+    joined : from ``blend_patch.joined_basis`` (knots in the solver's convention).
+    closed : the patches close up (a closed chain of several edges).
+    """
+    from .. import solver as dn_solver
+    model, cons, material, net = blend_system(patches, joined, continuity, shape, vb, closed)
     sim = dn_solver.Simulation(model, material, cons, dt=1e3, weights="frozen")
     result = sim.relax(tol=1e-12, max_steps=200)
     if not result["converged"]:
         raise ArithmeticError("the blend did not settle (residual %.3g)" % result["residual"])
-    return np.asarray(sim.model.poles).reshape(count, nv, 3), result
+    return np.asarray(sim.model.poles).reshape(net.shape), result

@@ -72,6 +72,17 @@ class OrientedSurface:
         second = a * a * suu.dot(n) + 2 * a * b * suv.dot(n) + b * b * svv.dot(n)
         return second / first
 
+    def principal_curvatures(self, u, v):
+        """(kappa_min, kappa_max) with the outward normal's sign (1/mm)."""
+        su, sv, suu, suv, svv = self.derivatives(u, v)
+        normal_vec = cross(su, sv)
+        n = self.sign * normal_vec / norm(normal_vec)
+        first = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
+        second = np.array([[suu.dot(n), suv.dot(n)], [suv.dot(n), svv.dot(n)]])
+        # the shape operator I^-1 II has the principal curvatures as eigenvalues
+        values = np.linalg.eigvals(np.linalg.solve(first, second)).real
+        return float(values.min()), float(values.max())
+
     def parameter(self, point, tol=1e-13, max_iter=12):
         """(u, v) of the orthogonal projection of ``point`` (3,) onto the surface.
 

@@ -117,14 +117,24 @@ def _inside(face, surf, point, tol):
 
 
 def _fits(edge, faces, radius, probes):
-    """True when the rolling ball of ``radius`` touches both faces inside them."""
+    """True when the rolling ball of ``radius`` touches both faces inside them.
+
+    Also where a face curves round the ball (a hole's wall, a convex cylinder
+    seen from inside the material) the ball must be smaller than the face's
+    radius of curvature there: the offset surface S - side r n stays regular
+    while 1 + side r kappa > 0 for both principal curvatures kappa.
+    """
     spine = Spine(edge, faces[0], faces[1], radius)
     try:
         for t in probes:
             ball = spine.contact(t)
-            if not (_inside(faces[0], spine.s1, ball.p1, 0) and
-                    _inside(faces[1], spine.s2, ball.p2, 0)):
-                return False
+            for face, surf, p, uv in ((faces[0], spine.s1, ball.p1, ball.uv1),
+                                      (faces[1], spine.s2, ball.p2, ball.uv2)):
+                if not _inside(face, surf, p, 0):
+                    return False
+                if min(1.0 + spine.side * radius * k
+                       for k in surf.principal_curvatures(*uv)) < 1e-6:
+                    return False
     except ContactFailure:
         return False
     return True
@@ -303,6 +313,33 @@ def _build_faces(blend):
     blend.pieces = pieces
 
 
+def _check_overlaps(shape, blends):
+    """Refuse blends whose contact curves cross on a face they share."""
+    placed = []
+    for b in blends:
+        for edge, face, _ in b.contacts:
+            for other, other_face, other_blend in placed:
+                if other_blend is b or not face.isSame(other_face):
+                    continue
+                if edge.distToShape(other)[0] < 1e-6:
+                    index = element_index(shape, face, "Faces")
+                    raise RoundError("the blends of %s and %s overlap on Face%d; use a smaller "
+                                     "radius" % (other_blend.name, b.name, index + 1))
+            placed.append((edge, face, b))
+
+
+def _explain_shared(shape, blends, error):
+    """A clearer error when the failing blends share a face (they likely overlap)."""
+    for i, a in enumerate(blends):
+        for b in blends[i + 1:]:
+            for _, fa, _ in a.contacts:
+                if any(fa.isSame(fb) for _, fb, _ in b.contacts):
+                    index = element_index(shape, fa, "Faces")
+                    return RoundError("the blends of %s and %s overlap or touch on Face%d (%s); "
+                                      "use a smaller radius" % (a.name, b.name, index + 1, error))
+    return error
+
+
 def _assemble(shape, blends):
     pairs = [(brep_edit.left_oriented(edge, face, keep), face)
              for b in blends for edge, face, keep in b.contacts]
@@ -433,7 +470,11 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=0.9, tension=0.0
                        method, Shape(tension))
         _build_faces(blend)
     built = time.perf_counter()
-    solid = _assemble(solid_in, blends)
+    _check_overlaps(solid_in, blends)
+    try:
+        solid = _assemble(solid_in, blends)
+    except RoundError as exc:
+        raise _explain_shared(solid_in, blends, exc) from None
     assembled = time.perf_counter()
     worst = _validate(solid, blends, radius, continuity, seam_samples) if validate else None
     if report is not None:
