@@ -33,7 +33,7 @@ from scipy.interpolate import BSpline
 
 from .section import hermite_quintic
 from .vec3 import cross, norm
-from .spline_interp import interpolate, interpolation_basis
+from .spline_interp import interpolate
 
 V_DEGREE = 5
 
@@ -77,20 +77,24 @@ def section_basis(count=8):
                         start, end)
 
 
-def section_net(ends, vb, continuity):
-    """(count, 3) poles of the closed-form quintic section in the v basis ``vb``.
+def bezier_to_basis(vb):
+    """(count, 6) matrix taking quintic Bezier poles on [0, 1] to poles in ``vb``.
 
     The quintic lies in the spline space, so interpolating it at the Greville
     abscissae reproduces it exactly.
     """
-    bezier = hermite_quintic(ends, continuity)
-    greville = np.array([vb.knots[j + 1:j + V_DEGREE + 1].mean() for j in range(vb.count)])
     from math import comb
-    values = np.array([[comb(5, i) * x ** i * (1 - x) ** (5 - i) for i in range(6)]
-                       for x in greville]) @ bezier
-    basis = interpolation_basis(greville, V_DEGREE)
-    basis.knots = vb.knots
-    return interpolate(basis, greville, values)
+    greville = np.array([vb.knots[j + 1:j + V_DEGREE + 1].mean() for j in range(vb.count)])
+    bernstein = np.array([[comb(5, i) * x ** i * (1 - x) ** (5 - i) for i in range(6)]
+                          for x in greville])                     # (count, 6)
+    colloc = BSpline.design_matrix(greville, vb.knots, V_DEGREE).toarray()
+    return np.linalg.solve(colloc, bernstein)
+
+
+def section_nets(ends_list, vb, continuity):
+    """(N, count, 3) poles of the closed-form quintic sections in the v basis ``vb``."""
+    bezier = np.array([hermite_quintic(e, continuity) for e in ends_list])   # (N, 6, 3)
+    return np.einsum("jk,nkc->njc", bezier_to_basis(vb), bezier)
 
 
 @dataclass
@@ -143,6 +147,19 @@ def fixed_rows(nv, continuity):
     return tuple(range(k)) + tuple(range(nv - k, nv))
 
 
+def _fix_rows(cons, net, rows):
+    """Hold the x, y, z of every pole in ``rows`` where ``net`` has it: one linear block
+    (the same as Constraints.fix, which adds one row at a time)."""
+    count, nv = net.shape[:2]
+    poles = np.array([i * nv + j for i in range(count) for j in rows])
+    dofs = (4 * poles[:, None] + np.arange(3)[None, :]).ravel()
+    values = net.reshape(-1, 3)[poles].ravel()
+    A = sp.coo_matrix((np.ones(dofs.size), (np.arange(dofs.size), dofs)),
+                      shape=(dofs.size, 4 * count * nv))
+    cons.linear(A, -values, "position, tangent-plane%s rows along the contact curves"
+                % (" and curvature" if len(rows) > 4 else ""))
+
+
 def blend_material(width, tension=0.0):
     """Thin plate under tension, the same in both directions for sections W mm long."""
     from .. import solver as dn_solver
@@ -165,8 +182,8 @@ def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False)
     # its fixed rows are exactly the continuity data
     blocks = []
     for patch in patches:
-        nets = np.array([section_net(e, vb, continuity) for e in patch.ends])
-        blocks.append(interpolate(patch.basis, patch.params, nets))
+        blocks.append(interpolate(patch.basis, patch.params,
+                                  section_nets(patch.ends, vb, continuity)))
     net = joined_net(blocks, closed and len(patches) > 1)
     count = net.shape[0]
     model = dn_solver.Surface(net, np.ones((count, nv)), joined["knots"], list(vb.knots),
@@ -174,7 +191,7 @@ def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False)
     cons = dn_solver.Constraints(model)
     cons.fix_weights()
     held = fixed_rows(nv, continuity)
-    cons.fix([i * nv + j for i in range(count) for j in held])
+    _fix_rows(cons, net, held)
     free = [j for j in range(nv) if j not in held]
     if len(patches) > 1 and free:
         A, b = _joint_rows(patches, joined, net, free, closed)
