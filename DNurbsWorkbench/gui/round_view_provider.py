@@ -15,7 +15,14 @@ class ViewProviderDNurbsRound(ViewProviderDNurbs):
 
     def task_panel(self, obj):
         from .round_panel import RoundTaskPanel
-        return RoundTaskPanel(obj)
+        self.panel = RoundTaskPanel(obj)     # kept for tests and macros; not saved
+        return self.panel
+
+    def unsetEdit(self, vobj, mode=0):
+        panel = getattr(self, "panel", None)
+        if panel is not None:
+            panel.cleanup()
+        return super().unsetEdit(vobj, mode)
 
     def onDelete(self, vobj, subelements):
         base = getattr(vobj.Object, "Base", None)

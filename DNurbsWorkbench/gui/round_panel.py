@@ -1,0 +1,175 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Task panel of the rounding feature: edges picked in the 3D view, radius, continuity,
+shape; Preview recomputes.
+
+While the panel is open the base solid is shown so that its edges can be picked:
+clicking an edge of the base adds it to the list (clicking it again removes it).
+The panel works inside one document transaction (the creating command's, or its
+own): Preview and OK write the changed properties through FreeCADGui.doCommand
+(recorded in macros) and recompute; OK commits, Cancel aborts, which restores the
+feature as it was (or removes a feature the command has just created).
+"""
+
+import FreeCADGui
+from PySide2 import QtWidgets
+
+from ..features.round import CONTINUITIES
+from .feature_command import object_source
+from .messages import show_error
+
+TITLE = "Round"
+
+
+class _EdgePicker:
+    """Selection observer: a click on an edge of the base toggles it in the panel."""
+
+    def __init__(self, panel):
+        self.panel = panel
+
+    def addSelection(self, doc_name, obj_name, sub_name, point):
+        try:
+            base = self.panel.obj.Base
+        except ReferenceError:              # the feature is gone (undo, closed document)
+            self.panel.cleanup()
+            return
+        if base is None or obj_name != base.Name or not sub_name.startswith("Edge"):
+            return
+        self.panel.toggle_edge(sub_name)
+
+
+class RoundTaskPanel:
+    """Edits one DNurbsRound feature; FreeCAD shows ``self.form`` in the task view."""
+
+    def __init__(self, obj):
+        self.obj = obj
+        self.doc = obj.Document
+        if not self.doc.HasPendingTransaction:
+            self.doc.openTransaction("Edit Round")
+        self.form = QtWidgets.QWidget()
+        self.form.setWindowTitle(TITLE)
+        layout = QtWidgets.QVBoxLayout(self.form)
+        layout.addWidget(self._edges_box())
+        layout.addWidget(self._round_box())
+        self.status = QtWidgets.QLabel(obj.Status)
+        self.status.setWordWrap(True)
+        layout.addWidget(self.status)
+        preview = QtWidgets.QPushButton("Preview")
+        preview.clicked.connect(self.apply)
+        layout.addWidget(preview)
+        self._show_base(True)
+        self.picker = _EdgePicker(self)
+        FreeCADGui.Selection.addObserver(self.picker)
+
+    # --- widgets ----------------------------------------------------------------
+    def _edges_box(self):
+        box = QtWidgets.QGroupBox("Edges (click edges of the base to add or remove them)")
+        layout = QtWidgets.QVBoxLayout(box)
+        self.edges = QtWidgets.QListWidget()
+        self.edges.addItems(list(self.obj.Edges))
+        layout.addWidget(self.edges)
+        remove = QtWidgets.QPushButton("Remove selected")
+        remove.clicked.connect(self.remove_selected_edges)
+        layout.addWidget(remove)
+        return box
+
+    def _round_box(self):
+        box = QtWidgets.QGroupBox("Blend")
+        form = QtWidgets.QFormLayout(box)
+        self.radius = QtWidgets.QDoubleSpinBox()
+        self.radius.setDecimals(4)
+        self.radius.setRange(1e-4, 1e6)
+        self.radius.setSuffix(" mm")
+        self.radius.setValue(float(self.obj.Radius))
+        self.radius.setToolTip(self.obj.getDocumentationOfProperty("Radius"))
+        form.addRow("Radius", self.radius)
+        self.continuity = QtWidgets.QComboBox()
+        self.continuity.addItems(CONTINUITIES)
+        self.continuity.setCurrentText(self.obj.Continuity)
+        self.continuity.setToolTip(self.obj.getDocumentationOfProperty("Continuity"))
+        form.addRow("Continuity", self.continuity)
+        self.fullness = QtWidgets.QDoubleSpinBox()
+        self.fullness.setRange(0.1, 3.0)
+        self.fullness.setSingleStep(0.05)
+        self.fullness.setValue(float(self.obj.Fullness))
+        self.fullness.setToolTip(self.obj.getDocumentationOfProperty("Fullness"))
+        form.addRow("Fullness", self.fullness)
+        return box
+
+    # --- edges --------------------------------------------------------------------
+    def edge_names(self):
+        return [self.edges.item(i).text() for i in range(self.edges.count())]
+
+    def toggle_edge(self, name):
+        names = self.edge_names()
+        if name in names:
+            self.edges.takeItem(names.index(name))
+        else:
+            self.edges.addItem(name)
+
+    def remove_selected_edges(self):
+        for item in self.edges.selectedItems():
+            self.edges.takeItem(self.edges.row(item))
+
+    def _show_base(self, visible):
+        base = self.obj.Base
+        if base is not None and getattr(base, "ViewObject", None) is not None:
+            base.ViewObject.Visibility = visible
+
+    # --- writing back ---------------------------------------------------------------
+    def changed_assignments(self):
+        """Python assignments (source text) for every property the form changed."""
+        values = {"Edges": self.edge_names(), "Radius": self.radius.value(),
+                  "Continuity": self.continuity.currentText(),
+                  "Fullness": self.fullness.value()}
+        out = []
+        for name, value in values.items():
+            current = getattr(self.obj, name)
+            current = float(current) if name == "Radius" else current
+            if name == "Edges":
+                current = list(current)
+            if value != current:
+                out.append(f"obj.{name} = {value!r}")
+        return out
+
+    def apply(self):
+        """Write the changes and recompute; True when the feature recomputed cleanly."""
+        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
+        for line in self.changed_assignments():
+            FreeCADGui.doCommand(line)
+        FreeCADGui.doCommand("obj.Document.recompute()")
+        self.status.setText(self.obj.Status)
+        return self.obj.isValid()
+
+    def cleanup(self):
+        """Stop listening to the selection (idempotent; also when FreeCAD closes the panel)."""
+        if self.picker is not None:
+            FreeCADGui.Selection.removeObserver(self.picker)
+            self.picker = None
+
+    def _close(self):
+        self.cleanup()
+        self._show_base(False)
+        FreeCADGui.ActiveDocument.resetEdit()
+
+    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
+    def accept(self):
+        if not self.apply():
+            show_error(TITLE, self.obj.Status or self.obj.getStatusString())
+            return False
+        self.doc.commitTransaction()
+        self._close()
+        return True
+
+    def reject(self):
+        self.cleanup()
+        base = self.obj.Base
+        self.doc.abortTransaction()  # also removes a feature the command has just made
+        if base is not None and getattr(base, "ViewObject", None) is not None:
+            base.ViewObject.Visibility = not any(
+                getattr(o, "Base", None) is base for o in self.doc.Objects
+                if type(getattr(o, "Proxy", None)).__name__ == "DNurbsRound")
+        FreeCADGui.ActiveDocument.resetEdit()
+        return True
+
+    def getStandardButtons(self):
+        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel
