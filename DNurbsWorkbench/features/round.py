@@ -32,7 +32,7 @@ PROPERTIES = (
      "G1: tangent planes only", "G2"),
     ("App::PropertyFloatConstraint", "Fullness", "Shape",
      "Tangent length of the blend at the contact curves, relative to the ball's arc "
-     "(larger is fuller)", (0.9, 0.1, 3.0, 0.05)),
+     "(larger is fuller)", (1.0, 0.1, 3.0, 0.05)),
     ("App::PropertyFloat", "Tension", "Shape",
      "Membrane stiffness relative to bending in the blend's energy (0: a thin plate; "
      "larger pulls the blend flatter)", 0.0),

@@ -20,7 +20,7 @@ import math
 import numpy as np
 import Part
 
-__all__ = ["seam_continuity", "shape_seams", "normal_curvature"]
+__all__ = ["seam_continuity", "shape_seams", "normal_curvature", "new_faces"]
 
 # Normals further apart than 1 degree anywhere: a sharp edge, curvature not compared.
 _SMOOTH_COS = math.cos(math.radians(1.0))
@@ -206,3 +206,28 @@ def shape_seams(shape, faces, samples=64, radius=None):
             results.append(result)
     return results
 
+
+def interior_point(face):
+    """A point of ``face`` inside its trimmed domain (FreeCAD.Vector)."""
+    u0, u1, v0, v1 = face.ParameterRange
+    for fu in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
+        for fv in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
+            u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
+            if face.isPartOfDomain(u, v):
+                return face.Surface.value(u, v)
+    raise LookupError("no interior point found")
+
+
+def new_faces(original, result):
+    """Faces of ``result`` that lie on no face surface of ``original`` (the blends).
+
+    Works for any operation (ours, Part Fillet): a face is new when a point inside
+    it is off every original face's surface.
+    """
+    out = []
+    for face in result.Faces:
+        probe = interior_point(face)
+        if all(old.Surface.value(*old.Surface.parameter(probe)).distanceToPoint(probe) > 1e-6
+               for old in original.Faces):
+            out.append(face)
+    return out

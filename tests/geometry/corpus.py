@@ -11,6 +11,8 @@ import math
 import FreeCAD
 import Part
 
+from DNurbsWorkbench.geometry.continuity import new_faces  # noqa: F401  (re-exported)
+
 V = FreeCAD.Vector
 
 
@@ -22,28 +24,6 @@ class Case:
     edges: list
     radius: float
     kind: str
-
-
-def interior_point(face):
-    """A point of ``face`` inside its trimmed domain (FreeCAD.Vector)."""
-    u0, u1, v0, v1 = face.ParameterRange
-    for fu in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
-        for fv in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
-            u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
-            if face.isPartOfDomain(u, v):
-                return face.Surface.value(u, v)
-    raise LookupError("no interior point found")
-
-
-def new_faces(original, result):
-    """Faces of ``result`` that lie on no face surface of ``original`` (the blends)."""
-    out = []
-    for face in result.Faces:
-        probe = interior_point(face)
-        if all(old.Surface.value(*old.Surface.parameter(probe)).distanceToPoint(probe) > 1e-6
-               for old in original.Faces):
-            out.append(face)
-    return out
 
 
 def edges_where(shape, predicate, what):
@@ -151,12 +131,36 @@ def cases():
     vase = revolved_vase()
     out.append(Case("revolution_rim", vase, circle_edges(vase, 12.0, vase_top_radius()), 1.0,
                     "plane / surface of revolution, closed"))
+    bracket = build_round_bracket()
+    out.append(Case("bracket", bracket, bracket_edges(bracket), 2.5,
+                    "five separate edges: concave/convex lines and circles"))
     dome = Part.makeBox(30, 30, 4, V(-15, -15, -4)).fuse(
         Part.makeSphere(8, V(0, 0, -3))).removeSplitter()
     ring = math.sqrt(8 ** 2 - 3 ** 2)
     out.append(Case("sphere_on_plate", dome, circle_edges(dome, 0.0, ring), 1.5,
                     "plane / sphere concave closed"))
     return out
+
+
+def build_round_bracket():
+    """The rounding sample part (resources/samples/round_bracket.brep): an L bracket
+    60 x 40 mm with a 6 mm plate and wall, a boss (r 7, 8 high) on the plate and a
+    hole (r 5) through the wall."""
+    plate = Part.makeBox(60, 40, 6)
+    wall = Part.makeBox(6, 40, 40)
+    boss = Part.makeCylinder(7, 8, V(38, 20, 6))
+    hole = Part.makeCylinder(5, 6, V(0, 20, 26), V(1, 0, 0))
+    return plate.fuse([wall, boss]).removeSplitter().cut(hole).removeSplitter()
+
+
+def bracket_edges(shape):
+    """The bracket's edges to round: the inner (concave) and outer (convex) corner of
+    the L, the boss's base (concave) and top rim (convex), the hole's inner rim."""
+    hole_rim = edges_where(shape, lambda e: not e.Degenerated and e.isClosed() and
+                           hasattr(e.Curve, "Radius") and abs(e.Curve.Radius - 5) < 1e-9 and
+                           abs(e.CenterOfMass.x - 6) < 1e-9, "hole rim")
+    return (edges_near(shape, V(6, 20, 6)) + edges_near(shape, V(0, 20, 0)) +
+            circle_edges(shape, 6, 7) + circle_edges(shape, 14, 7) + hole_rim)
 
 
 def _top_profile(height_mid):

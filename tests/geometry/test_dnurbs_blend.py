@@ -45,21 +45,22 @@ class TestRelaxedNet(unittest.TestCase):
         self.cases = {c.name: c for c in corpus.cases()}
 
     def systems(self, continuity):
+        """(name, relaxed net, start net, G, q0, K) for each case."""
         for name in self.names:
             chain, patches = _patches(self.cases[name], continuity)
             closed = chain.closed and len(patches) > 1
             joined = joined_basis(patches, closed)
-            yield name, patches, joined, closed
+            relaxed, _ = relax_blend(patches, joined, continuity, closed=closed)
+            model, cons, material, start = blend_system(patches, joined, continuity,
+                                                        closed=closed)
+            G, q0 = cons.reduce(weights="frozen")
+            K = solver.matrices(model, material, weights="frozen")[2]
+            yield name, relaxed, start, G, q0, K
 
     def test_matches_independent_static_solve(self):
         for continuity in ("G1", "G2"):
-            for name, patches, joined, closed in self.systems(continuity):
+            for name, relaxed, start, G, q0, K in self.systems(continuity):
                 with self.subTest(case=name, continuity=continuity):
-                    relaxed, info = relax_blend(patches, joined, continuity, closed=closed)
-                    model, cons, material, start = blend_system(patches, joined, continuity,
-                                                                closed=closed)
-                    G, q0 = cons.reduce(weights="frozen")
-                    K = solver.matrices(model, material, weights="frozen")[2]
                     # minimise 1/2 p^T K p over p = G q + q0: G^T K G q = -G^T K q0 (eq. 21)
                     q = spla.spsolve((G.T @ K @ G).tocsc(), -(G.T @ (K @ q0)))
                     direct = (G @ q + q0).reshape(-1, 4)[:, :3].reshape(relaxed.shape)
@@ -69,18 +70,13 @@ class TestRelaxedNet(unittest.TestCase):
     def test_constraints_and_minimality(self):
         rng = np.random.default_rng(7)
         for continuity in ("G1", "G2"):
-            for name, patches, joined, closed in self.systems(continuity):
+            for name, relaxed, start, G, q0, K in self.systems(continuity):
                 with self.subTest(case=name, continuity=continuity):
-                    relaxed, _ = relax_blend(patches, joined, continuity, closed=closed)
-                    model, cons, material, start = blend_system(patches, joined, continuity,
-                                                                closed=closed)
                     nv = start.shape[1]
                     held = list(fixed_rows(nv, continuity))
                     # the continuity rows are exactly the data
                     self.assertLess(np.abs(relaxed[:, held] - start[:, held]).max(), 1e-12 *
                                     np.abs(start).max())
-                    G, q0 = cons.reduce(weights="frozen")
-                    K = solver.matrices(model, material, weights="frozen")[2]
                     p = _flat(relaxed)
                     e_min = _energy(K, p)
                     self.assertLessEqual(e_min, _energy(K, _flat(start)) * (1 + 1e-12))

@@ -15,7 +15,8 @@ from tests.geometry import corpus
 GAP = 1e-7          # mm
 ANGLE = 1e-4        # degrees
 R_DK = 1e-3         # radius x |normal-curvature jump|, G2
-# the D-NURBS section is a little fuller or flatter than the ball's arc
+# the D-NURBS section is a little fuller or flatter than the ball's arc (at the
+# default fullness 0.87-1.02 of Part Fillet's removed volume on planar wedges)
 VOLUME_BAND = (0.8, 1.25)
 
 
