@@ -8,6 +8,9 @@ Every (case, method) runs in its own subprocess (OpenCASCADE can crash), timed
 inside it around the rounding call only (best of N repeats, after a warm-up on
 a small box).  Each result is measured with the independent seam checker
 (DNurbsWorkbench.geometry.continuity) on the faces the operation created.
+``r_dk`` is the worst radius x curvature jump where a new face meets an old one;
+``r_dk_joint`` where two new faces meet (tangent-chain joints, G1 only: the
+chain's faces themselves jump in curvature there).
 Prints the JSON and writes bench/results/round_vs_occt.{json,md}.
 """
 
@@ -71,12 +74,21 @@ def worker(case_name, method, repeat):
     out["removed_volume"] = case.shape.Volume - result.Volume
     new = new_faces(case.shape, result)
     seams = [s for s in shape_seams(result, new, samples=64, radius=case.radius) if s["smooth"]]
+    faces = result.Faces
+
+    def between_new_faces(seam):      # a joint of a tangent chain (blend meets blend)
+        return all(any(faces[i - 1].isSame(f) for f in new) for i in seam["faces"])
+    contact = [s for s in seams if not between_new_faces(s)]
+    joints = [s for s in seams if between_new_faces(s)]
     out["new_faces"] = len(new)
     out["seams"] = len(seams)
     if seams:
         out["gap"] = max(s["gap"] for s in seams)
         out["angle"] = max(s["angle"] for s in seams)
-        out["r_dk"] = max(s["r_dk"] for s in seams)
+    if contact:
+        out["r_dk"] = max(s["r_dk"] for s in contact)
+    if joints:
+        out["r_dk_joint"] = max(s["r_dk"] for s in joints)
     try:
         path = os.path.join(ROOT, "bench", "results", "tmp_%s_%s.step" % (case_name, method))
         result.exportStep(path)
@@ -107,17 +119,18 @@ def _fmt(value, spec):
 
 
 def markdown(rows):
-    lines = ["| case | method | ok | valid | gap mm | angle deg | r*dk | removed mm^3 | time s | x OCCT |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| case | method | ok | valid | gap mm | angle deg | r*dk | r*dk joints | removed mm^3 "
+             "| time s | x OCCT |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     occt = {r["case"]: r.get("time") for r in rows if r["method"] == "occt"}
     for r in rows:
         ratio = None
         if r.get("time") and occt.get(r["case"]):
             ratio = r["time"] / occt[r["case"]]
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["case"], r["method"], "yes" if r.get("success") else "NO: " + r.get("error", "")[:60],
             {True: "yes", False: "NO"}.get(r.get("valid"), ""), _fmt(r.get("gap"), ".1e"),
-            _fmt(r.get("angle"), ".1e"), _fmt(r.get("r_dk"), ".3g"),
+            _fmt(r.get("angle"), ".1e"), _fmt(r.get("r_dk"), ".3g"), _fmt(r.get("r_dk_joint"), ".3g"),
             _fmt(r.get("removed_volume"), ".3f"), _fmt(r.get("time"), ".4f"), _fmt(ratio, ".1f")))
     return "\n".join(lines)
 

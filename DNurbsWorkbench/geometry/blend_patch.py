@@ -24,7 +24,7 @@ DEGREE_ALONG = 5
 
 @dataclass
 class Tolerances:
-    gap: float = 1e-8          # mm, blend boundary to face
+    gap: float = 3e-8          # mm, blend boundary to face (a third of the 1e-7 mm limit)
     angle: float = 1e-7        # rad, blend normal to face normal
     curvature: float = 2e-4    # radius * |normal-curvature jump| (G2 only)
     max_samples: int = 400
@@ -119,6 +119,7 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
     """
     tol = tol or Tolerances()
     count = max(initial, DEGREE_ALONG + 1)
+    uniform = params is None                 # free to re-sample the whole range
     if params is not None:
         params = sorted(float(t) for t in params)
     elif periodic:
@@ -143,6 +144,16 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
                 new.append(tm)
         if not new:
             break
+        if uniform and len(new) > 0.75 * (len(bounded) - 1):
+            # too coarse nearly everywhere: the interpolation error falls like h^6,
+            # so jump to the uniform count that should do, instead of halving again
+            ratio = max(worst[0] / tol.gap, worst[1] / tol.angle,
+                        worst[2] / tol.curvature if continuity == "G2" else 0.0)
+            count = int(math.ceil(1.15 * len(params) * ratio ** (1.0 / 6.0)))
+            if count > 2 * len(params) and count <= tol.max_samples:
+                params = (list(t_lo + (t_hi - t_lo) * np.arange(count) / count) if periodic
+                          else list(np.linspace(t_lo, t_hi, count)))
+                continue
         if len(params) + len(new) > tol.max_samples:
             raise ArithmeticError("blend needs more than %d sections (worst gap %.2g mm, "
                                   "angle %.2g rad, r*dk %.2g)" % ((tol.max_samples,) + tuple(worst)))

@@ -23,17 +23,26 @@ from .vec3 import vec, cross
 
 
 
+def uv_on_face(face, edge, t):
+    """(u, v) of ``edge``'s point at parameter t on ``face``: from the edge's curve on
+    the face when it has one (exact and cheap), else by projection."""
+    on_face = face.curveOnSurface(edge)
+    if on_face is not None:
+        point = on_face[0].value(t)
+        return point.x, point.y
+    return face.Surface.parameter(edge.valueAt(t))
+
+
 def left_oriented(edge, face, keep):
     """``edge`` or its reverse, so that ``face``'s part on its left lies along ``keep``.
 
     keep : (3,) a direction, at the edge's middle, pointing into the part to keep.
     """
     t = 0.5 * (edge.FirstParameter + edge.LastParameter)
-    point = edge.valueAt(t)
     tangent = vec(edge.tangentAt(t))
     if edge.Orientation == "Reversed":
         tangent = -tangent
-    u, v = face.Surface.parameter(point)
+    u, v = uv_on_face(face, edge, t)
     left = cross(vec(face.normalAt(u, v)), tangent)
     return edge if left.dot(keep) > 0 else edge.reversed()
 

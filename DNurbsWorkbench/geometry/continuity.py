@@ -72,23 +72,53 @@ class _Projector:
         self.uv = None
 
     def _newton(self, x, u, v):
+        """Foot point by Gauss-Newton on |S(u, v) - x|^2 from (u, v), each step kept only
+        while the distance falls (so it ends at a minimum, never at a saddle).  The
+        sampled points lie on the surface, so the residual vanishes at the solution
+        and the iteration converges quadratically."""
         s = self.surface
-        for _ in range(8):
-            r = np.array(tuple(s.value(u, v))) - x
+
+        def residual(uu, vv):
+            return np.array(tuple(s.value(uu, vv))) - x
+
+        r = residual(u, v)
+        dist = r.dot(r)
+        for _ in range(30):
             su = np.array(tuple(s.getDN(u, v, 1, 0)))
             sv = np.array(tuple(s.getDN(u, v, 0, 1)))
-            suu = np.array(tuple(s.getDN(u, v, 2, 0)))
-            suv = np.array(tuple(s.getDN(u, v, 1, 1)))
-            svv = np.array(tuple(s.getDN(u, v, 0, 2)))
-            g = np.array((r.dot(su), r.dot(sv)))
-            h = np.array(((su.dot(su) + r.dot(suu), su.dot(sv) + r.dot(suv)),
-                          (su.dot(sv) + r.dot(suv), sv.dot(sv) + r.dot(svv))))
-            du, dv = np.linalg.solve(h, -g)
-            u, v = u + du, v + dv
-            if abs(du) * np.linalg.norm(su) + abs(dv) * np.linalg.norm(sv) < 1e-14 * (
-                    1.0 + np.linalg.norm(x)):
+            h = np.array(((su.dot(su), su.dot(sv)), (su.dot(sv), sv.dot(sv))))
+            du, dv = np.linalg.solve(h, -np.array((r.dot(su), r.dot(sv))))
+            step = 1.0
+            while step > 1e-4:
+                r_new = residual(u + step * du, v + step * dv)
+                if r_new.dot(r_new) < dist:
+                    break
+                step *= 0.5
+            else:
+                break                                  # no descent left: at the minimum
+            u, v, r, dist = u + step * du, v + step * dv, r_new, r_new.dot(r_new)
+            if step * (abs(du) * np.linalg.norm(su) + abs(dv) * np.linalg.norm(sv)) < \
+                    1e-12 * (1.0 + np.linalg.norm(x)):
                 return u, v
+        # stopped without a tiny step: accept only a point that is (nearly) on the surface
+        if math.sqrt(dist) < 1e-9 * (1.0 + np.linalg.norm(x)):
+            return u, v
         raise ArithmeticError("no convergence")
+
+    def _nearest_grid_point(self, x, count=16):
+        """(u, v) of the nearest of count x count points over the face's parameter box.
+
+        A start for Newton's method; far cheaper than OpenCASCADE's projection,
+        which builds a search grid of its own on every call."""
+        u0, u1, v0, v1 = self.face.ParameterRange
+        best, best_uv = None, None
+        for u in np.linspace(u0, u1, count):
+            for v in np.linspace(v0, v1, count):
+                p = self.surface.value(u, v)
+                d = (p.x - x[0]) ** 2 + (p.y - x[1]) ** 2 + (p.z - x[2]) ** 2
+                if best is None or d < best:
+                    best, best_uv = d, (u, v)
+        return best_uv
 
     def foot(self, point):
         """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``."""
@@ -100,7 +130,10 @@ class _Projector:
             except (ArithmeticError, np.linalg.LinAlgError):
                 uv = None
         if uv is None:
-            uv = self.surface.parameter(point)
+            try:
+                uv = self._newton(x, *self._nearest_grid_point(x))
+            except (ArithmeticError, np.linalg.LinAlgError):
+                uv = self.surface.parameter(point)
         u, v = self.uv = uv
         foot = np.array(tuple(self.surface.value(u, v)))
         normal = np.array(tuple(self.face.normalAt(u, v)))

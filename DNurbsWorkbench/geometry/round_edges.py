@@ -301,7 +301,7 @@ def _build_faces(blend):
             if any(edge.isSame(c) for c in cut_edges):
                 continue
             t = 0.5 * (edge.FirstParameter + edge.LastParameter)
-            u, v = surface.parameter(edge.valueAt(t))
+            u, v = brep_edit.uv_on_face(piece, edge, t)
             if abs(v) < 1e-6 or abs(v - 1.0) < 1e-6:
                 side = 0 if v < 0.5 else 1
                 link = blend.source.link_index(u)
@@ -376,8 +376,11 @@ def _assemble(shape, blends):
 def _validate(solid, blends, radius, continuity, samples):
     """Measure every seam of the blend faces; raise unless all limits hold.
 
-    Returns the worst numbers; ``r_dk`` excludes the transition zones at chain
-    joints where a face's own curvature jumps (reported as ``r_dk_joints``).
+    Returns the worst numbers.  ``r_dk`` is measured where a blend meets a face;
+    where two blend faces of a tangent chain meet, and in the transition zones
+    next to them, the blend can only be G1 (the chain's own faces jump in
+    curvature there: a plane running into a tangent cylinder), so their
+    curvature jump is reported as ``r_dk_joints`` and not held to the G2 limit.
     """
     if not solid.isValid():
         raise RoundError("the rounded solid is not valid (the blends may overlap each other "
@@ -385,16 +388,19 @@ def _validate(solid, blends, radius, continuity, samples):
     if len(solid.Shells) != 1 or not solid.Shells[0].isClosed():
         raise RoundError("the rounded solid is not closed")
     worst = {"gap": 0.0, "angle": 0.0, "r_dk": 0.0, "r_dk_joints": 0.0}
+    all_pieces = [p for b in blends for p in b.pieces]
+    faces = solid.Faces
     for b in blends:
-        pieces = [f for f in solid.Faces if any(f.isSame(p) for p in b.pieces)]
+        pieces = [f for f in faces if any(f.isSame(p) for p in b.pieces)]
         for seam in shape_seams(solid, pieces, samples=samples, radius=radius):
             worst["gap"] = max(worst["gap"], seam["gap"])
             if not seam["smooth"]:
                 continue
             worst["angle"] = max(worst["angle"], seam["angle"])
+            joint = all(any(faces[i - 1].isSame(p) for p in all_pieces) for i in seam["faces"])
             for ka, kb, point in zip(seam["kappa_a"], seam["kappa_b"], seam["points"]):
                 jump = radius * abs(ka - kb)
-                zone = any(b.source.in_zone(point, side) for side in (0, 1))
+                zone = joint or any(b.source.in_zone(point, side) for side in (0, 1))
                 key = "r_dk_joints" if zone else "r_dk"
                 worst[key] = max(worst[key], jump)
     if worst["gap"] > SEAM_GAP or worst["angle"] > SEAM_ANGLE or (

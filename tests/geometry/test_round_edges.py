@@ -62,13 +62,18 @@ class RoundingCorpus(unittest.TestCase):
         for case in self.cases:
             with self.subTest(case=case.name):
                 solid = self.result(case)
-                seams = [s for s in shape_seams(solid, corpus.new_faces(case.shape, solid),
-                                                samples=64, radius=case.radius) if s["smooth"]]
+                new = corpus.new_faces(case.shape, solid)
+                seams = [s for s in shape_seams(solid, new, samples=64, radius=case.radius)
+                         if s["smooth"]]
                 self.assertTrue(seams)
                 for s in seams:
                     self.assertLessEqual(s["gap"], GAP)
                     self.assertLessEqual(s["angle"], ANGLE)
-                    if self.continuity == "G2":
+                    # where two blend faces of a tangent chain meet, the faces themselves
+                    # jump in curvature: only G1 is possible there (see round_edges)
+                    joint = all(any(solid.Faces[i - 1].isSame(f) for f in new)
+                                for i in s["faces"])
+                    if self.continuity == "G2" and not joint:
                         self.assertLessEqual(s["r_dk"], R_DK)
 
     def test_removed_volume_near_occt(self):
