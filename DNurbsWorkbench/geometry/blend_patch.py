@@ -15,7 +15,7 @@ import numpy as np
 import FreeCAD
 import Part
 
-from .section import hermite_quintic, section_ends
+from .section import hermite_quintic
 from .spline_interp import compress_knots, interpolate, interpolation_basis
 from .vec3 import vec, cross, norm, angle
 

@@ -17,7 +17,6 @@ from outside, walking along the edge) and everything connected to them, so
 every splitting edge is first oriented to have the kept side on its left.
 """
 
-import numpy as np
 
 from .vec3 import vec, cross
 

@@ -6,15 +6,16 @@ tangentially, until the chain closes or ends at a vertex where it turns.  The
 chain is parametrized by s, its arc length; link i covers [s_i, s_{i+1}].
 
 Faces are matched side by side along the chain (side 1 of the next link is the
-face tangent to side 1 of this one at the joint).  Where a side's face changes
-at a joint and its curvature jumps there (a plane running into a tangent
-cylinder), no blend can be curvature continuous with both faces at the joint
-point itself; the curvature the blend matches on that side then passes from one
-face's to the other's over a short zone around the joint (``ChainSource``).
+face tangent to side 1 of this one at the joint).  Where a side's face changes at
+a joint, the two faces meet along a seam through the joint's contact point that
+lies in the section plane (other configurations are refused when the patches are
+joined); the blend's cross direction runs along that seam, where tangent faces
+have the same normal curvature, so the G2 data are continuous across the joint.
+What does jump there is the faces' curvature *along* the chain (a line running
+into an arc): the blend faces meet each other G1 at the joints.
 """
 
 from dataclasses import dataclass
-import math
 
 import numpy as np
 
@@ -22,8 +23,7 @@ from .errors import RoundError
 from .oriented_surface import OrientedSurface
 from .section import section_ends
 from .spine import Spine
-from .topology import distinct, edge_ends, edge_faces, element_index, tangent_continuations
-from .vec3 import norm
+from .topology import edge_ends, edge_faces, element_index, tangent_continuations
 
 
 @dataclass
@@ -165,26 +165,6 @@ def build_chain(shape, name, edge, names_by_index):
     return Chain(links, closed, ends)
 
 
-class _Curvature:
-    """The normal curvature a blend must match on one side at one section."""
-
-    def __init__(self, surface, other=None, weight=0.0):
-        self.surface, self.other, self.weight = surface, other, weight
-
-    def __call__(self, uv, point, direction):
-        k = self.surface.normal_curvature(uv[0], uv[1], direction)
-        if self.other is None or self.weight == 0.0:
-            return k
-        uo, vo = self.other.parameter(point)
-        ko = self.other.normal_curvature(uo, vo, direction)
-        return (1.0 - self.weight) * k + self.weight * ko
-
-
-def _smoothstep(x):
-    x = min(1.0, max(0.0, x))
-    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
-
-
 class ChainSource:
     """Section data along a chain for ``build_patch``.
 
@@ -192,7 +172,7 @@ class ChainSource:
     curvature 2) for checking.  ``link`` (index) picks the link at a joint.
     """
 
-    def __init__(self, chain, radius, fullness, continuity, zone=None):
+    def __init__(self, chain, radius, fullness, continuity):
         self.chain = chain
         self.radius = float(radius)
         self.fullness = fullness
@@ -205,27 +185,7 @@ class ChainSource:
             raise RoundError("the tangent chain through %s changes from convex to concave"
                              % chain.name, chain.name)
         self.side = sides.pop()
-        self.zone = zone if zone is not None else 0.5 * radius
-        self.zones = self._zones()
         self._cache = {}
-
-    def _zones(self):
-        """[(s_joint, side, left link, right link)] where a side's curvature jumps."""
-        out = []
-        if self.continuity != "G2":
-            return out
-        links = self.chain.links
-        count = len(links)
-        pairs = [(i, i + 1) for i in range(count - 1)]
-        if self.chain.closed and count > 1:
-            pairs.append((count - 1, 0))
-        for a, b in pairs:
-            s_joint = links[b].s0
-            for side in (0, 1):
-                if links[a].faces[side].isSame(links[b].faces[side]):
-                    continue
-                out.append((s_joint, side, a, b))
-        return out
 
     def link_index(self, s, prefer=None):
         links = self.chain.links
@@ -236,31 +196,9 @@ class ChainSource:
                 return i
         return len(links) - 1
 
-    def zone_weight(self, s, side, link):
-        """(other surface, weight) mixing in the neighbouring face's curvature at s."""
-        length = self.chain.length
-        for s_joint, zside, a, b in self.zones:
-            if zside != side:
-                continue
-            ds = s - s_joint
-            if self.chain.closed:
-                ds = (ds + 0.5 * length) % length - 0.5 * length
-            if abs(ds) >= self.zone:
-                continue
-            sigma = _smoothstep((ds + self.zone) / (2.0 * self.zone))
-            links = self.chain.links
-            if link == a:
-                return links[b].surfaces[side], sigma
-            if link == b:
-                return links[a].surfaces[side], 1.0 - sigma
-        return None, 0.0
-
     def curvatures(self, s, link):
-        out = []
-        for side in (0, 1):
-            other, weight = self.zone_weight(s, side, link)
-            out.append(_Curvature(self.chain.links[link].surfaces[side], other, weight))
-        return out
+        """The normal-curvature functions (uv, point, direction) -> kappa of both faces."""
+        return [_face_curvature(surface) for surface in self.chain.links[link].surfaces]
 
     def section(self, s, link=None):
         i = self.link_index(s, link)
@@ -279,13 +217,8 @@ class ChainSource:
         surfaces = self.chain.links[i].surfaces
         return surfaces[0], surfaces[1], c1, c2
 
-    def in_zone(self, point, side, tol=1e-9):
-        """True when ``point`` (3,) is within a transition zone on ``side``."""
-        for s_joint, zside, a, b in self.zones:
-            if zside != side:
-                continue
-            joint = self.section(s_joint, b)
-            ref = joint.p1 if side == 0 else joint.p2
-            if norm(np.asarray(point) - ref) < self.zone * 1.2 + tol:
-                return True
-        return False
+
+def _face_curvature(surface):
+    def curvature(uv, point, direction):
+        return surface.normal_curvature(uv[0], uv[1], direction)
+    return curvature

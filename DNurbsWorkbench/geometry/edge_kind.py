@@ -8,10 +8,8 @@ away from face 1's interior (m1 . n2 < 0): the material lies inside the wedge.
 """
 
 from dataclasses import dataclass
-import math
 
 import numpy as np
-import FreeCAD
 
 from .oriented_surface import OrientedSurface
 from .vec3 import vec, cross, norm, angle

@@ -84,9 +84,6 @@ class RevolvedSource:
     def sides(self, s, link=None):
         return self.base.sides(s, 0)
 
-    def in_zone(self, point, side, tol=1e-9):
-        return False
-
 
 def revolved_source(source):
     """RevolvedSource for a symmetric rim, else None."""

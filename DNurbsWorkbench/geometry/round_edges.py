@@ -377,10 +377,9 @@ def _validate(solid, blends, radius, continuity, samples):
     """Measure every seam of the blend faces; raise unless all limits hold.
 
     Returns the worst numbers.  ``r_dk`` is measured where a blend meets a face;
-    where two blend faces of a tangent chain meet, and in the transition zones
-    next to them, the blend can only be G1 (the chain's own faces jump in
-    curvature there: a plane running into a tangent cylinder), so their
-    curvature jump is reported as ``r_dk_joints`` and not held to the G2 limit.
+    where two blend faces of a tangent chain meet, the blend can only be G1 (the
+    chain's own faces jump in curvature along the chain there: a line running into
+    an arc), so that jump is reported as ``r_dk_joints`` and not held to the G2 limit.
     """
     if not solid.isValid():
         raise RoundError("the rounded solid is not valid (the blends may overlap each other "
@@ -398,11 +397,8 @@ def _validate(solid, blends, radius, continuity, samples):
                 continue
             worst["angle"] = max(worst["angle"], seam["angle"])
             joint = all(any(faces[i - 1].isSame(p) for p in all_pieces) for i in seam["faces"])
-            for ka, kb, point in zip(seam["kappa_a"], seam["kappa_b"], seam["points"]):
-                jump = radius * abs(ka - kb)
-                zone = joint or any(b.source.in_zone(point, side) for side in (0, 1))
-                key = "r_dk_joints" if zone else "r_dk"
-                worst[key] = max(worst[key], jump)
+            key = "r_dk_joints" if joint else "r_dk"
+            worst[key] = max(worst[key], seam["r_dk"])
     if worst["gap"] > SEAM_GAP or worst["angle"] > SEAM_ANGLE or (
             continuity == "G2" and worst["r_dk"] > SEAM_R_DK):
         raise RoundError("the blend misses its continuity limits (gap %.2g mm, angle %.2g deg, "
