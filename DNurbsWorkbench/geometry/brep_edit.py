@@ -85,4 +85,9 @@ def replace_corner(face, vertex, cut):
         oriented = cut.reversed()
     else:
         raise CornerMismatch("end curve does not meet the split edges")
-    return face.replaceShape([(e_in, oriented)]).removeShape([e_out])
+    new = face.replaceShape([(e_in, oriented)]).removeShape([e_out])
+    if type(face.Surface).__name__ != "Plane":
+        # the end curve has no curve on this surface yet (only a Geom plane needs none):
+        # ShapeFix adds it by projection, on the shared edge itself
+        new.fix(1e-7, 1e-9, 1e-5)
+    return new

@@ -363,14 +363,46 @@ def _assemble(shape, blends):
                         raise RoundError("cannot rebuild the end face (%s)" % exc,
                                          end.vertex_name) from None
         kept.append(f)
-    shell = Part.Shell(kept + [p for b in blends for p in b.pieces])
+    faces = kept + [p for b in blends for p in b.pieces]
+    shell = Part.Shell(faces)
     if not shell.isClosed():
-        raise RoundError("the rounded faces do not close up (the blends may overlap each "
-                         "other or run off their faces)")
-    solid = Part.Solid(shell)
+        shell = _sewn(faces, blends)
+    try:
+        solid = Part.Solid(shell)
+    except Part.OCCError as exc:
+        raise RoundError("the rounded faces do not make a solid (%s)" % exc) from None
     if solid.Volume < 0:
         solid.reverse()
     return solid
+
+
+SEWING_TOLERANCE = 1e-6      # mm; the faces meet within 1e-7 mm where they should
+
+
+def _sewn(faces, blends):
+    """A closed shell from ``faces`` by sewing, when an end face had to be rebuilt with
+    new edges (ShapeFix adds the curves on a non-planar end face by copying them).
+    The blends' pieces are looked up again in the sewn shell."""
+    sewn = Part.Compound(faces)
+    sewn.sewShape(SEWING_TOLERANCE)
+    shells = sewn.Shells
+    if len(shells) != 1 or not shells[0].isClosed():
+        raise RoundError("the rounded faces do not close up (the blends may overlap each "
+                         "other or run off their faces)")
+    shell = shells[0]
+    for b in blends:
+        b.pieces = [_matching_face(shell, p) for p in b.pieces]
+    return shell
+
+
+def _matching_face(shell, face):
+    """The face of ``shell`` that is ``face`` after sewing (same area and centre)."""
+    area, centre = face.Area, face.CenterOfMass
+    for candidate in shell.Faces:
+        if abs(candidate.Area - area) <= 1e-9 * max(1.0, area) and \
+                (candidate.CenterOfMass - centre).Length <= 1e-7:
+            return candidate
+    raise RoundError("a blend face was lost while sewing the rounded faces")
 
 
 def _validate(solid, blends, radius, continuity, samples):

@@ -98,7 +98,7 @@ def cases():
         shape, edges = wedge(angle)
         out.append(Case("wedge_%d" % angle, shape, edges, 2.0,
                         "plane/plane convex %d" % angle))
-    for angle in (60, 120):
+    for angle in (30, 60, 120, 150):
         shape, edges = wedge(angle, convex=False)
         out.append(Case("notch_%d" % angle, shape, edges, 2.0,
                         "plane/plane concave %d" % angle))
@@ -134,6 +134,22 @@ def cases():
     bracket = build_round_bracket()
     out.append(Case("bracket", bracket, bracket_edges(bracket), 2.5,
                     "five separate edges: concave/convex lines and circles"))
+    donut = Part.makeBox(40, 40, 4, V(-20, -20, -4)).fuse(Part.makeTorus(10, 3)).removeSplitter()
+    out.append(Case("torus_on_plate", donut, circle_edges(donut, 0, 13), 1.0,
+                    "plane / torus concave closed"))
+    nurbs_box = Part.makeBox(20, 20, 20).toNurbs().Solids[0]
+    out.append(Case("nurbs_box", nurbs_box, edges_near(nurbs_box, V(10, 0, 20)), 3.0,
+                    "every face a B-spline surface, end faces too"))
+    notched = Part.makeBox(20, 20, 10).cut(Part.makeCylinder(6, 10, V(20, 0, 0)))
+    out.append(Case("cylinder_end", notched, edges_where(
+        notched, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9 and
+        abs(e.BoundBox.ZMin - 10) < 1e-9 and e.Length > 10, "front top"), 2.0,
+        "edge ending on a cylindrical end face"))
+    spline_prism = bspline_top_prism().toNurbs().Solids[0]
+    out.append(Case("bspline_prism", spline_prism, edges_where(
+        spline_prism, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9
+        and e.BoundBox.ZMax > 8.5, "free-form front top"), 1.5,
+        "B-spline / B-spline free-form edge, B-spline end faces"))
     dome = Part.makeBox(30, 30, 4, V(-15, -15, -4)).fuse(
         Part.makeSphere(8, V(0, 0, -3))).removeSplitter()
     ring = math.sqrt(8 ** 2 - 3 ** 2)
