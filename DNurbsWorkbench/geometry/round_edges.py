@@ -502,15 +502,22 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
         blend.source = ChainSource(chain, radius, fullness, continuity)
         blends.append(blend)
     for blend in blends:
-        _build_surface(blend, continuity, tol, options.get("shortcuts", True),
-                       method, Shape(tension))
-        _build_faces(blend)
+        try:
+            _build_surface(blend, continuity, tol, options.get("shortcuts", True),
+                           method, Shape(tension))
+            _build_faces(blend)
+        except Part.OCCError as exc:
+            raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
+                             blend.name) from None
     built = time.perf_counter()
     _check_overlaps(solid_in, blends)
     try:
         solid = _assemble(solid_in, blends)
     except RoundError as exc:
         raise _explain_shared(solid_in, blends, exc) from None
+    except Part.OCCError as exc:
+        raise _explain_shared(solid_in, blends, RoundError(
+            "OpenCASCADE could not assemble the rounded faces (%s)" % (exc,))) from None
     assembled = time.perf_counter()
     worst = _validate(solid, blends, radius, continuity, seam_samples) if validate else None
     if report is not None:
