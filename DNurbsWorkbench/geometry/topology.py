@@ -106,8 +106,41 @@ def edge_ends(shape, name, edge, faces):
                              "exactly three faces meet can be rounded so far"
                              % (len(vfaces), len(vedges), name), vname)
         param = edge.parameterAt(vertex)
+        for face in faces:
+            if _reentrant(face, edge, vertex, vedges):
+                index = element_index(shape, face, "Faces")
+                raise RoundError("Face%d turns back round this end of %s (a re-entrant "
+                                 "corner); ending the blend there needs a vertex blend, which "
+                                 "is not supported yet" % (index + 1, name), vname)
         ends.append(EdgeEnd(vertex, vname, others[0], param))
     return ends
+
+
+def _direction_from(edge, vertex):
+    """Unit tangent of ``edge`` at ``vertex``, pointing into the edge."""
+    t = edge.parameterAt(vertex)
+    first, last = edge.ParameterRange
+    d = edge.tangentAt(t)
+    v = np.array((d.x, d.y, d.z))
+    v /= np.linalg.norm(v)
+    return v if abs(t - first) <= abs(t - last) else -v
+
+
+def _reentrant(face, edge, vertex, vedges):
+    """True when ``face``'s corner at ``vertex`` (between ``edge`` and its other edge
+    there) is wider than 180 degrees: its other edge turns away from the face's side."""
+    from .edge_kind import face_orientation_of, inward_direction
+    from .oriented_surface import OrientedSurface
+    others = [e for e in vedges if not e.isSame(edge) and any(e.isSame(f) for f in face.Edges)]
+    if len(others) != 1:
+        return False
+    t = edge.parameterAt(vertex)
+    point = np.array(tuple(edge.valueAt(t)))
+    tangent = np.array(tuple(edge.tangentAt(t)))
+    tangent /= np.linalg.norm(tangent)
+    inward, _ = inward_direction(face, OrientedSurface(face), point, tangent,
+                                 face_orientation_of(face, edge))
+    return float(_direction_from(others[0], vertex).dot(inward)) < -1e-6
 
 
 def tangent_continuations(shape, edge, vertex, tol_deg=1.0):

@@ -134,6 +134,11 @@ def cases():
     bracket = build_round_bracket()
     out.append(Case("bracket", bracket, bracket_edges(bracket), 2.5,
                     "five separate edges: concave/convex lines and circles"))
+    pocketed = rectangular_pocket()
+    out.append(Case("square_pocket_floor", pocketed, edges_near(pocketed, V(20, 12, 10)), 2.0,
+                    "plane/plane concave, ending on the pocket's walls"))
+    out.append(Case("square_pocket_corner", pocketed, edges_near(pocketed, V(10, 12, 15)), 2.0,
+                    "plane/plane concave vertical corner of a pocket"))
     donut = Part.makeBox(40, 40, 4, V(-20, -20, -4)).fuse(Part.makeTorus(10, 3)).removeSplitter()
     out.append(Case("torus_on_plate", donut, circle_edges(donut, 0, 13), 1.0,
                     "plane / torus concave closed"))
@@ -156,6 +161,11 @@ def cases():
     out.append(Case("sphere_on_plate", dome, circle_edges(dome, 0.0, ring), 1.5,
                     "plane / sphere concave closed"))
     return out
+
+
+def rectangular_pocket():
+    """A 40 x 40 x 20 block with a 20 x 16 x 10 pocket in its top."""
+    return Part.makeBox(40, 40, 20).cut(Part.makeBox(20, 16, 10, V(10, 12, 10)))
 
 
 def build_round_bracket():

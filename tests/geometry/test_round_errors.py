@@ -85,6 +85,14 @@ class TestRefusals(unittest.TestCase):
                                   and e.BoundBox.XMin > 19.9, "a tangent seam")[0]
         self.assertRefused("tangentially", slot, [name], 1.0)
 
+    def test_reentrant_end(self):
+        # a pocket's rim edge ends where the top face turns round the pocket's corner
+        block = corpus.rectangular_pocket()
+        name = corpus.edges_near(block, V(20, 12, 20))[0]
+        err = self.assertRefused("re-entrant corner", block, [name], 2.0)
+        self.assertTrue(err.element.startswith("Vertex"))
+        self.assertIn(name, str(err))
+
     def test_overlapping_blends(self):
         thin = Part.makeBox(20, 4, 20)
         names = corpus.edges_near(thin, V(10, 0, 20)) + corpus.edges_near(thin, V(10, 4, 20))
