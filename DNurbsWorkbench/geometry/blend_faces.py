@@ -1,0 +1,181 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The blend of one chain: its surface (sampled, then relaxed) and its faces.
+
+``build_surface`` samples the sections of every link adaptively, relaxes the
+joined net with the solver (method "dnurbs") and checks the relaxed surface
+half-way between the samples again.  ``build_faces`` cuts the blend at the ends
+of an open chain by the end faces and at the joints between links, giving one
+face per edge, and lists the contact edges with the faces they split.
+"""
+
+import math
+
+import numpy as np
+import FreeCAD
+import Part
+
+from . import brep_edit
+from .blend_patch import (Tolerances, build_patch, join_patches, joined_basis, midpoint_errors,
+                          orientation_flipped, surface_from_net)
+from .contact import ContactFailure
+from .dnurbs_blend import V_DEGREE, relax_blend
+from .end_trim import EndCut
+from .errors import RoundError
+from .revolved import revolved_source
+
+
+def _extension(blend):
+    """Arc length by which to extend the blend beyond each open end of the chain."""
+    chain = blend.chain
+    out = []
+    for end, link in zip(chain.ends, (chain.links[0], chain.links[-1])):
+        spine = link.spine
+        width = spine.radius * (1.0 + 1.0 / math.tan(0.5 * spine.shape.angle))
+        _, axis = spine.plane(end.param)
+        u, v = end.face.Surface.parameter(end.vertex.Point)
+        n3 = np.array(tuple(end.face.normalAt(u, v)))
+        tilt = math.acos(min(1.0, abs(float(n3.dot(axis)))))
+        if tilt > math.radians(80):
+            raise RoundError("the end face meets %s almost tangentially; the blend cannot be "
+                             "ended there" % link.name, end.vertex_name)
+        # the end cut reaches width * tan(tilt) past the vertex's section plane
+        out.append(width * (0.3 + 1.2 * math.tan(tilt)))
+    return out
+
+
+def _pieces(chain, ext):
+    """[(link index, s_lo, s_hi)] patches to build, end to end along the chain.
+
+    Open chains run past their ends by ``ext`` (start, end): the edge curve and
+    the faces' surfaces continue there by their own (polynomial) extrapolation,
+    smoothly, so the fit is not spoiled near the ends.
+    """
+    links = chain.links
+    out = [(i, link.s0, link.s1) for i, link in enumerate(links)]
+    if not chain.closed:
+        out[0] = (0, links[0].s0 - ext[0], out[0][2])
+        out[-1] = (out[-1][0], out[-1][1], links[-1].s1 + ext[1])
+    return out
+
+
+def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape=None):
+    """Sample the sections adaptively, then (method "dnurbs") relax the joined net.
+
+    The closed-form quintic sections decide where to sample; the D-NURBS net on
+    those samples is checked half-way between them again and refined until the
+    relaxed surface, too, meets the tolerances.
+    """
+    chain = blend.chain
+    links = chain.links
+    if shortcuts:
+        turned = revolved_source(blend.source)
+        if turned is not None:
+            blend.source = turned
+    ext = [0.0, 0.0] if chain.closed else _extension(blend)
+    periodic = chain.closed and len(links) == 1
+
+    def patch_for(i, lo, hi, params=None):
+        try:
+            return build_patch(blend.source, i, lo, hi, periodic, continuity, tol, params=params)
+        except ContactFailure as exc:
+            raise RoundError("the rolling ball cannot follow the faces (%s)" % exc,
+                             links[i].name) from None
+        except ArithmeticError as exc:
+            raise RoundError(str(exc), links[i].name) from None
+
+    blend.patches = [patch_for(i, lo, hi) for i, lo, hi in _pieces(chain, ext)]
+    for left, right in zip(blend.patches[:-1], blend.patches[1:]):
+        if np.abs(left.poles[-1] - right.poles[0]).max() > 1e-9:
+            raise RoundError("the faces along the tangent chain change away from its joints; "
+                             "such chains are not supported yet", blend.name)
+    if method == "closed_form":
+        blend.surface = join_patches(blend.patches)
+        blend.flipped = blend.patches[0].flipped
+        return
+    tol = tol or Tolerances()
+    for _ in range(4):
+        joined = joined_basis(blend.patches, chain.closed and len(blend.patches) > 1)
+        try:
+            net, result = relax_blend(blend.patches, joined, continuity, shape, blend.vb,
+                                      chain.closed)
+        except ArithmeticError as exc:
+            raise RoundError(str(exc), blend.name) from None
+        surface = surface_from_net(net, joined, blend.vb.occ, V_DEGREE)
+        refined, worst = [], [0.0, 0.0, 0.0]
+        for patch in blend.patches:
+            bad = []
+            for tm, errs in midpoint_errors(surface, patch, blend.source, continuity):
+                worst = [max(w, e) for w, e in zip(worst, errs)]
+                if errs[0] > tol.gap or errs[1] > tol.angle or errs[2] > tol.curvature:
+                    bad.append(tm)
+            refined.append(bad)
+        if not any(refined):
+            break
+        blend.patches = [patch_for(p.link, p.range[0], p.range[1], list(p.params) + bad)
+                         if bad else p for p, bad in zip(blend.patches, refined)]
+    else:
+        raise RoundError("the relaxed blend misses the tolerances (gap %.2g mm, angle %.2g rad, "
+                         "r*dk %.2g)" % tuple(worst), blend.name)
+    blend.surface = surface
+    blend.net = net
+    blend.relax = {"steps": result["steps"], "residual": result["residual"],
+                   "gap": worst[0], "angle": worst[1], "r_dk": worst[2]}
+    blend.flipped = orientation_flipped(surface, blend.patches[0])
+
+
+def _isoline_edge(surface, u):
+    line = Part.Geom2d.Line2dSegment(FreeCAD.Base.Vector2d(u, 0.0), FreeCAD.Base.Vector2d(u, 1.0))
+    return line.toShape(surface, 0.0, 1.0)
+
+
+def build_faces(blend):
+    """Trim the blend at the chain ends, cut it at the joints: one face per link."""
+    chain, surface = blend.chain, blend.surface
+    face = Part.Face(surface)
+    if blend.flipped:
+        face.reverse()
+    pairs = []
+    for end, s_end in zip(chain.ends, (0.0, chain.length)):
+        t_guess = s_end
+        try:
+            cut = EndCut(surface, end.face, t_guess)
+        except ArithmeticError as exc:
+            raise RoundError("the blend cannot be cut by the end face (%s)" % exc,
+                             end.vertex_name) from None
+        blend.cuts.append((end, cut))
+        t_cut = 0.5 * (cut.t0 + cut.t1)
+        s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
+        keep = s_u if s_end == 0.0 else -s_u
+        pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
+    joints = [link.s0 for link in chain.links[1:]]
+    for s_joint in joints:
+        edge = _isoline_edge(surface, s_joint)
+        s_u = np.array(tuple(surface.getDN(s_joint, 0.5, 1, 0)))
+        pairs.append((brep_edit.left_oriented(edge, face, s_u), face))
+    if pairs:
+        left, connected = Part.makeSplitShape(face, pairs)
+        pieces = []
+        for f in list(connected) + list(left):
+            if not any(f.isSame(g) for g in pieces):
+                pieces.append(f)
+    else:
+        pieces = [face]
+    if len(pieces) != len(chain.links):
+        raise RoundError("the blend could not be cut into one face per edge (%d pieces for "
+                         "%d edges)" % (len(pieces), len(chain.links)), blend.name)
+    cut_edges = [cut.edge for _, cut in blend.cuts]
+    for piece in pieces:
+        for edge in piece.Edges:
+            if any(edge.isSame(c) for c in cut_edges):
+                continue
+            t = 0.5 * (edge.FirstParameter + edge.LastParameter)
+            u, v = brep_edit.uv_on_face(piece, edge, t)
+            if abs(v) < 1e-6 or abs(v - 1.0) < 1e-6:
+                side = 0 if v < 0.5 else 1
+                link = blend.source.link_index(u)
+                s_v = np.array(tuple(surface.getDN(u, float(side), 0, 1)))
+                keep = -s_v if side == 0 else s_v          # away from the blend
+                blend.contacts.append((edge, chain.links[link].faces[side], keep))
+    if len(blend.contacts) != 2 * len(chain.links):
+        raise RoundError("the blend's contact curves could not be isolated", blend.name)
+    blend.pieces = pieces

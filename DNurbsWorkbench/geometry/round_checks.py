@@ -1,0 +1,114 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Checks before rounding: the arguments, the edges' shape, and whether the ball fits.
+
+Each refusal is a RoundError naming the edge or vertex and the reason.
+"""
+
+import math
+
+import numpy as np
+import Part
+
+from .contact import ContactFailure
+from .edge_kind import edge_shape
+from .errors import RadiusTooLarge, RoundError
+from .spine import Spine
+from .topology import element_index
+
+CONTINUITIES = ("G1", "G2")
+
+
+def check_arguments(shape, radius, continuity):
+    if not isinstance(shape, Part.Shape) or shape.isNull():
+        raise RoundError("the shape to round is empty or not a Part shape")
+    if len(shape.Solids) != 1:
+        raise RoundError("the shape to round must be one solid (it has %d)" % len(shape.Solids))
+    try:
+        radius = float(radius)
+    except (TypeError, ValueError):
+        raise RoundError("radius must be a number of millimetres, got %r" % (radius,)) from None
+    if not radius > 0 or not math.isfinite(radius):
+        raise RoundError("radius must be positive, got %g mm" % radius)
+    if continuity not in CONTINUITIES:
+        raise RoundError("continuity must be 'G1' or 'G2', got %r" % (continuity,))
+    return radius
+
+
+def check_shared_vertices(shape, chains):
+    """Refuse chains that meet at a vertex (vertex blends come later)."""
+    owner = {}
+    for chain in chains:
+        for link in chain.links:
+            for vertex in link.edge.Vertexes:
+                index = element_index(shape, vertex, "Vertexes")
+                if index in owner and owner[index] is not chain:
+                    raise RoundError("the selected edges %s and %s meet here; rounding edges "
+                                     "that meet at a vertex (vertex blends) is not supported "
+                                     "yet" % (owner[index].name, link.name),
+                                     "Vertex%d" % (index + 1))
+                owner[index] = chain
+
+
+def check_edge_shape(link):
+    """Dihedral angle and convexity along one edge."""
+    edge = link.edge
+    first, last = edge.ParameterRange
+    kinds = []
+    for s in np.linspace(0.1, 0.9, 5):
+        shape = edge_shape(edge, link.faces[0], link.faces[1], first + s * (last - first))
+        angle = math.degrees(shape.angle)
+        if angle > 178.0:
+            raise RoundError("the faces meet tangentially there (%.1f degrees); there is no "
+                             "sharp edge to round" % angle, link.name)
+        if angle < 2.0:
+            raise RoundError("the faces meet at %.1f degrees, too sharp to round" % angle,
+                             link.name)
+        kinds.append(shape.convex)
+    if len(set(kinds)) != 1:
+        raise RoundError("changes from convex to concave along its length; split it first",
+                         link.name)
+
+
+def _inside(face, surf, point, tol):
+    u, v = surf.parameter(point)
+    return face.isPartOfDomain(u, v)
+
+
+def _fits(edge, faces, radius, probes):
+    """True when the rolling ball of ``radius`` touches both faces inside them.
+
+    Also where a face curves round the ball (a hole's wall, a convex cylinder
+    seen from inside the material) the ball must be smaller than the face's
+    radius of curvature there: the offset surface S - side r n stays regular
+    while 1 + side r kappa > 0 for both principal curvatures kappa.
+    """
+    spine = Spine(edge, faces[0], faces[1], radius)
+    try:
+        for t in probes:
+            ball = spine.contact(t)
+            for face, surf, p, uv in ((faces[0], spine.s1, ball.p1, ball.uv1),
+                                      (faces[1], spine.s2, ball.p2, ball.uv2)):
+                if not _inside(face, surf, p, 0):
+                    return False
+                if min(1.0 + spine.side * radius * k
+                       for k in surf.principal_curvatures(*uv)) < 1e-6:
+                    return False
+    except ContactFailure:
+        return False
+    return True
+
+
+def radius_limit(link, radius):
+    """Raise RadiusTooLarge when the ball leaves the faces; bisect for the limit."""
+    first, last = link.edge.ParameterRange
+    probes = first + (last - first) * np.linspace(0.02, 0.98, 9)
+    if _fits(link.edge, link.faces, radius, probes):
+        return
+    lo, hi = 0.0, radius
+    for _ in range(14):
+        mid = 0.5 * (lo + hi)
+        if _fits(link.edge, link.faces, mid, probes):
+            lo = mid
+        else:
+            hi = mid
+    raise RadiusTooLarge(link.name, radius, lo if lo > 0 else None)
