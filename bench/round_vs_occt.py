@@ -27,9 +27,10 @@ TIMEOUT_S = 300
 
 
 def _setup_paths():
-    sys.path.append("/usr/lib/freecad/lib")
-    import FreeCAD  # noqa: F401  (adds FreeCAD's module folders first)
+    # this checkout first, before FreeCAD puts its Mod folders on the path;
+    # tests.geometry then imports FreeCAD (from /usr/lib/freecad/lib if needed)
     sys.path.insert(0, ROOT)
+    import tests.geometry  # noqa: F401
 
 
 def _operate(method, case):
