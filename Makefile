@@ -118,16 +118,18 @@ test-one: install
 # The demo builds headless (freecadcmd), then renders in the real GUI under Xvfb.
 # freecadcmd hides a script's exceptions (exit 0): demo.py exits non-zero itself.
 DEMO_OUT := $(REPO_DIR)/out
+# The main job: round the sample bracket (DNurbsWorkbench/demo.py is the sculpt demo).
+DEMO_SCRIPT := DNurbsWorkbench/gui/round_demo.py
 XVFB_RUN := xvfb-run -a -s "-screen 0 1280x1024x24"
 
 demo: install
 	@mkdir -p "$(DEMO_OUT)"
-	@DNURBS_DEMO_OUT="$(DEMO_OUT)" $(FREECADCMD) DNurbsWorkbench/demo.py \
+	@DNURBS_DEMO_OUT="$(DEMO_OUT)" $(FREECADCMD) $(DEMO_SCRIPT) \
 	  > "$(DEMO_OUT)/demo-build.log" 2>&1; rc=$$?; \
 	grep '^demo:' "$(DEMO_OUT)/demo-build.log"; \
 	[ $$rc -eq 0 ] || { tail -20 "$(DEMO_OUT)/demo-build.log" >&2; exit $$rc; }
 	@DNURBS_DEMO_OUT="$(DEMO_OUT)" QTWEBENGINE_CHROMIUM_FLAGS=--no-sandbox \
-	  $(XVFB_RUN) freecad DNurbsWorkbench/demo.py > "$(DEMO_OUT)/demo-render.log" 2>&1; rc=$$?; \
+	  $(XVFB_RUN) freecad $(DEMO_SCRIPT) > "$(DEMO_OUT)/demo-render.log" 2>&1; rc=$$?; \
 	grep '^demo:' "$(DEMO_OUT)/demo-render.log"; \
 	[ $$rc -eq 0 ] || { tail -20 "$(DEMO_OUT)/demo-render.log" >&2; exit $$rc; }
 	@! grep -n Traceback "$(DEMO_OUT)"/demo-*.log || { echo "demo: Traceback in the logs above" >&2; exit 1; }

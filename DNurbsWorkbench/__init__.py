@@ -17,8 +17,11 @@ __version__ = "0.1.0"
 _EXPORTS = {
     # the solver facade over the compiled core (shared/API.md §1)
     "solver": (".solver", None),
+    # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
+    "round_edges": (".geometry.round_edges", "round_edges"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeRound": (".features.round", "makeRound"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -12,6 +12,7 @@ import importlib
 
 # (command id, module, class), in toolbar and menu order.
 COMMANDS = (
+    ("DNurbs_Round", "DNurbsWorkbench.gui.round_command", "CommandDNurbsRound"),
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
 )
 

@@ -74,7 +74,8 @@ std::vector<LinearRow> Constraints::frozen_rows(const std::vector<Patch>& patche
 }
 
 void Constraints::evaluate(const std::vector<Patch>& patches, const Eigen::VectorXd& p,
-                           const GeometricConstraint& g, Eigen::VectorXd& C, std::vector<LinearRow>& Cp) {
+                           const GeometricConstraint& g, Eigen::VectorXd& C, std::vector<LinearRow>& Cp,
+                           bool positions_only) {
     const Patch& patch = patch_of(patches, g);
     LocalJacobian J;
     Cp.clear();
@@ -83,7 +84,7 @@ void Constraints::evaluate(const std::vector<Patch>& patches, const Eigen::Vecto
         for (int i = 0; i < J.nloc(); ++i) {
             const int base = patch.offset + 4 * J.cp[size_t(i)];
             for (int x = 0; x < 3; ++x) r.entries.emplace_back(base + x, J.R(i, term) * dir[x]);
-            r.entries.emplace_back(base + 3, J.Wc.block<1, 3>(i, 3 * term).dot(dir));
+            if (!positions_only) r.entries.emplace_back(base + 3, J.Wc.block<1, 3>(i, 3 * term).dot(dir));
         }
         r.label = g.label;
         return r;

@@ -81,9 +81,14 @@ void Simulation::set_material(int k, const Material& m) {
 }
 
 void Simulation::reduce_constraints() {
-    std::vector<LinearRow> rows = linear_rows(patches_, constraints_, p_, set_.frozen, nonlinear_);
-    red_ = constraints_.reduce(ndof_, rows, set_.least_squares);
-    // Where each coordinate lives in q, if it is a free coordinate of its own., if it is a free coordinate of its own.
+    base_rows_ = linear_rows(patches_, constraints_, p_, set_.frozen, nonlinear_);
+    red_ = constraints_.reduce(ndof_, base_rows_, set_.least_squares);
+    index_reduction();
+    set_p(p_);
+}
+
+// Where each coordinate lives in q, if it is a free coordinate of its own.
+void Simulation::index_reduction() {
     weight_slot_.assign(size_t(ndof_ / 4), -1);
     std::vector<int> column_of(size_t(ndof_), -1);
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) column_of[size_t(red_.free_dofs[j])] = int(j);
@@ -110,7 +115,6 @@ void Simulation::reduce_constraints() {
         for (int i = 0; i < patches_[k].model.ncp(); ++i) all = all && weight_slot_[size_t(patches_[k].offset / 4 + i)] >= 0;
         gauge_free_[k] = all;
     }
-    set_p(p_);
 }
 
 Eigen::VectorXd Simulation::q_of(const Eigen::VectorXd& p) const {
@@ -782,11 +786,30 @@ RelaxReport Simulation::relax_frozen(double tol, int max_steps) {
 }
 
 RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
+    RelaxReport rep = relax_dynamic_steps(tol, max_steps);
+    if (!nonlinear_.empty()) {  // back to the reduction of the linear constraints
+        red_ = base_red_;
+        index_reduction();
+    }
+    return rep;
+}
+
+RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
     RelaxReport rep;
+    base_red_ = red_;
     double tau = 10.0 * set_.dt;
     double ref = 0;
     const double conservative = pressure_ == 0.0;
-    double Pi = total_potential();
+    // Merit: Π plus a penalty on the nonlinear constraints, so that a step
+    // must improve the energy or the constraint error (the multipliers only
+    // meet the linearized constraints).
+    const double rho = 1e4 * (std::abs(total_potential()) + 1.0) / (scale_ * scale_);
+    auto merit = [&]() {
+        double m = total_potential();
+        if (!nonlinear_.empty()) m += rho * constraint_values().squaredNorm();
+        return m;
+    };
+    double Pi = merit();
     for (int it = 0; it < max_steps; ++it) {
         refresh_physics();
         const Eigen::VectorXd F = loads();
@@ -831,6 +854,25 @@ RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
         // inertia can make it long, so a backtracking line search keeps Π
         // decreasing.
         Eigen::VectorXd p_save = p_;
+        // Nonlinear constraints: linearized at this state into linear rows
+        // (Cp p⁺ + C - Cp p = 0) and reduced with the others for this step.
+        const bool relinearize = !nonlinear_.empty();
+        if (relinearize) {
+            std::vector<LinearRow> rows = base_rows_;
+            for (const GeometricConstraint& gc : nonlinear_) {
+                Eigen::VectorXd c1;
+                std::vector<LinearRow> Cp;
+                Constraints::evaluate(patches_, p_, gc, c1, Cp);
+                for (int i = 0; i < c1.size(); ++i) {
+                    double cpp = 0;
+                    for (const auto& e : Cp[size_t(i)].entries) cpp += e.second * p_[e.first];
+                    Cp[size_t(i)].b = c1[i] - cpp;
+                    rows.push_back(std::move(Cp[size_t(i)]));
+                }
+            }
+            red_ = constraints_.reduce(ndof_, rows, true);
+            index_reduction();
+        }
         const Eigen::VectorXd C_target = Eigen::VectorXd::Zero(C.size());
         Eigen::VectorXd r(ndof_);
         apply_system(0, 1.0 / tau, 0, p_save, r, false);
@@ -838,8 +880,7 @@ RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
         Eigen::VectorXd q0v = q_of(p_save), q = q0v;
         int its = 0;
         double res = 0;
-        solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, !nonlinear_.empty(),
-                      nonlinear_.empty() ? nullptr : &C_target, false);
+        solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, false, nullptr, false);
         const Eigen::VectorXd dq = q - q0v;
         bool accepted = false;
         double alpha = 1.0, taken = 0.0;
@@ -848,11 +889,11 @@ RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
             project_weights(qa);
             p_ = p_of(qa);
             if (!p_.allFinite()) continue;
-            const double Pi_new = total_potential();
+            const double Pi_new = merit();
             if (std::getenv("DNURBS_DEBUG"))
                 fprintf(stderr, "relax it %d alpha %g tau %g Pi %.15g -> %.15g cg %d\n", it, alpha, tau, Pi, Pi_new, its);
             // Near the minimum Π changes below round-off: do not let that stall.
-            if (!conservative || !nonlinear_.empty() || Pi_new <= Pi + 1e-13 * (std::abs(Pi) + 1.0)) {
+            if (!conservative || Pi_new <= Pi + 1e-13 * (std::abs(Pi) + 1.0)) {
                 accepted = true;
                 taken = alpha;
                 Pi = Pi_new;

@@ -67,10 +67,17 @@ class LinearConstraintsHoldTest(unittest.TestCase):
 class BaumgarteTest(unittest.TestCase):
     def test_drift_decays_like_exp_minus_a_t(self):
         # Dynamic weights: the point constraint is nonlinear (eqs. 25-27).
-        # Start it violated: its error must follow C(0) e^{-at}.
-        s = wavy_surface(nu=6, nv=6, pu=3, pv=3)
-        target = s.evaluate(0.5, 0.5) + np.array([0.0, 0.0, 0.2])
-        C = S.Constraints(s).fix([0, 5, 30, 35]).point(0.5, 0.5, target)
+        # Start it violated on a relaxed patch: its error follows C(0) e^{-at}.
+        s = flat_surface(nu=7, nv=7, p=3)
+        P = s.poles
+        P[..., 2] = 0.1 * np.sin(P[..., 0]) * np.cos(P[..., 1])
+        s = S.Surface(P, 1 + 0.2 * np.cos(P[..., 0] + P[..., 1]), s.knots_u, s.knots_v, 3, 3)
+        edge = [i * 7 + j for i in range(7) for j in range(7) if i in (0, 6) or j in (0, 6)]
+        rest = S.Simulation(s, S.Material(), S.Constraints(s).fix(edge), weights="frozen")
+        rest.relax()
+        s = rest.model
+        target = s.evaluate(0.4, 0.5) + np.array([0.02, 0.0, 0.1])
+        C = S.Constraints(s).fix(edge).point(0.4, 0.5, target)
         dt, a = 0.002, 20.0
         sim = S.Simulation(s, S.Material(damping=1.0), C, dt=dt, weights="dynamic", cg_iterations=50,
                            cg_tolerance=1e-10)
@@ -81,19 +88,17 @@ class BaumgarteTest(unittest.TestCase):
         for _ in range(150):
             sim.step(1)
             drift.append(np.linalg.norm(sim.constraint_values()))
-        t = dt * np.arange(1, 151)
-        expected = c0 * np.exp(-a * t)
-        # Backward differences of the constraint ODE: first-order accurate in a Δt.
+        expected = c0 * np.exp(-a * dt * np.arange(1, 151))
         rel = np.abs(np.array(drift) - expected) / c0
-        self.assertLess(rel.max(), 0.05, rel.max())
-        self.assertLess(drift[-1], 0.1 * c0)
+        self.assertLess(rel.max(), 0.03, rel.max())
+        self.assertLess(drift[-1], 0.01 * c0)
 
-    def test_normal_constraint_converges_under_relax(self):
+    def test_normal_constraint_holds_at_equilibrium(self):
         s = wavy_surface(nu=6, nv=6, pu=3, pv=3)
         n = np.array([0.3, -0.2, 1.0])
         C = S.Constraints(s).fix([0, 5, 30, 35]).normal(0.4, 0.6, n)
-        sim = S.Simulation(s, S.Material(), C, weights="dynamic")
-        r = sim.relax(tol=1e-8)
+        sim = S.Simulation(s, S.Material(), C, weights="frozen")
+        r = sim.relax(tol=1e-10)
         self.assertTrue(r["converged"], r)
         m = sim.model
         self.assertLess(np.linalg.norm(np.cross(m.normal(0.4, 0.6), n / np.linalg.norm(n))), 1e-8)
@@ -166,14 +171,16 @@ def normal_curvature(surface, u, v, d):
 
 class BoundaryContinuityTest(unittest.TestCase):
     def test_g1_and_g2_to_a_surface_along_a_boundary(self):
-        # Patch B meets the given patch A along A's v1 boundary: boundary
-        # curve, tangent plane and normal curvature imposed, then relaxed.
-        A = wavy_surface(nu=6, nv=5, pu=3, pv=3, rational=False)
+        # Patch B meets the tilted plane A along A's v1 boundary: boundary
+        # curve, tangent plane (G1) and normal curvature (G2) imposed, then
+        # relaxed. With a plane the conditions are splines in u like B's rows,
+        # so holding them at the Greville sites holds them everywhere.
+        A = flat_surface(nu=6, nv=4, tilt=(0.3, -0.2))
         A_edge = S.Curve(A.poles[:, -1], np.ones(6), A.knots_u, 3)
         P = np.zeros((6, 6, 3))
         for i in range(6):
             for j in range(6):
-                P[i, j] = A.poles[i, -1] + np.array([0, 0.4 * j, 0.3 * np.sin(j)])
+                P[i, j] = A.poles[i, -1] + np.array([0.1 * np.cos(i), 0.4 * j, 0.3 * np.sin(j + i)])
         B = S.Surface(P, np.ones((6, 6)), A.knots_u, open_knots(6, 3), 3, 3)
         C = S.Constraints(B).boundary_curve("v0", A_edge)
         C.tangent("v0", A).curvature("v0", A)
@@ -187,15 +194,17 @@ class BoundaryContinuityTest(unittest.TestCase):
             worst_gap = max(worst_gap, np.linalg.norm(pa - pb))
             ta = A.derivatives(u, 1.0, order=1)[1]
             na, nb = A.normal(u, 1.0), Bm.normal(u, 0.0)
-            worst_angle = max(worst_angle, np.arccos(min(1.0, abs(na @ nb))))
+            # atan2 keeps small angles accurate (arccos near 1 does not).
+            worst_angle = max(worst_angle, np.arctan2(np.linalg.norm(np.cross(na, nb)), abs(na @ nb)))
             cross = np.cross(na, ta)
             ka, nka = normal_curvature(A, u, 1.0, cross)
             kb, nkb = normal_curvature(Bm, u, 0.0, cross)
             worst_dk = max(worst_dk, abs(ka * np.sign(nka @ na) - kb * np.sign(nkb @ na)))
         self.assertLess(worst_gap, 1e-12)
-        # A's boundary data are cubic splines in u like B's rows: exact everywhere.
         self.assertLess(worst_angle, 1e-9)
-        self.assertLess(worst_dk, 1e-7)
+        self.assertLess(worst_dk, 1e-9)
+        # The patch did bend: its far rows are where they were.
+        self.assertGreater(np.abs(Bm.poles[:, 3] - P[:, 3]).max(), 1e-3)
 
     def test_c2_between_two_patches(self):
         P = wavy_surface(nu=6, nv=5, pu=3, pv=3, rational=False)

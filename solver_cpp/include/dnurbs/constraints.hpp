@@ -64,9 +64,11 @@ public:
     static std::vector<LinearRow> frozen_rows(const std::vector<Patch>& patches, const Eigen::VectorXd& p,
                                               const GeometricConstraint& g);
     // C(p) and its Jacobian C_p (rows, N) for the Baumgarte scheme.
+    // positions_only: C_p restricted to the positions (the multipliers then
+    // act on positions; weights follow the other forces).
     static void evaluate(const std::vector<Patch>& patches, const Eigen::VectorXd& p,
                          const GeometricConstraint& g, Eigen::VectorXd& C,
-                         std::vector<LinearRow>& Cp);
+                         std::vector<LinearRow>& Cp, bool positions_only = false);
 
     // Reduce `rows` (eq. 21). Throws InvalidArgument naming the inconsistent
     // constraints unless least_squares is set.

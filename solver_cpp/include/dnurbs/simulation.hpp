@@ -115,6 +115,7 @@ public:
 private:
     struct System;  // one linear solve: operator, diagonal, right-hand side
     void reduce_constraints();
+    void index_reduction();
     void refresh_physics();
     void calibrate_weight_terms();
     void apply_system(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y,
@@ -131,6 +132,8 @@ private:
                        const Eigen::VectorXd* C_target, bool extrapolate);
     RelaxReport relax_frozen(double tol, int max_steps);
     RelaxReport relax_dynamic(double tol, int max_steps);
+    RelaxReport relax_dynamic_steps(double tol, int max_steps);
+    Reduction base_red_;
     double total_potential();
 
     std::vector<Patch> patches_;
@@ -138,6 +141,7 @@ private:
     Settings set_;
     std::unique_ptr<Physics> physics_;
     Reduction red_;
+    std::vector<LinearRow> base_rows_;  // the linear rows red_ was reduced from
     std::vector<GeometricConstraint> nonlinear_;
     std::vector<Spring> springs_;
     std::vector<SpringSet> spring_sets_;
