@@ -8,6 +8,7 @@ corner replaced by the blend's end curve.  Sewing is the fallback when an end
 face had to be rebuilt with copied edges.
 """
 
+import FreeCAD
 import Part
 
 from . import brep_edit
@@ -17,15 +18,22 @@ from .topology import element_index
 SEWING_TOLERANCE = 1e-6      # mm; the faces meet within 1e-7 mm where they should
 
 
-def check_overlaps(shape, blends):
-    """Refuse blends whose contact curves cross on a face they share."""
+def check_overlaps(shape, blends, touch_points=()):
+    """Refuse blends whose contact curves cross on a face they share.
+
+    touch_points : (3,) points where contact curves may meet (a corner ball's
+    contacts, where the curves of the blends around a corner end).
+    """
     placed = []
     for b in blends:
         for edge, face, _ in b.contacts:
             for other, other_face, other_blend in placed:
                 if other_blend is b or not face.isSame(other_face):
                     continue
-                if edge.distToShape(other)[0] < 1e-6:
+                dist, pairs, _ = edge.distToShape(other)
+                if dist < 1e-6 and not all(
+                        any((p - FreeCAD.Vector(*t)).Length < 1e-6 for t in touch_points)
+                        for p, _ in pairs):
                     index = element_index(shape, face, "Faces")
                     raise RoundError("the blends of %s and %s overlap on Face%d; use a smaller "
                                      "radius" % (other_blend.name, b.name, index + 1))
@@ -44,9 +52,12 @@ def explain_shared(shape, blends, error):
     return error
 
 
-def assemble(shape, blends):
-    pairs = [(brep_edit.left_oriented(edge, face, keep), face)
-             for b in blends for edge, face, keep in b.contacts]
+def assemble(shape, blends, corners=()):
+    """One closed solid from ``shape``'s faces trimmed by the blends, the blend faces
+    and the corner faces (CornerFace); pieces and corner faces are updated to the
+    faces of the result when sewing copies them."""
+    pairs = _splitting_pairs([(brep_edit.left_oriented(edge, face, keep), face)
+                              for b in blends for edge, face, keep in b.contacts])
     left, connected = Part.makeSplitShape(shape, pairs)
     faces = []
     for f in list(connected) + list(left):
@@ -67,23 +78,81 @@ def assemble(shape, blends):
                         raise RoundError("cannot rebuild the end face (%s)" % exc,
                                          end.vertex_name) from None
         kept.append(f)
-    faces = kept + [p for b in blends for p in b.pieces]
+    faces = kept + [p for b in blends for p in b.pieces] + [c.face for c in corners]
     shell = Part.Shell(faces)
     if not shell.isClosed():
-        shell = _sewn(faces, blends)
+        shell = _sewn(faces, blends, corners)
     try:
         solid = Part.Solid(shell)
     except Part.OCCError as exc:
         raise RoundError("the rounded faces do not make a solid (%s)" % exc) from None
     if solid.Volume < 0:
         solid.reverse()
+    # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
+    # corner faces in the result again so that validation measures the right seams
+    for b in blends:
+        b.pieces = [_same_or_matching(solid, p) for p in b.pieces]
+    for c in corners:
+        c.face = _same_or_matching(solid, c.face)
     return solid
 
 
-def _sewn(faces, blends):
+def _same_or_matching(shape, face):
+    for candidate in shape.Faces:
+        if candidate.isSame(face):
+            return candidate
+    return _matching_face(shape, face)
+
+
+def _splitting_pairs(pairs):
+    """(edge or wire, face) pairs for BRepFeat_SplitShape.
+
+    Contact curves of blends that meet at a corner end at the same point but at
+    vertices of their own; the splitter needs one path there, so the curves that
+    touch on a face are joined into a wire (the wire's edges are copies sharing
+    the vertex: the shell is sewn afterwards).  The wire runs the way its curves
+    do, keeping the kept side on its left.
+    """
+    by_face = []
+    for edge, face in pairs:
+        for f, edges in by_face:
+            if f.isSame(face):
+                edges.append(edge)
+                break
+        else:
+            by_face.append((face, [edge]))
+    out = []
+    for face, edges in by_face:
+        for group in Part.sortEdges(edges) if len(edges) > 1 else [edges]:
+            if len(group) == 1:
+                out.append((group[0], face))
+                continue
+            wire = Part.Wire(group)
+            out.append((wire if _runs_along(wire, edges) else wire.reversed(), face))
+    return out
+
+
+def _oriented_ends(edge):
+    a, b = edge.valueAt(edge.FirstParameter), edge.valueAt(edge.LastParameter)
+    return (b, a) if edge.Orientation == "Reversed" else (a, b)
+
+
+def _runs_along(wire, edges):
+    """True when ``wire`` is walked the way the oriented ``edges`` it was made of are
+    (sorting the edges into a path may have turned it round)."""
+    first = wire.OrderedEdges[0]
+    middle = first.valueAt(0.5 * (first.FirstParameter + first.LastParameter))
+    source = min(edges, key=lambda e: e.distToShape(Part.Vertex(middle))[0])
+    a1, b1 = _oriented_ends(first)
+    a2, b2 = _oriented_ends(source)
+    return (b1 - a1).dot(b2 - a2) > 0
+
+
+def _sewn(faces, blends, corners=()):
     """A closed shell from ``faces`` by sewing, when an end face had to be rebuilt with
-    new edges (ShapeFix adds the curves on a non-planar end face by copying them).
-    The blends' pieces are looked up again in the sewn shell."""
+    new edges (ShapeFix adds the curves on a non-planar end face by copying them) or
+    corner patches were added (their edges are their own).  The blends' pieces and
+    the corner faces are looked up again in the sewn shell."""
     sewn = Part.Compound(faces)
     sewn.sewShape(SEWING_TOLERANCE)
     shells = sewn.Shells
@@ -93,13 +162,33 @@ def _sewn(faces, blends):
     shell = shells[0]
     for b in blends:
         b.pieces = [_matching_face(shell, p) for p in b.pieces]
+    for c in corners:
+        c.face = _matching_face(shell, c.face)
     return shell
 
 
+def _surface_key(face):
+    """Cheap fingerprint of a face's surface: type, and for B-splines the pole counts
+    and two poles (sewing and ShapeFix copy faces but keep their surfaces)."""
+    surface = face.Surface
+    if not hasattr(surface, "NbUPoles"):
+        return (surface.TypeId,)
+    first = surface.getPole(1, 1)
+    last = surface.getPole(surface.NbUPoles, surface.NbVPoles)
+    return (surface.TypeId, surface.NbUPoles, surface.NbVPoles,
+            round(first.x, 7), round(first.y, 7), round(first.z, 7),
+            round(last.x, 7), round(last.y, 7), round(last.z, 7))
+
+
 def _matching_face(shell, face):
-    """The face of ``shell`` that is ``face`` after sewing (same area and centre)."""
+    """The face of ``shell`` that is ``face`` after sewing: the same B-spline surface,
+    and where several faces share it (pieces of one blend) the same area and centre."""
+    key = _surface_key(face)
+    candidates = [c for c in shell.Faces if _surface_key(c) == key]
+    if len(candidates) == 1:
+        return candidates[0]
     area, centre = face.Area, face.CenterOfMass
-    for candidate in shell.Faces:
+    for candidate in candidates or shell.Faces:
         if abs(candidate.Area - area) <= 1e-9 * max(1.0, area) and \
                 (candidate.CenterOfMass - centre).Length <= 1e-7:
             return candidate

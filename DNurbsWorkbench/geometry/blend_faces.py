@@ -25,10 +25,16 @@ from .revolved import revolved_source
 
 
 def _extension(blend):
-    """Arc length by which to extend the blend beyond each open end of the chain."""
+    """Arc length by which to extend the blend beyond each open end of the chain
+    (negative where it stops short of the end, at a corner patch's section)."""
     chain = blend.chain
     out = []
-    for end, link in zip(chain.ends, (chain.links[0], chain.links[-1])):
+    for which, (end, link) in enumerate(zip(chain.ends, (chain.links[0], chain.links[-1]))):
+        if end.kind == "corner":
+            out.append(-end.s_cut if which == 0 else end.s_cut - chain.length)
+            continue
+        if end.refusal is not None:
+            raise end.refusal
         spine = link.spine
         width = spine.radius * (1.0 + 1.0 / math.tan(0.5 * spine.shape.angle))
         _, axis = spine.plane(end.param)
@@ -136,6 +142,8 @@ def build_faces(blend):
         face.reverse()
     pairs = []
     for end, s_end in zip(chain.ends, (0.0, chain.length)):
+        if end.kind == "corner":
+            continue                  # the blend ends at its section: a natural boundary
         t_guess = s_end
         try:
             cut = EndCut(surface, end.face, t_guess)

@@ -55,6 +55,10 @@ def wire_end(edge):
     return edge.Vertexes[-1] if edge.Orientation != "Reversed" else edge.Vertexes[0]
 
 
+def _coincide(v, w, tol=1e-7):
+    return (v.Point - w.Point).Length <= tol
+
+
 class CornerMismatch(RuntimeError):
     """The end curve does not meet the face's edges where they were split."""
 
@@ -79,14 +83,24 @@ def replace_corner(face, vertex, cut):
     k = incoming[0]
     e_in, e_out = edges[k], edges[(k + 1) % count]
     a, b = wire_start(e_in), wire_end(e_out)
+    shared = True
     if wire_start(cut).isSame(a) and wire_end(cut).isSame(b):
         oriented = cut
     elif wire_start(cut).isSame(b) and wire_end(cut).isSame(a):
         oriented = cut.reversed()
+    elif _coincide(wire_start(cut), a) and _coincide(wire_end(cut), b):
+        oriented, shared = cut, False
+    elif _coincide(wire_start(cut), b) and _coincide(wire_end(cut), a):
+        oriented, shared = cut.reversed(), False
     else:
         raise CornerMismatch("end curve does not meet the split edges")
     new = face.replaceShape([(e_in, oriented)]).removeShape([e_out])
-    if type(face.Surface).__name__ != "Plane":
+    if not shared:
+        # the split edges are copies (joined into a wire at a corner): the end curve
+        # meets them at coincident vertices of its own; ShapeFix joins them and the
+        # shell is sewn afterwards
+        new.fix(1e-7, 1e-9, 1e-5)
+    elif type(face.Surface).__name__ != "Plane":
         # the end curve has no curve on this surface yet (only a Geom plane needs none):
         # ShapeFix adds it by projection, on the shared edge itself
         new.fix(1e-7, 1e-9, 1e-5)

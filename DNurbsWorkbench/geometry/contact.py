@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .vec3 import norm
+from .newton import NewtonFailure, damped_newton
 
 
 @dataclass
@@ -68,31 +68,14 @@ def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40
     tol : residual tolerance relative to max(1, radius) (mm).
     Returns (BallContact, x (4,)); raises ContactFailure.
     """
-    x = np.array(guess, dtype=float)
-    scale = max(1.0, radius)
-    residual, jac, geo = _residual_and_jacobian(s1, s2, radius, side, origin, axis, x)
-    size = norm(residual)
-    for _ in range(max_iter):
-        if size <= tol * scale:
-            p1, n1, c1, p2, n2 = geo
-            return BallContact(c1, p1, x[:2].copy(), n1, p2, x[2:].copy(), n2), x
-        try:
-            step = np.linalg.solve(jac, -residual)
-        except np.linalg.LinAlgError:
-            raise ContactFailure("singular contact system") from None
-        # halve the step until the residual decreases (guards the first iterations)
-        lam = 1.0
-        while True:
-            trial = x + lam * step
-            try:
-                r_t, j_t, g_t = _residual_and_jacobian(s1, s2, radius, side, origin, axis, trial)
-                n_t = norm(r_t)
-            except ArithmeticError:
-                n_t = np.inf
-            if n_t < size or lam < 1e-3:
-                break
-            lam *= 0.5
-        if not np.isfinite(n_t):
-            raise ContactFailure("contact iteration left the surfaces")
-        x, residual, jac, geo, size = trial, r_t, j_t, g_t, n_t
-    raise ContactFailure("contact iteration did not converge (residual %.3g mm)" % size)
+    def system(x):
+        return _residual_and_jacobian(s1, s2, radius, side, origin, axis, x)
+
+    try:
+        x, (p1, n1, c1, p2, n2) = damped_newton(system, guess, tol * max(1.0, radius), max_iter)
+    except NewtonFailure as exc:
+        message = {"singular": "singular contact system",
+                   "left": "contact iteration left the surfaces"}.get(
+            exc.reason, "contact iteration did not converge (residual %.3g mm)" % exc.residual)
+        raise ContactFailure(message) from None
+    return BallContact(c1, p1, x[:2].copy(), n1, p2, x[2:].copy(), n2), x

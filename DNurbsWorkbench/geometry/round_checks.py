@@ -13,7 +13,6 @@ from .contact import ContactFailure
 from .edge_kind import edge_shape
 from .errors import RadiusTooLarge, RoundError
 from .spine import Spine
-from .topology import element_index
 
 CONTINUITIES = ("G1", "G2")
 
@@ -32,21 +31,6 @@ def check_arguments(shape, radius, continuity):
     if continuity not in CONTINUITIES:
         raise RoundError("continuity must be 'G1' or 'G2', got %r" % (continuity,))
     return radius
-
-
-def check_shared_vertices(shape, chains):
-    """Refuse chains that meet at a vertex (vertex blends come later)."""
-    owner = {}
-    for chain in chains:
-        for link in chain.links:
-            for vertex in link.edge.Vertexes:
-                index = element_index(shape, vertex, "Vertexes")
-                if index in owner and owner[index] is not chain:
-                    raise RoundError("the selected edges %s and %s meet here; rounding edges "
-                                     "that meet at a vertex (vertex blends) is not supported "
-                                     "yet" % (owner[index].name, link.name),
-                                     "Vertex%d" % (index + 1))
-                owner[index] = chain
 
 
 def check_edge_shape(link):

@@ -21,10 +21,11 @@ from .blend_patch import Tolerances
 from .chain import ChainSource, build_chain
 from .dnurbs_blend import Shape, section_basis
 from .errors import RoundError
-from .round_checks import (check_arguments, check_edge_shape, check_shared_vertices,
-                           radius_limit)
+from .corner_faces import build_corner
+from .round_checks import check_arguments, check_edge_shape, radius_limit
 from .topology import element_index, resolve_edges
 from .validation import validate as validate_result
+from .vertex_plan import classify, meetings, setup_corner
 
 
 @dataclass
@@ -100,7 +101,6 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
         if any(link.edge.isSame(edge) for c in chains for link in c.links):
             continue
         chains.append(build_chain(solid_in, name, edge, names_by_index))
-    check_shared_vertices(solid_in, chains)
     blends = []
     for chain in chains:
         for link in chain.links:
@@ -110,6 +110,13 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
         blend.vb = section_basis(options.get("poles_across", 8))
         blend.source = ChainSource(chain, radius, fullness, continuity)
         blends.append(blend)
+    vertex_meetings = meetings(solid_in, chains)
+    for meeting in vertex_meetings:
+        classify(solid_in, chains, meeting)
+        if meeting.kind == "sequence":
+            raise RoundError("convex and concave rounded edges meet here; not supported yet",
+                             meeting.name)
+        setup_corner(meeting, chains, radius)
     for blend in blends:
         try:
             build_surface(blend, continuity, tol, options.get("shortcuts", True),
@@ -118,17 +125,20 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
         except Part.OCCError as exc:
             raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
                              blend.name) from None
+    corners = [build_corner(m, blends, continuity, tension) for m in vertex_meetings
+               if m.kind == "corner"]
     built = time.perf_counter()
-    check_overlaps(solid_in, blends)
+    check_overlaps(solid_in, blends, [p for c in corners for p in c.meeting.ball.points])
     try:
-        solid = assemble(solid_in, blends)
+        solid = assemble(solid_in, blends, corners)
     except RoundError as exc:
         raise explain_shared(solid_in, blends, exc) from None
     except Part.OCCError as exc:
         raise explain_shared(solid_in, blends, RoundError(
             "OpenCASCADE could not assemble the rounded faces (%s)" % (exc,))) from None
     assembled = time.perf_counter()
-    worst = validate_result(solid, blends, radius, continuity, seam_samples) if validate else None
+    worst = validate_result(solid, blends, corners, radius, continuity, seam_samples) \
+        if validate else None
     if report is not None:
         report.update({
             "time_build": built - start, "time_assemble": assembled - built,

@@ -79,11 +79,17 @@ class EdgeEnd:
 
     vertex : Part.Vertex; vertex_name : "VertexN"; face : Part.Face (the end face);
     param : edge curve parameter at the vertex.
+    kind : "face" (the blend runs into the end face and is cut by it) or
+        "corner" (the blend stops at ``s_cut``, its section through a corner ball,
+        and a corner patch takes over: vertex_plan.py).
     """
     vertex: object
     vertex_name: str
     face: object
     param: float
+    kind: str = "face"
+    s_cut: float = None
+    refusal: object = None      # RoundError to raise if the blend must end on ``face``
 
 
 def edge_ends(shape, name, edge, faces):
@@ -106,13 +112,16 @@ def edge_ends(shape, name, edge, faces):
                              "exactly three faces meet can be rounded so far"
                              % (len(vfaces), len(vedges), name), vname)
         param = edge.parameterAt(vertex)
+        end = EdgeEnd(vertex, vname, others[0], param)
         for face in faces:
             if _reentrant(face, edge, vertex, vedges):
                 index = element_index(shape, face, "Faces")
-                raise RoundError("Face%d turns back round this end of %s (a re-entrant "
-                                 "corner); ending the blend there needs a vertex blend, which "
-                                 "is not supported yet" % (index + 1, name), vname)
-        ends.append(EdgeEnd(vertex, vname, others[0], param))
+                # only an end the blend runs into its end face needs the face's corner
+                end.refusal = RoundError(
+                    "Face%d turns back round this end of %s (a re-entrant corner); round "
+                    "the edges that meet here with it (a vertex blend) or end the blend "
+                    "elsewhere" % (index + 1, name), vname)
+        ends.append(end)
     return ends
 
 

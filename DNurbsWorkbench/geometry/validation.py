@@ -14,13 +14,14 @@ SEAM_ANGLE = 1e-4        # degrees
 SEAM_R_DK = 1e-3         # radius * |curvature jump|, G2 only
 
 
-def validate(solid, blends, radius, continuity, samples):
-    """Measure every seam of the blend faces; raise unless all limits hold.
+def validate(solid, blends, corners, radius, continuity, samples):
+    """Measure every seam of the blend and corner faces; raise unless all limits hold.
 
-    Returns the worst numbers.  ``r_dk`` is measured where a blend meets a face;
-    where two blend faces of a tangent chain meet, the blend can only be G1 (the
-    chain's own faces jump in curvature along the chain there: a line running into
-    an arc), so that jump is reported as ``r_dk_joints`` and not held to the G2 limit.
+    Returns the worst numbers.  ``r_dk`` is measured where a blend meets a face or
+    a corner patch; where two blend faces of a tangent chain meet, the blend can
+    only be G1 (the chain's own faces jump in curvature along the chain there: a
+    line running into an arc), so that jump is reported as ``r_dk_joints`` and not
+    held to the G2 limit.
     """
     if not solid.isValid():
         raise RoundError("the rounded solid is not valid (the blends may overlap each other "
@@ -30,8 +31,11 @@ def validate(solid, blends, radius, continuity, samples):
     worst = {"gap": 0.0, "angle": 0.0, "r_dk": 0.0, "r_dk_joints": 0.0}
     all_pieces = [p for b in blends for p in b.pieces]
     faces = solid.Faces
-    for b in blends:
-        pieces = [f for f in faces if any(f.isSame(p) for p in b.pieces)]
+    groups = [b.pieces for b in blends] + [[c.face] for c in corners]
+    for group in groups:
+        pieces = [f for f in faces if any(f.isSame(p) for p in group)]
+        if len(pieces) != len(group):
+            raise RoundError("a new face was lost while assembling the rounded solid")
         for seam in shape_seams(solid, pieces, samples=samples, radius=radius):
             worst["gap"] = max(worst["gap"], seam["gap"])
             if not seam["smooth"]:

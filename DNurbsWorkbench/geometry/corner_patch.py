@@ -1,0 +1,395 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The D-NURBS patch that fills the corner where three rounded edges meet.
+
+The three blends end at their sections through the corner ball (corner_ball.py);
+the end sections bound a curvilinear triangle with corners c_A, c_B, c_C, the
+ball's contacts with the faces A, B, C.  One tensor-product patch Q(u, v) fills
+it, its side u = 0 collapsed to c_A (face A is chosen planar when one is):
+
+    v = 0 : Q(u, 0) = the end section of blend AB, from c_A to c_B,
+    v = 1 : Q(u, 1) = the end section of blend CA, from c_A to c_C,
+    u = 1 : Q(1, v) = the end section of blend BC, from c_B to c_C.
+
+Across each side the patch continues the blend B(s, w) to second order through a
+reparametrization (s, w) = (s_e + a t + g t^2 / 2, w(x) + b t + d t^2 / 2), t the
+distance into the patch (paper section 7.3 asks for position, normal and, here,
+curvature agreement; reparametrization is the exact way to get them):
+
+    G1 : Q_t = a D + b S'
+    G2 : Q_tt = a^2 D_ss + 2 a b D_sw + b^2 S_ww + g D + d S'
+
+with D = B_s, S' = B_w along the end section and cubic polynomials a, b, g, d of
+the side parameter (a = b = g = d = 0 at the collapsed corner).  Their
+coefficients are chosen so that the rows each side fixes agree where two sides
+meet (the 3 x 3 corner blocks at c_B and c_C; Codazzi-Mainardi makes that
+possible); the rows are then exact, every seam is G1 / G2 by construction.  The
+rest of the net is the minimum of the thin-plate-under-tension energy
+(eq. 15) with those rows held (patch_energy.py).
+
+The products raise the degree: the patch has degree 5 + 2 x 3 = 11 (G2) or
+5 + 2 = 7 (G1), with the blends' section knots raised to keep only the
+continuity the data have.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import FreeCAD
+import Part
+
+from . import bernstein
+from .patch_energy import Basis1D, relax, stiffness
+from .vec3 import cross, norm, vec
+
+POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
+ROWS = {"G1": 2, "G2": 3}               # rows each side fixes
+CONTINUITY_AT_KNOTS = {"G1": 3, "G2": 2}  # the data's smoothness at the section knots
+BLOCK_TOL = 1e-9                        # mm (relative to the corner size): corner rows agree
+
+
+class CornerFailure(ArithmeticError):
+    """The corner cannot be filled as asked (the message says why)."""
+
+
+@dataclass
+class BlendEnd:
+    """A blend surface's end bounding the corner.
+
+    surface : Part.BSplineSurface, u along the chain, v in [0, 1] across.
+    s_end : u of the end section; sigma : +1 when u grows into the corner.
+    start : the point (3,) the side runs from (c_A, or c_B for BC).
+    knots : interior knots of the blend's v basis.
+    """
+    surface: object
+    s_end: float
+    sigma: float
+    start: np.ndarray
+    knots: tuple
+
+    def __post_init__(self):
+        first = vec(self.surface.value(self.s_end, 0.0))
+        last = vec(self.surface.value(self.s_end, 1.0))
+        self.flip = norm(last - self.start) < norm(first - self.start)
+        self.end = first if self.flip else last
+
+    def w(self, x):
+        return 1.0 - x if self.flip else x
+
+    def data(self, xs):
+        """Dict of (len(xs), 3) arrays S, D, Sp, DD, DS, SS at side parameters ``xs``."""
+        dw = -1.0 if self.flip else 1.0
+        s, sig, surf = self.s_end, self.sigma, self.surface
+        out = {k: np.empty((len(xs), 3)) for k in ("S", "D", "Sp", "DD", "DS", "SS")}
+        for k, x in enumerate(xs):
+            w = self.w(x)
+            out["S"][k] = vec(surf.value(s, w))
+            out["D"][k] = sig * vec(surf.getDN(s, w, 1, 0))
+            out["Sp"][k] = dw * vec(surf.getDN(s, w, 0, 1))
+            out["DD"][k] = vec(surf.getDN(s, w, 2, 0))
+            out["DS"][k] = sig * dw * vec(surf.getDN(s, w, 1, 1))
+            out["SS"][k] = vec(surf.getDN(s, w, 0, 2))
+        return out
+
+
+def corner_basis(ends, continuity):
+    """The Basis1D along sides whose data come from ``ends`` (same side parameter)."""
+    degree = 5 + 2 * POLY_DEGREE[continuity] if continuity == "G2" else 5 + POLY_DEGREE["G1"]
+    mult = degree - CONTINUITY_AT_KNOTS[continuity]
+    inner = set()
+    for e in ends:
+        for k in e.knots:
+            inner.add(round(1.0 - k if e.flip else k, 12))
+    knots = [0.0] * (degree + 1)
+    for k in sorted(inner):
+        knots += [k] * mult
+    knots += [1.0] * (degree + 1)
+    return Basis1D(degree, tuple(knots))
+
+
+class _Side:
+    """One side's rows as functions of its reparametrization polynomials.
+
+    The rows come from data sampled at the basis' Greville points and
+    interpolated (``colloc``); every product lies in the basis, so the
+    interpolation is exact.
+    """
+
+    def __init__(self, end, basis, continuity, at_one, across, degree):
+        self.end, self.basis = end, basis
+        self.rows = ROWS[continuity]
+        count = basis.count
+        self.x = np.array([np.mean(basis.knots[j + 1:j + basis.degree + 1]) for j in range(count)])
+        self.colloc = np.linalg.inv(basis.design(self.x))
+        self.data = end.data(self.x)
+        self.row0 = self.colloc @ self.data["S"]
+        self.E = bernstein.basis(degree, self.x)                 # (count, m + 1)
+        # clamped-end coefficients of the other direction's basis: the side is at
+        # v = 1 / u = 1 when ``at_one`` (its rows count down there, and the
+        # distance t into the patch runs against the parameter)
+        at = 1.0 if at_one else 0.0
+        n1 = across.design([at], 1)[0]
+        n2 = across.design([at], 2)[0]
+        idx = [-1, -2, -3] if at_one else [0, 1, 2]
+        sign = -1.0 if at_one else 1.0
+        self.c1 = 1.0 / (sign * n1[idx[1]])
+        self.n2 = (n2[idx[0]], n2[idx[1]], n2[idx[2]])
+
+    def rows_at(self, polys, sel, jacobian=False):
+        """Rows 0, 1(, 2) at basis indices ``sel``: list of (len(sel), 3) arrays, and
+        with ``jacobian`` their derivatives (len(sel), 3, npoly, m + 1) by the
+        Bernstein coefficients of ``polys`` (a, b(, g, d))."""
+        C = self.colloc[sel]                                     # (k, count)
+        d, E = self.data, self.E
+        vals = [E @ p for p in polys]
+        A, B = vals[0][:, None], vals[1][:, None]
+        row0 = self.row0[sel]
+        first = A * d["D"] + B * d["Sp"]
+        row1 = row0 + self.c1 * (C @ first)
+        out = [row0, row1]
+        jac = None
+        if jacobian:
+            npoly, m1 = len(polys), E.shape[1]
+            jac = [np.zeros((len(sel), 3, npoly, m1)) for _ in range(self.rows)]
+            for c in range(3):
+                jac[1][:, c, 0] = self.c1 * (C @ (d["D"][:, c, None] * E))
+                jac[1][:, c, 1] = self.c1 * (C @ (d["Sp"][:, c, None] * E))
+        if self.rows == 3:
+            G, Dd = vals[2][:, None], vals[3][:, None]
+            second = (A * A * d["DD"] + 2 * A * B * d["DS"] + B * B * d["SS"]
+                      + G * d["D"] + Dd * d["Sp"])
+            n20, n21, n22 = self.n2
+            row2 = (C @ second - n20 * row0 - n21 * row1) / n22
+            out.append(row2)
+            if jacobian:
+                for c in range(3):
+                    da = 2 * A[:, 0] * d["DD"][:, c] + 2 * B[:, 0] * d["DS"][:, c]
+                    db = 2 * A[:, 0] * d["DS"][:, c] + 2 * B[:, 0] * d["SS"][:, c]
+                    for k, f in enumerate((da, db, d["D"][:, c], d["Sp"][:, c])):
+                        jac[2][:, c, k] = (C @ (f[:, None] * E)) / n22
+                    jac[2][:, c, :2] -= n21 / n22 * jac[1][:, c, :2]
+        return out, jac
+
+    def rows_full(self, polys):
+        return self.rows_at(polys, np.arange(self.basis.count))[0]
+
+
+def _tangent_coeffs(target, u_vec, w_vec):
+    """(alpha, beta) with alpha u + beta w closest to target."""
+    A = np.column_stack((u_vec, w_vec))
+    return np.linalg.lstsq(A, target, rcond=None)[0]
+
+
+class CornerPatch:
+    """Builds the corner surface for blend ends AB (v = 0), CA (v = 1), BC (u = 1).
+
+    ab, ca start at c_A; bc starts at c_B.  plane : (point, normal) of face A when
+    it is planar (the collapsed corner then holds curvature continuity too), else
+    None.  ``surface`` is the Part.BSplineSurface once ``build`` has run.
+    """
+
+    def __init__(self, ab, ca, bc, continuity, corner_normal, plane=None, tension=0.0):
+        self.continuity = continuity
+        self.bu = corner_basis([ab, ca], continuity)
+        self.bv = corner_basis([bc], continuity)
+        m = POLY_DEGREE[continuity]
+        self.sides = [_Side(ab, self.bu, continuity, False, self.bv, m),
+                      _Side(ca, self.bu, continuity, True, self.bv, m),
+                      _Side(bc, self.bv, continuity, True, self.bu, m)]
+        self.c_a = vec(ab.surface.value(ab.s_end, ab.w(0.0)))
+        self.normal_a = corner_normal
+        self.plane = plane
+        self.tension = tension
+        self.m = POLY_DEGREE[continuity]
+        self.npoly = 2 if continuity == "G1" else 4
+        self.scale = max(norm(ab.end - self.c_a), norm(ca.end - self.c_a), 1e-9)
+
+    # -- the reparametrization polynomials
+    def _unpack(self, x):
+        """[[a, b, (g, d)] per side] Bernstein coefficient arrays from the unknowns x.
+        Sides AB and CA vanish at the collapsed corner (their first coefficient is 0)."""
+        out, k = [], 0
+        for side in range(3):
+            polys = []
+            for _ in range(self.npoly):
+                if side < 2:
+                    polys.append(np.r_[0.0, x[k:k + self.m]])
+                    k += self.m
+                else:
+                    polys.append(np.array(x[k:k + self.m + 1]))
+                    k += self.m + 1
+            out.append(polys)
+        return out
+
+    def _layout(self):
+        """For each side, the (npoly, m + 1) -> unknown-index map (-1: held at 0)."""
+        out, k = [], 0
+        for side in range(3):
+            idx = -np.ones((self.npoly, self.m + 1), dtype=int)
+            first = 1 if side < 2 else 0
+            for j in range(self.npoly):
+                n = self.m + 1 - first
+                idx[j, first:] = np.arange(k, k + n)
+                k += n
+            out.append(idx)
+        return out
+
+    def _rows(self, x):
+        polys = self._unpack(x)
+        return [side.rows_full(p) for side, p in zip(self.sides, polys)]
+
+    def _mismatch(self, x, jacobian=False):
+        """Disagreement of the rows where two sides meet (the 3 x 3 or 2 x 2 blocks
+        at c_B and c_C), relative to the corner size; with ``jacobian`` also its
+        derivative by x."""
+        polys = self._unpack(x)
+        r = ROWS[self.continuity]
+        mu, mv = self.bu.count - 1, self.bv.count - 1
+        near_u1 = np.array([mu - k for k in range(r)])
+        ab, jab = self.sides[0].rows_at(polys[0], near_u1, jacobian)
+        ca, jca = self.sides[1].rows_at(polys[1], near_u1, jacobian)
+        bc0, jbc0 = self.sides[2].rows_at(polys[2], np.arange(r), jacobian)
+        bc1, jbc1 = self.sides[2].rows_at(polys[2], np.array([mv - l for l in range(r)]),
+                                          jacobian)
+        res, jac = [], []
+        layout = self._layout() if jacobian else None
+        for k in range(r):
+            for l in range(r):
+                res.append(ab[l][k] - bc0[k][l])
+                res.append(ca[l][k] - bc1[k][l])
+                if not jacobian:
+                    continue
+                for pairs in (((0, jab[l][k], 1.0), (2, jbc0[k][l], -1.0)),
+                              ((1, jca[l][k], 1.0), (2, jbc1[k][l], -1.0))):
+                    J = np.zeros((3, x.size))
+                    for side, block, sign in pairs:
+                        idx = layout[side]
+                        held = idx >= 0
+                        for c in range(3):
+                            np.add.at(J[c], idx[held], sign * block[c][held])
+                    jac.append(J)
+        res = np.concatenate(res) / self.scale
+        if not jacobian:
+            return res
+        return res, np.concatenate(jac) / self.scale
+
+    def _initial(self):
+        """Linear polynomials matching the tangents at c_B and c_C (first order)."""
+        s_ab, s_ca, s_bc = self.sides
+        def ends(side):
+            d = side.end.data([0.0, 1.0])
+            return d
+        dab, dca, dbc = ends(s_ab), ends(s_ca), ends(s_bc)
+        # at c_B: Q_v = bc's S' at 0 = a1 D1 + b1 S1' ; -Q_u = -(ab's S' at 1) = a3 D3 + b3 S3'
+        a1, b1 = _tangent_coeffs(dbc["Sp"][0], dab["D"][1], dab["Sp"][1])
+        a3b, b3b = _tangent_coeffs(-dab["Sp"][1], dbc["D"][0], dbc["Sp"][0])
+        # at c_C: -Q_v = -(bc's S' at 1) = a2 D2 + b2 S2' ; -Q_u = -(ca's S' at 1) = a3 D3 + b3 S3'
+        a2, b2 = _tangent_coeffs(-dbc["Sp"][1], dca["D"][1], dca["Sp"][1])
+        a3c, b3c = _tangent_coeffs(-dca["Sp"][1], dbc["D"][1], dbc["Sp"][1])
+        m = self.m
+        ramp = np.arange(1, m + 1) / m
+        x = []
+        for va, vb in ((a1, b1), (a2, b2)):
+            x += list(va * ramp) + list(vb * ramp)
+            if self.npoly == 4:
+                x += [0.0] * (2 * m)
+        lin = np.linspace(0.0, 1.0, m + 1)
+        x += list(a3b + (a3c - a3b) * lin) + list(b3b + (b3c - b3b) * lin)
+        if self.npoly == 4:
+            x += [0.0] * (2 * (m + 1))
+        return np.array(x)
+
+    def solve_rows(self, max_iter=30):
+        """Choose the reparametrization polynomials; raise CornerFailure if the corner
+        rows cannot be made to agree.
+
+        The rows must agree where two sides meet: a few nonlinear equations (the G2
+        rows are quadratic in a, b) in more unknowns than equations.  The first
+        Gauss-Newton step goes to the least-norm change from the linear reference
+        polynomials; the following ones correct by least-norm steps.
+        """
+        ref = self._initial()
+        x = ref.copy()
+        r = self._mismatch(x)
+        for it in range(max_iter):
+            if np.abs(r).max() <= 1e-3 * BLOCK_TOL:
+                break
+            J = self._mismatch(x, jacobian=True)[1]
+            if it == 0:
+                # least ||x + dx - ref|| subject to J dx = -r
+                target = ref - x
+                dx = target + np.linalg.lstsq(J, -r - J @ target, rcond=1e-13)[0]
+            else:
+                dx = np.linalg.lstsq(J, -r, rcond=1e-13)[0]
+            x = x + dx
+            r = self._mismatch(x)
+        worst = float(np.abs(r).max())
+        if worst > BLOCK_TOL:
+            raise CornerFailure("the corner rows cannot be matched (%.2g of the corner size)"
+                                % worst)
+        polys = self._unpack(x)
+        for side, p in zip(self.sides, polys):
+            if bernstein.evaluate(p[0], np.linspace(0.02, 1.0, 50)).min() <= 0:
+                raise CornerFailure("the corner patch would fold back on itself")
+        self.x = x
+        self.mismatch = worst * self.scale
+        return self._rows(x)
+
+    # -- the net
+    def build(self):
+        ab, ca, bc = self.solve_rows()
+        nu, nv = self.bu.count, self.bv.count
+        r = len(ab)
+        poles = np.zeros((nu, nv, 3))
+        count = np.zeros((nu, nv))
+        fixed = np.zeros((nu, nv), dtype=bool)
+
+        def put(i, j, p):
+            poles[i, j] += p
+            count[i, j] += 1
+            fixed[i, j] = True
+        for l in range(r):
+            for i in range(nu):
+                put(i, l, ab[l][i])
+                put(i, nv - 1 - l, ca[l][i])
+            for j in range(nv):
+                put(nu - 1 - l, j, bc[l][j])
+        for j in range(nv):
+            poles[0, j] = self.c_a * max(count[0, j], 1)
+            count[0, j] = max(count[0, j], 1)
+            fixed[0, j] = True
+        poles[fixed] /= count[fixed][:, None]
+        # start the free poles on a bilinear blend of the fixed ones (any start works:
+        # the equilibrium is one linear solve)
+        for i in range(nu):
+            for j in range(nv):
+                if not fixed[i, j]:
+                    fu, fv = i / (nu - 1), j / (nv - 1)
+                    poles[i, j] = ((1 - fv) * poles[i, 0] + fv * poles[i, nv - 1]
+                                   + (1 - fu) * poles[0, j] + fu * poles[nu - 1, j]
+                                   - (1 - fu) * (1 - fv) * poles[0, 0]
+                                   - (1 - fu) * fv * poles[0, nv - 1]
+                                   - fu * (1 - fv) * poles[nu - 1, 0] - fu * fv * poles[nu - 1, nv - 1])
+        planes = []
+        rings = (1, 2) if (self.continuity == "G2" and self.plane is not None) else (1,)
+        for i in rings:
+            for j in range(nv):
+                if not fixed[i, j]:
+                    planes.append((i * nv + j, self.normal_a, float(self.normal_a.dot(self.c_a))))
+        wu = self.scale
+        wv = max(norm(self.sides[2].end.end - self.sides[2].end.start), 1e-9)
+        K = stiffness(self.bu, self.bv, (self.tension / wu ** 2, self.tension / wv ** 2),
+                      (1.0 / wu ** 4, 2.0 / (wu * wv) ** 2, 1.0 / wv ** 4))
+        flat = relax(K, poles.reshape(-1, 3), fixed.ravel(), planes)
+        self.poles = flat.reshape(nu, nv, 3)
+        self.fixed = fixed
+        self.surface = self._part_surface()
+        return self.surface
+
+    def _part_surface(self):
+        uk, um = self.bu.occ()
+        vk, vm = self.bv.occ()
+        surf = Part.BSplineSurface()
+        rows = [[FreeCAD.Vector(*p) for p in row] for row in self.poles]
+        surf.buildFromPolesMultsKnots(rows, um, vm, uk, vk, False, False,
+                                      self.bu.degree, self.bv.degree)
+        return surf

@@ -1,0 +1,184 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""What happens where rounded edges meet at a vertex (vertex blends, issue 6).
+
+Every open chain has two ends.  An end whose vertex no other selected chain
+reaches runs into its end face (issue 5).  Where chains meet, the vertex must
+be trihedral (three faces, three edges) and is handled by kind:
+
+* ``corner``: all three edges rounded and of one kind (all convex or all
+  concave).  The three blends stop at their sections through the ball that
+  touches the three faces (corner_ball.py) and a corner patch fills the
+  triangle between them (corner_patch.py).
+* ``sequence``: all three edges rounded, of mixed kinds.  The edge whose kind
+  differs from the other two is rounded first; its blend ends on the face the
+  other two share, which turns them into one tangent chain running over the
+  blend's end, rounded next (round_edges.py).
+* anything else is refused with a message naming the vertex.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import Part
+
+from .corner_ball import corner_ball, section_through
+from .edge_kind import edge_shape
+from .errors import RoundError
+from .oriented_surface import OrientedSurface
+from .topology import distinct, element_index
+from .vec3 import norm, vec
+
+
+@dataclass
+class ChainEnd:
+    """End ``which`` (0: s = 0, 1: s = length) of chain ``index``."""
+    index: int
+    which: int
+
+
+@dataclass
+class VertexMeeting:
+    """Selected chain ends that meet at one vertex."""
+    vertex: object
+    name: str
+    ends: list = field(default_factory=list)
+    kind: str = ""
+    faces: list = field(default_factory=list)       # the three faces at the vertex
+    ball: object = None
+    convex: bool = True
+    minority: int = None                            # chain index rounded first (sequence)
+
+
+def _vertex_key(shape, vertex):
+    return element_index(shape, vertex, "Vertexes")
+
+
+def _end_link(chain, which):
+    return chain.links[0] if which == 0 else chain.links[-1]
+
+
+def meetings(shape, chains):
+    """[VertexMeeting] for every vertex reached by two or more selected chain ends.
+
+    Raises RoundError where chains meet other than end to end (a chain's inner
+    joint touched by another chain) or where the vertex is not trihedral.
+    """
+    found = {}
+    for i, chain in enumerate(chains):
+        for which, end in enumerate(chain.ends):
+            key = _vertex_key(shape, end.vertex)
+            meeting = found.setdefault(key, VertexMeeting(end.vertex, end.vertex_name))
+            meeting.ends.append(ChainEnd(i, which))
+    touching = {}
+    for i, chain in enumerate(chains):
+        for link in chain.links:
+            for vertex in link.edge.Vertexes:
+                key = _vertex_key(shape, vertex)
+                is_end = key in found and any(e.index == i for e in found[key].ends)
+                touching.setdefault(key, {})[i] = (is_end, vertex, link.name)
+    for key, by_chain in touching.items():
+        if len(by_chain) > 1 and not all(is_end for is_end, _, _ in by_chain.values()):
+            (i, (_, vertex, a)), (j, (_, _, b)) = list(by_chain.items())[:2]
+            name = "Vertex%d" % (key + 1)
+            raise RoundError("the selected edges %s and %s meet here, where one of them runs "
+                             "on tangentially; only edges that end here can be blended "
+                             "together" % (a, b), name)
+    out = [m for m in found.values() if len(m.ends) >= 2]
+    for m in out:
+        faces = distinct(shape.ancestorsOfType(m.vertex, Part.Face))
+        edges = distinct(shape.ancestorsOfType(m.vertex, Part.Edge))
+        if len(faces) != 3 or len(edges) != 3:
+            raise RoundError("%d edges and %d faces meet here; rounded edges can meet only "
+                             "where three faces meet" % (len(edges), len(faces)), m.name)
+        if len({e.index for e in m.ends}) != len(m.ends):
+            raise RoundError("both ends of the chain through %s meet here; round it together "
+                             "with another edge or split it" % chains[m.ends[0].index].name,
+                             m.name)
+        m.faces = faces
+    return out
+
+
+def _edge_convex(shape, edge, vertex):
+    faces = distinct(shape.ancestorsOfType(edge, Part.Face))
+    t = edge.parameterAt(vertex)
+    a, b = edge.ParameterRange
+    t = t + (1e-3 if abs(t - a) < abs(t - b) else -1e-3) * (b - a)
+    return edge_shape(edge, faces[0], faces[1], t).convex
+
+
+def classify(shape, chains, meeting):
+    """Set ``meeting.kind`` (and ``convex`` / ``minority``) or raise RoundError."""
+    vertex = meeting.vertex
+    selected = [_end_link(chains[e.index], e.which).edge for e in meeting.ends]
+    edges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
+    names = [chains[e.index].name for e in meeting.ends]
+    if len(meeting.ends) == 2:
+        other = [e for e in edges if not any(e.isSame(s) for s in selected)][0]
+        index = element_index(shape, other, "Edges")
+        raise RoundError("the selected edges %s and %s meet here with Edge%d, which is not "
+                         "selected; a corner where two rounded edges meet a sharp one is not "
+                         "supported yet (select Edge%d too)" % (names[0], names[1], index + 1,
+                                                                 index + 1), meeting.name)
+    kinds = [chains[e.index].links[0].spine.side > 0 for e in meeting.ends]
+    if len(set(kinds)) == 1:
+        meeting.kind = "corner"
+        meeting.convex = kinds[0]
+        return
+    odd = [e for e, k in zip(meeting.ends, kinds) if kinds.count(k) == 1][0]
+    meeting.kind = "sequence"
+    meeting.minority = odd.index
+
+
+def setup_corner(meeting, chains, radius):
+    """Find the corner ball and cut each chain end at its section through the ball.
+
+    Sets ``meeting.ball`` (faces ordered as ``meeting.faces``) and, on each chain
+    end, kind "corner" and ``s_cut``.
+    """
+    side = 1.0 if meeting.convex else -1.0
+    surfaces = [OrientedSurface(f) for f in meeting.faces]
+    guesses = []
+    point = vec(meeting.vertex.Point)
+    for f, s in zip(meeting.faces, surfaces):
+        guesses.append(s.parameter(point))
+    # a better start: each face's contact from a chain's ball at the vertex
+    for e in meeting.ends:
+        chain = chains[e.index]
+        link = _end_link(chain, e.which)
+        end = chain.ends[e.which]
+        try:
+            ball = link.spine.contact(end.param)
+        except ArithmeticError:
+            continue
+        for k, f in enumerate(meeting.faces):
+            if f.isSame(link.faces[0]):
+                guesses[k] = tuple(ball.uv1)
+            elif f.isSame(link.faces[1]):
+                guesses[k] = tuple(ball.uv2)
+    try:
+        meeting.ball = corner_ball(surfaces, radius, side, guesses)
+    except ArithmeticError as exc:
+        raise RoundError("the corner cannot be rounded (%s)" % exc, meeting.name) from None
+    for e in meeting.ends:
+        chain = chains[e.index]
+        link = _end_link(chain, e.which)
+        end = chain.ends[e.which]
+        s_vertex = 0.0 if e.which == 0 else chain.length
+        try:
+            s_cut = section_through(link, meeting.ball.centre, s_vertex)
+        except ArithmeticError as exc:
+            raise RoundError(str(exc), meeting.name) from None
+        if not link.s0 < s_cut < link.s1:
+            raise RoundError("the corner blend needs more of %s than its length; use a smaller "
+                             "radius" % link.name, meeting.name)
+        ball = link.spine.contact(link.t_of(s_cut))
+        if norm(ball.center - meeting.ball.centre) > 1e-7:
+            raise RoundError("the rolling ball of %s does not reach the corner ball" % link.name,
+                             meeting.name)
+        end.kind, end.s_cut = "corner", float(s_cut)
+    for chain in {e.index for e in meeting.ends}:
+        c = chains[chain]
+        if not c.closed and c.ends[0].s_cut is not None and c.ends[1].s_cut is not None \
+                and c.ends[0].s_cut >= c.ends[1].s_cut:
+            raise RoundError("the corner blends at both ends of %s overlap; use a smaller radius"
+                             % c.name, meeting.name)
