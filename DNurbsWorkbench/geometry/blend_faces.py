@@ -90,8 +90,11 @@ def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape
             raise RoundError(str(exc), links[i].name) from None
 
     blend.patches = [patch_for(i, lo, hi) for i, lo, hi in _pieces(chain, ext)]
+    # the sections on both sides of a joint agree to the faces' own precision: exactly
+    # on analytic faces, within the blend tolerance where a face is an earlier blend
+    same = max(1e-9, (tol or Tolerances()).gap)
     for left, right in zip(blend.patches[:-1], blend.patches[1:]):
-        if np.abs(left.poles[-1] - right.poles[0]).max() > 1e-9:
+        if np.abs(left.poles[-1] - right.poles[0]).max() > same:
             raise RoundError("the faces along the tangent chain change away from its joints; "
                              "such chains are not supported yet", blend.name)
     if method == "closed_form":

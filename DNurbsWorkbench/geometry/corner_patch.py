@@ -44,7 +44,11 @@ from .vec3 import cross, norm, vec
 POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
 ROWS = {"G1": 2, "G2": 3}               # rows each side fixes
 CONTINUITY_AT_KNOTS = {"G1": 3, "G2": 2}  # the data's smoothness at the section knots
-BLOCK_TOL = 1e-9                        # mm (relative to the corner size): corner rows agree
+# mm: the rows two sides fix at a corner must agree this well.  The blends meet their
+# faces within about 1e-8 mm / 1e-7 rad (blend_patch.Tolerances), so where a corner
+# lies on a curved face their rows disagree by that much; the fixed poles take the
+# mean and the seams are measured afterwards (validation.py).
+BLOCK_TOL = 2e-8
 
 
 class CornerFailure(ArithmeticError):
@@ -310,28 +314,31 @@ class CornerPatch:
         ref = self._initial()
         x = ref.copy()
         r = self._mismatch(x)
+        previous = np.inf
         for it in range(max_iter):
-            if np.abs(r).max() <= 1e-3 * BLOCK_TOL:
-                break
+            size = np.abs(r).max() * self.scale
+            if size <= 1e-4 * BLOCK_TOL or size > 0.5 * previous:
+                break                                   # converged, or no longer improving
+            previous = size
             J = self._mismatch(x, jacobian=True)[1]
             if it == 0:
                 # least ||x + dx - ref|| subject to J dx = -r
                 target = ref - x
-                dx = target + np.linalg.lstsq(J, -r - J @ target, rcond=1e-13)[0]
+                dx = target + np.linalg.lstsq(J, -r - J @ target, rcond=1e-9)[0]
             else:
-                dx = np.linalg.lstsq(J, -r, rcond=1e-13)[0]
+                dx = np.linalg.lstsq(J, -r, rcond=1e-9)[0]
             x = x + dx
             r = self._mismatch(x)
-        worst = float(np.abs(r).max())
+        worst = float(np.abs(r).max()) * self.scale
         if worst > BLOCK_TOL:
-            raise CornerFailure("the corner rows cannot be matched (%.2g of the corner size)"
-                                % worst)
+            raise CornerFailure("the rows of the blends cannot be matched at the corner "
+                                "(%.2g mm)" % worst)
         polys = self._unpack(x)
         for side, p in zip(self.sides, polys):
             if bernstein.evaluate(p[0], np.linspace(0.02, 1.0, 50)).min() <= 0:
                 raise CornerFailure("the corner patch would fold back on itself")
         self.x = x
-        self.mismatch = worst * self.scale
+        self.mismatch = worst
         return self._rows(x)
 
     # -- the net

@@ -142,6 +142,36 @@ def _joint_rows(patches, joined, net, free_rows, closed):
     return sp.coo_matrix((val, (row, col)), shape=(r, 4 * count * nv)), np.zeros(r)
 
 
+def _joint_tangents(patches, joined, count, closed):
+    """[(joint pole index, unit chain tangent T (3,))] of every joint between patches."""
+    offsets = joined["offsets"]
+    pairs = list(zip(range(len(patches) - 1), range(1, len(patches))))
+    if closed and len(patches) > 1:
+        pairs.append((len(patches) - 1, 0))
+    out = []
+    for _, right in pairs:
+        ends = patches[right].ends[0]
+        tangent = cross(ends.n1, ends.d1)
+        out.append((offsets[right] % count, tangent / norm(tangent)))
+    return out
+
+
+def _square_joint_steps(patches, joined, net, held, closed):
+    """Make the held rows' u-steps next to each joint parallel to the chain tangent.
+
+    The held rows are the sections' continuity data interpolated patch by patch;
+    each patch's interpolation leaves their u-derivative at the joint a little off
+    the chain tangent T (the exact sections move along T there, _joint_rows), which
+    tilts the tangent plane across the joint.  Dropping the off-T part (of the order
+    of the interpolation error) makes the joint G1 on the held rows too.
+    """
+    count = net.shape[0]
+    for joint, tangent in _joint_tangents(patches, joined, count, closed):
+        for other in ((joint - 1) % count, (joint + 1) % count):
+            step = net[other, list(held)] - net[joint, list(held)]
+            net[other, list(held)] = net[joint, list(held)] + np.outer(step @ tangent, tangent)
+
+
 def fixed_rows(nv, continuity):
     """Rows of the net held by the continuity conditions (G1: two, G2: three a side)."""
     k = 3 if continuity == "G2" else 2
@@ -186,6 +216,8 @@ def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False)
         blocks.append(interpolate(patch.basis, patch.params,
                                   section_nets(patch.ends, vb, continuity)))
     net = joined_net(blocks, closed and len(patches) > 1)
+    if len(patches) > 1:
+        _square_joint_steps(patches, joined, net, fixed_rows(nv, continuity), closed)
     count = net.shape[0]
     model = dn_solver.Surface(net, np.ones((count, nv)), joined["knots"], list(vb.knots),
                               joined["degree"], V_DEGREE, periodic_u=joined["periodic"])

@@ -82,10 +82,15 @@ def _fits(edge, faces, radius, probes):
     return True
 
 
-def radius_limit(link, radius):
-    """Raise RadiusTooLarge when the ball leaves the faces; bisect for the limit."""
-    first, last = link.edge.ParameterRange
-    probes = first + (last - first) * np.linspace(0.02, 0.98, 9)
+def radius_limit(link, radius, span=None):
+    """Raise RadiusTooLarge when the ball leaves the faces; bisect for the limit.
+
+    span : (t0, t1), the part of the edge (curve parameters) the blend covers when
+    it stops short of an end (at a corner patch); default the whole edge.
+    """
+    first, last = span if span is not None else link.edge.ParameterRange
+    inset = 0.0 if span is not None else 0.02
+    probes = first + (last - first) * np.linspace(inset, 1.0 - inset, 9)
     if _fits(link.edge, link.faces, radius, probes):
         return
     lo, hi = 0.0, radius

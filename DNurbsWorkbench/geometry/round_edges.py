@@ -8,6 +8,10 @@ the faces with position, tangent-plane and, for G2, normal-curvature
 continuity.  The faces are split at the contact curves, the end faces get their
 corners replaced by the blend's end curves, and the result is validated before
 it is returned.
+
+Where selected edges meet at a vertex (vertex_plan.py): three of one kind get a
+corner patch (corner_patch.py); mixed kinds are rounded in two passes
+(stages.py); anything else is refused naming the vertex.
 """
 
 from dataclasses import dataclass, field
@@ -20,9 +24,10 @@ from .blend_faces import build_faces, build_surface
 from .blend_patch import Tolerances
 from .chain import ChainSource, build_chain
 from .dnurbs_blend import Shape, section_basis
-from .errors import RoundError
 from .corner_faces import build_corner
+from .errors import RoundError
 from .round_checks import check_arguments, check_edge_shape, radius_limit
+from .stages import round_in_stages
 from .topology import element_index, resolve_edges
 from .validation import validate as validate_result
 from .vertex_plan import classify, meetings, setup_corner
@@ -46,6 +51,21 @@ class ChainBlend:
     @property
     def name(self):
         return self.chain.name
+
+
+def _covered_span(chain, link):
+    """Edge-parameter range of ``link`` the blend covers, when it stops short of an end
+    at a corner section; None for the whole edge."""
+    lo, hi = link.s0, link.s1
+    if chain.closed:
+        return None
+    if link is chain.links[0] and chain.ends[0].kind == "corner":
+        lo = chain.ends[0].s_cut
+    if link is chain.links[-1] and chain.ends[1].kind == "corner":
+        hi = chain.ends[1].s_cut
+    if (lo, hi) == (link.s0, link.s1):
+        return None
+    return tuple(sorted((link.t_of(lo), link.t_of(hi))))
 
 
 def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0,
@@ -92,58 +112,112 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
     method = options.get("method", "dnurbs")
     if method not in ("dnurbs", "closed_form"):
         raise RoundError("method must be 'dnurbs' or 'closed_form', got %r" % (method,))
-    tol = options.get("tolerances") or Tolerances()
+    settings = _Settings(radius, continuity, fullness, tension, method,
+                         options.get("tolerances") or Tolerances(), options.get("shortcuts", True),
+                         options.get("poles_across", 8), validate, seam_samples)
     solid_in = shape.Solids[0]
     named = resolve_edges(solid_in, edges)
-    names_by_index = {element_index(solid_in, e, "Edges"): n for n, e in named}
-    chains = []
-    for name, edge in named:
-        if any(link.edge.isSame(edge) for c in chains for link in c.links):
-            continue
-        chains.append(build_chain(solid_in, name, edge, names_by_index))
-    blends = []
-    for chain in chains:
-        for link in chain.links:
-            check_edge_shape(link)
-            radius_limit(link, radius)
-        blend = ChainBlend(chain)
-        blend.vb = section_basis(options.get("poles_across", 8))
-        blend.source = ChainSource(chain, radius, fullness, continuity)
-        blends.append(blend)
-    vertex_meetings = meetings(solid_in, chains)
-    for meeting in vertex_meetings:
-        classify(solid_in, chains, meeting)
-        if meeting.kind == "sequence":
-            raise RoundError("convex and concave rounded edges meet here; not supported yet",
-                             meeting.name)
-        setup_corner(meeting, chains, radius)
-    for blend in blends:
-        try:
-            build_surface(blend, continuity, tol, options.get("shortcuts", True),
-                           method, Shape(tension))
-            build_faces(blend)
-        except Part.OCCError as exc:
-            raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
-                             blend.name) from None
-    corners = [build_corner(m, blends, continuity, tension) for m in vertex_meetings
-               if m.kind == "corner"]
-    built = time.perf_counter()
-    check_overlaps(solid_in, blends, [p for c in corners for p in c.meeting.ball.points])
-    try:
-        solid = assemble(solid_in, blends, corners)
-    except RoundError as exc:
-        raise explain_shared(solid_in, blends, exc) from None
-    except Part.OCCError as exc:
-        raise explain_shared(solid_in, blends, RoundError(
-            "OpenCASCADE could not assemble the rounded faces (%s)" % (exc,))) from None
-    assembled = time.perf_counter()
-    worst = validate_result(solid, blends, corners, radius, continuity, seam_samples) \
-        if validate else None
+    plan = _Plan(solid_in, named, settings)
+    if not plan.sequence:
+        solid, info = plan.round()
+    else:
+        solid, info = round_in_stages(plan, named, settings, _Plan)
     if report is not None:
-        report.update({
+        info["time_total"] = time.perf_counter() - start
+        report.update(info)
+    return solid
+
+
+@dataclass
+class _Settings:
+    radius: float
+    continuity: str
+    fullness: float
+    tension: float
+    method: str
+    tolerances: object
+    shortcuts: bool
+    poles_across: int
+    validate: bool
+    seam_samples: int
+
+
+class _Plan:
+    """Chains, their blends and the vertices where they meet, for one rounding pass.
+
+    forbidden : [(Part.Edge, name)] original edges no chain may run along (a later
+    stage's tangent chain must not swallow edges the user did not select).
+    """
+
+    def __init__(self, solid, named, settings, forbidden=()):
+        self.solid, self.settings = solid, settings
+        names_by_index = {element_index(solid, e, "Edges"): n for n, e in named}
+        chains = []
+        for name, edge in named:
+            if any(link.edge.isSame(edge) for c in chains for link in c.links):
+                continue
+            chains.append(build_chain(solid, name, edge, names_by_index))
+        for chain in chains:
+            for link in chain.links:
+                _not_along(link, forbidden)
+                check_edge_shape(link)
+        self.chains = chains
+        self.blends = []
+        for chain in chains:
+            blend = ChainBlend(chain)
+            blend.vb = section_basis(settings.poles_across)
+            blend.source = ChainSource(chain, settings.radius, settings.fullness,
+                                       settings.continuity)
+            self.blends.append(blend)
+        self.meetings = meetings(solid, chains)
+        for meeting in self.meetings:
+            classify(solid, chains, meeting)
+        self.sequence = [m for m in self.meetings if m.kind == "sequence"]
+
+    def round(self):
+        """(solid, report) of this pass; RoundError when it cannot be done."""
+        start = time.perf_counter()
+        st, solid_in, chains, blends = self.settings, self.solid, self.chains, self.blends
+        for meeting in self.meetings:
+            setup_corner(meeting, chains, st.radius)
+        for chain in chains:
+            for link in chain.links:
+                radius_limit(link, st.radius, _covered_span(chain, link))
+        for blend in blends:
+            try:
+                build_surface(blend, st.continuity, st.tolerances, st.shortcuts, st.method,
+                              Shape(st.tension))
+                build_faces(blend)
+            except Part.OCCError as exc:
+                raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
+                                 blend.name) from None
+        corners = [build_corner(m, blends, st.continuity, st.tension) for m in self.meetings
+                   if m.kind == "corner"]
+        built = time.perf_counter()
+        check_overlaps(solid_in, blends, [p for c in corners for p in c.meeting.ball.points])
+        try:
+            solid = assemble(solid_in, blends, corners)
+        except RoundError as exc:
+            raise explain_shared(solid_in, blends, exc) from None
+        except Part.OCCError as exc:
+            raise explain_shared(solid_in, blends, RoundError(
+                "OpenCASCADE could not assemble the rounded faces (%s)" % (exc,))) from None
+        assembled = time.perf_counter()
+        worst = validate_result(solid, blends, corners, st.radius, st.continuity,
+                                st.seam_samples) if st.validate else None
+        return solid, {
             "time_build": built - start, "time_assemble": assembled - built,
             "time_validate": time.perf_counter() - assembled,
             "seams": worst, "samples": [p.report for b in blends for p in b.patches],
-            "relax": [b.relax for b in blends],
-        })
-    return solid
+            "relax": [b.relax for b in blends], "corners": len(corners),
+        }
+
+
+def _not_along(link, forbidden):
+    """RoundError when ``link`` lies on one of the ``forbidden`` (edge, name) pairs."""
+    middle = link.edge.valueAt(0.5 * sum(link.edge.ParameterRange))
+    for edge, name in forbidden:
+        if edge.distToShape(Part.Vertex(middle))[0] < 1e-7:
+            raise RoundError("rounding the selected edges runs on along %s, which is not "
+                             "selected (after the first blends it continues the chain "
+                             "tangentially); select %s too" % (name, name), name)

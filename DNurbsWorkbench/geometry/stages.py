@@ -1,0 +1,101 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Rounding in two passes where convex and concave rounded edges meet.
+
+At a trihedral vertex whose three rounded edges are not all of one kind (the
+inner edge of an L and the two outer edges around it; a rib's base edge ending
+on a plate's front face between two convex edges), the edge of the odd kind is
+rounded first (with several such vertices, in as many passes as the order
+needs).  Its blend ends on the face the other two edges share and
+replaces that face's corner by the blend's end curve, which continues both of
+them tangentially: the second pass rounds them as one tangent chain running
+over the first blend's end (chain.py), its ball rolling along the first blend.
+A convex ball always fits against a concave blend and a concave ball against a
+convex one, so the second pass never needs a smaller radius.
+
+The second pass must not run along edges the user did not select; if the
+tangent chain would, it is refused with the name of that edge.
+"""
+
+import Part
+
+from .errors import RoundError
+
+
+def _chain_of(plan, edge):
+    for i, chain in enumerate(plan.chains):
+        if any(link.edge.isSame(edge) for link in chain.links):
+            return i
+    return None
+
+
+def _lies_on(edge, original, tol=1e-7):
+    """True when ``edge`` (of the rounded solid) is a piece of ``original``."""
+    a, b = edge.ParameterRange
+    points = [edge.valueAt(a), edge.valueAt(0.5 * (a + b)), edge.valueAt(b)]
+    return all(original.distToShape(Part.Vertex(p))[0] < tol for p in points)
+
+
+def map_edges(solid, named):
+    """[(name, edge of ``solid``)]: the longest piece of each original edge."""
+    out = []
+    for name, original in named:
+        pieces = [e for e in solid.Edges if _lies_on(e, original)]
+        if not pieces:
+            raise RoundError("is no longer an edge after the first blends", name)
+        out.append((name, max(pieces, key=lambda e: e.Length)))
+    return out
+
+
+def _layers(plan):
+    """Chain indices in rounding order: [[first pass], [second pass], ...].
+
+    At each ``sequence`` vertex the odd-kind chain goes before the two others; the
+    passes are the layers of that order (RoundError when it has a cycle).
+    """
+    before = {i: set() for i in range(len(plan.chains))}    # i -> chains rounded before i
+    for m in plan.sequence:
+        for e in m.ends:
+            if e.index != m.minority:
+                before[e.index].add(m.minority)
+    layers, done = [], set()
+    while len(done) < len(before):
+        ready = [i for i in before if i not in done and before[i] <= done]
+        if not ready:
+            i = next(i for i in before if i not in done)
+            m = next(m for m in plan.sequence if any(e.index == i for e in m.ends))
+            raise RoundError("%s would have to be rounded both before and after the edges "
+                             "it meets; round the edges in separate steps"
+                             % plan.chains[i].name, m.name)
+        layers.append(ready)
+        done.update(ready)
+    return layers
+
+
+def round_in_stages(plan, named, settings, plan_class):
+    """(solid, report) rounding ``plan``'s chains pass by pass (``_layers``).
+
+    plan : the single-pass plan (round_edges._Plan) that found ``sequence`` vertices.
+    plan_class : that class, to plan each pass on the solid of the pass before.
+    """
+    selected = [e for _, e in named]
+    forbidden = [(e, "Edge%d" % (i + 1)) for i, e in enumerate(plan.solid.Edges)
+                 if not any(e.isSame(s) for s in selected)]
+    solid, infos = plan.solid, []
+    for k, layer in enumerate(_layers(plan)):
+        edges = [(n, e) for n, e in named if _chain_of(plan, e) in layer]
+        if k:
+            edges = map_edges(solid, edges)
+        step = plan_class(solid, edges, settings, forbidden)
+        if step.sequence:
+            raise RoundError("convex and concave rounded edges meet here in a way that cannot "
+                             "be rounded pass by pass", step.sequence[0].name)
+        solid, info = step.round()
+        infos.append(info)
+    info = {"stages": infos}
+    for key in ("time_build", "time_assemble", "time_validate", "corners"):
+        info[key] = sum(i[key] for i in infos)
+    seams = [i["seams"] for i in infos if i["seams"]]
+    info["seams"] = ({k: max(s[k] for s in seams) for k in seams[0]} if seams else None)
+    info["samples"] = [x for i in infos for x in i["samples"]]
+    info["relax"] = [x for i in infos for x in i["relax"]]
+    return solid, info
