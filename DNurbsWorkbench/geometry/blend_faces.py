@@ -33,7 +33,7 @@ def _extension(blend):
         if end.kind == "corner":
             out.append(-end.s_cut if which == 0 else end.s_cut - chain.length)
             continue
-        if end.refusal is not None:
+        if end.refusal is not None and end.kind == "face":
             raise end.refusal
         spine = link.spine
         width = spine.radius * (1.0 + 1.0 / math.tan(0.5 * spine.shape.angle))
@@ -137,16 +137,20 @@ def _isoline_edge(surface, u):
     return line.toShape(surface, 0.0, 1.0)
 
 
-def build_faces(blend):
-    """Trim the blend at the chain ends, cut it at the joints: one face per link."""
+def build_faces(blend, extra_cuts=()):
+    """Trim the blend at the chain ends, cut it at the joints: one face per link.
+
+    extra_cuts : [(Part.Edge, keep (3,))] cuts made elsewhere (a miter with another
+    blend), ``keep`` pointing into the part to keep.
+    """
     chain, surface = blend.chain, blend.surface
     face = Part.Face(surface)
     if blend.flipped:
         face.reverse()
     pairs = []
     for end, s_end in zip(chain.ends, (0.0, chain.length)):
-        if end.kind == "corner":
-            continue                  # the blend ends at its section: a natural boundary
+        if end.kind != "face":
+            continue                  # a corner section (natural boundary) or a miter
         t_guess = s_end
         try:
             cut = EndCut(surface, end.face, t_guess)
@@ -158,6 +162,8 @@ def build_faces(blend):
         s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
         keep = s_u if s_end == 0.0 else -s_u
         pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
+    for edge, keep in extra_cuts:
+        pairs.append((brep_edit.left_oriented(edge, face, keep), face))
     joints = [link.s0 for link in chain.links[1:]]
     for s_joint in joints:
         edge = _isoline_edge(surface, s_joint)
@@ -174,7 +180,7 @@ def build_faces(blend):
     if len(pieces) != len(chain.links):
         raise RoundError("the blend could not be cut into one face per edge (%d pieces for "
                          "%d edges)" % (len(pieces), len(chain.links)), blend.name)
-    cut_edges = [cut.edge for _, cut in blend.cuts]
+    cut_edges = [cut.edge for _, cut in blend.cuts] + [edge for edge, _ in extra_cuts]
     for piece in pieces:
         for edge in piece.Edges:
             if any(edge.isSame(c) for c in cut_edges):

@@ -35,7 +35,10 @@ def _root(surface, end, v, t, tol, max_iter=50):
         slope = vec(surface.getDN(t, v, 1, 0)).dot(n)
         if abs(slope) < 1e-12:
             break
-        t -= g / slope
+        step = g / slope
+        # where the surfaces nearly touch (a miter fading out) the slope is tiny:
+        # never jump further than the distance itself suggests
+        t -= float(np.clip(step, -10 * abs(g) - 1e-3, 10 * abs(g) + 1e-3))
     raise ArithmeticError("the blend does not cross the end face")
 
 
@@ -47,11 +50,13 @@ class EndCut:
     ``edge`` : the Part.Edge on the blend surface.
     """
 
-    def __init__(self, surface, face, t_guess, tol=1e-9, max_samples=200):
+    def __init__(self, surface, face, t_guess, tol=1e-9, max_samples=200, fixed=None):
+        """fixed : {v: t} cut parameters known beforehand (where the blend only touches
+        the face tangentially and Newton's method cannot find them accurately)."""
         end = OrientedSurface(face)
         count = 6
         vs = list(np.linspace(0.0, 1.0, count))
-        ts = {}
+        ts = dict(fixed or {})
         guess = t_guess
         while True:
             for v in vs:

@@ -26,6 +26,7 @@ from .chain import ChainSource, build_chain
 from .dnurbs_blend import Shape, section_basis
 from .corner_faces import build_corner
 from .errors import RoundError
+from .miter import keep_direction, miter_cut
 from .round_checks import check_arguments, check_edge_shape, radius_limit
 from .stages import round_in_stages
 from .topology import element_index, resolve_edges
@@ -187,14 +188,21 @@ class _Plan:
             try:
                 build_surface(blend, st.continuity, st.tolerances, st.shortcuts, st.method,
                               Shape(st.tension))
-                build_faces(blend)
+            except Part.OCCError as exc:
+                raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
+                                 blend.name) from None
+        extra, touch = self._miters()
+        for i, blend in enumerate(blends):
+            try:
+                build_faces(blend, extra[i])
             except Part.OCCError as exc:
                 raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
                                  blend.name) from None
         corners = [build_corner(m, blends, st.continuity, st.tension) for m in self.meetings
                    if m.kind == "corner"]
         built = time.perf_counter()
-        check_overlaps(solid_in, blends, [p for c in corners for p in c.meeting.ball.points])
+        check_overlaps(solid_in, blends,
+                       touch + [p for c in corners for p in c.meeting.ball.points])
         try:
             solid = assemble(solid_in, blends, corners)
         except RoundError as exc:
@@ -211,6 +219,22 @@ class _Plan:
             "seams": worst, "samples": [p.report for b in blends for p in b.patches],
             "relax": [b.relax for b in blends], "corners": len(corners),
         }
+
+
+    def _miters(self):
+        """Cuts every blend gets from its miters ({blend index: [(edge, keep)]}) and the
+        points where mitred blends' contact curves touch."""
+        extra = {i: [] for i in range(len(self.blends))}
+        touch = []
+        for meeting in self.meetings:
+            if meeting.kind != "miter":
+                continue
+            cut = miter_cut(meeting, self.blends, meeting.face_t)
+            for e in meeting.ends:
+                blend = self.blends[e.index]
+                extra[e.index].append((cut.edge, keep_direction(blend, e.which, cut.edge)))
+            touch.append(cut.point_t)
+        return extra, touch
 
 
 def _not_along(link, forbidden):

@@ -9,6 +9,8 @@ be trihedral (three faces, three edges) and is handled by kind:
   concave).  The three blends stop at their sections through the ball that
   touches the three faces (corner_ball.py) and a corner patch fills the
   triangle between them (corner_patch.py).
+* ``miter``: two edges rounded, the third sharp, all three of one kind: the
+  blends run on and cut each other (miter.py).
 * ``sequence``: all three edges rounded, of mixed kinds.  The edge whose kind
   differs from the other two is rounded first; its blend ends on the face the
   other two share, which turns them into one tangent chain running over the
@@ -112,14 +114,22 @@ def classify(shape, chains, meeting):
     selected = [_end_link(chains[e.index], e.which).edge for e in meeting.ends]
     edges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
     names = [chains[e.index].name for e in meeting.ends]
+    kinds = [_end_link(chains[e.index], e.which).spine.side > 0 for e in meeting.ends]
     if len(meeting.ends) == 2:
         other = [e for e in edges if not any(e.isSame(s) for s in selected)][0]
         index = element_index(shape, other, "Edges")
+        if kinds[0] == kinds[1] == _edge_convex(shape, other, vertex):
+            meeting.kind = "miter"
+            meeting.convex = kinds[0]
+            links = [_end_link(chains[e.index], e.which) for e in meeting.ends]
+            meeting.face_t = [f for f in links[0].faces
+                              if any(f.isSame(g) for g in links[1].faces)][0]
+            for e in meeting.ends:
+                chains[e.index].ends[e.which].kind = "miter"
+            return
         raise RoundError("the selected edges %s and %s meet here with Edge%d, which is not "
-                         "selected; a corner where two rounded edges meet a sharp one is not "
-                         "supported yet (select Edge%d too)" % (names[0], names[1], index + 1,
-                                                                 index + 1), meeting.name)
-    kinds = [chains[e.index].links[0].spine.side > 0 for e in meeting.ends]
+                         "selected and of the other kind (convex / concave); select Edge%d "
+                         "too" % (names[0], names[1], index + 1, index + 1), meeting.name)
     if len(set(kinds)) == 1:
         meeting.kind = "corner"
         meeting.convex = kinds[0]
@@ -130,6 +140,12 @@ def classify(shape, chains, meeting):
 
 
 def setup_corner(meeting, chains, radius):
+    if meeting.kind != "corner":
+        return
+    _setup_corner(meeting, chains, radius)
+
+
+def _setup_corner(meeting, chains, radius):
     """Find the corner ball and cut each chain end at its section through the ball.
 
     Sets ``meeting.ball`` (faces ordered as ``meeting.faces``) and, on each chain

@@ -54,16 +54,21 @@ class TestRefusals(unittest.TestCase):
         self.assertIn(text, str(ctx.exception))
         return ctx.exception
 
-    def test_edges_meeting_at_a_vertex(self):
-        front = corpus.edges_near(self.box, V(10, 0, 20))[0]
-        left = corpus.edges_near(self.box, V(0, 10, 20))[0]
-        err = self.assertRefused("meet here", self.box, [front, left], 2.0)
-        corner = [i for i, v in enumerate(self.box.Vertexes)
-                  if (v.Point - V(0, 0, 20)).Length < 1e-9][0]
+    def test_two_blends_and_a_sharp_edge_of_the_other_kind(self):
+        # the L's concave inner edge and one convex front edge meet the other convex
+        # front edge, not selected: neither a miter nor a corner can close it
+        bracket = corpus.build_round_bracket()
+        inner = corpus.edges_near(bracket, V(6, 20, 6))[0]
+        front = corpus.edges_near(bracket, V(33, 0, 6))[0]
+        wall = corpus.edges_near(bracket, V(6, 0, 23))[0]
+        err = self.assertRefused("meet here", bracket, [inner, front], 2.5)
+        corner = [i for i, v in enumerate(bracket.Vertexes)
+                  if (v.Point - V(6, 0, 6)).Length < 1e-9][0]
         self.assertEqual(err.element, "Vertex%d" % (corner + 1))
         self.assertTrue(str(err).startswith("Vertex%d:" % (corner + 1)))
-        self.assertIn(front, str(err))
-        self.assertIn(left, str(err))
+        for name in (inner, front, wall):
+            self.assertIn(name, str(err))
+        self.assertIn("select %s too" % wall, str(err))
 
     def test_bad_arguments(self):
         self.assertRefused("the shape has no Edge99", self.box, ["Edge99"], 2.0)
