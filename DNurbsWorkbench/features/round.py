@@ -113,6 +113,8 @@ def check_base(obj):
 def status_text(obj, report, elapsed):
     seams = report.get("seams") or {}
     text = "%d edge(s), %s, %.2f s" % (len(obj.Edges), obj.Continuity, elapsed)
+    if report.get("corners"):
+        text += ", %d corner patch(es)" % report["corners"]
     if seams:
         text += "; worst seam: gap %.1e mm, angle %.1e deg" % (seams["gap"], seams["angle"])
         if obj.Continuity == "G2":

@@ -56,6 +56,16 @@ def _blend_end(blend, which, start):
     return BlendEnd(surface, end.s_cut, 1.0 if which == 1 else -1.0, np.asarray(start), inner)
 
 
+def _section_angles(ab, ca, bc):
+    """Angles (degrees) between the end sections meeting at c_B and at c_C."""
+    d_ab = ab.data([1.0])["Sp"][0]
+    d_ca = ca.data([1.0])["Sp"][0]
+    d_bc = bc.data([0.0, 1.0])["Sp"]
+    def angle(x, y):
+        return float(np.degrees(np.arccos(abs(x.dot(y)) / (norm(x) * norm(y)))))
+    return angle(d_ab, d_bc[0]), angle(d_ca, d_bc[1])
+
+
 def build_corner(meeting, blends, continuity, tension):
     """CornerFace for a ``corner`` meeting whose blends are built; RoundError if the
     corner cannot be filled."""
@@ -77,6 +87,11 @@ def build_corner(meeting, blends, continuity, tension):
     try:
         surface = patch.build()
     except CornerFailure as exc:
+        angles = _section_angles(ab, ca, bc)
+        if continuity == "G2" and max(abs(a - 90.0) for a in angles) > 1e-3:
+            raise RoundError("the blends' end sections meet at %.1f and %.1f degrees here; a "
+                             "curvature-continuous corner patch needs them square (G1 "
+                             "continuity works)" % tuple(angles), meeting.name) from None
         raise RoundError("the corner cannot be filled (%s)" % exc, meeting.name) from None
     face = Part.Face(surface)
     # outward: at c_B the patch's normal is face B's outward normal

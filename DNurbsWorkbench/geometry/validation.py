@@ -29,7 +29,6 @@ def validate(solid, blends, corners, radius, continuity, samples):
     if len(solid.Shells) != 1 or not solid.Shells[0].isClosed():
         raise RoundError("the rounded solid is not closed")
     worst = {"gap": 0.0, "angle": 0.0, "r_dk": 0.0, "r_dk_joints": 0.0}
-    all_pieces = [p for b in blends for p in b.pieces]
     faces = solid.Faces
     groups = [b.pieces for b in blends] + [[c.face] for c in corners]
     for group in groups:
@@ -41,7 +40,8 @@ def validate(solid, blends, corners, radius, continuity, samples):
             if not seam["smooth"]:
                 continue
             worst["angle"] = max(worst["angle"], seam["angle"])
-            joint = all(any(faces[i - 1].isSame(p) for p in all_pieces) for i in seam["faces"])
+            # a joint: both faces are pieces of this same chain's blend
+            joint = all(any(faces[i - 1].isSame(p) for p in group) for i in seam["faces"])
             key = "r_dk_joints" if joint else "r_dk"
             worst[key] = max(worst[key], seam["r_dk"])
     if worst["gap"] > SEAM_GAP or worst["angle"] > SEAM_ANGLE or (

@@ -90,6 +90,39 @@ class TestRoundFeature(unittest.TestCase):
         self.doc.recompute()
         self.assertAlmostEqual(rnd.Shape.Volume, volume, places=6)
 
+    def test_corner_follows_the_base(self):
+        # the three edges at a box corner: one corner patch, which moves with the box
+        corner = FreeCAD.Vector(20, 20, 20)
+        names = ["Edge%d" % (i + 1) for i, e in enumerate(self.box.Shape.Edges)
+                 if any((v.Point - corner).Length < 1e-9 for v in e.Vertexes)]
+        rnd = makeRound(self.box, names, 3.0)
+        self.assertTrue(rnd.Shape.isValid())
+        self.assertEqual(len(rnd.Shape.Faces), 10)
+        self.assertIn("1 corner patch", rnd.Status)
+        removed = 8000.0 - rnd.Shape.Volume
+        self.box.Length = 30
+        self.doc.recompute()
+        self.assertNotIn("Invalid", rnd.State)
+        self.assertTrue(rnd.Shape.isValid())
+        self.assertEqual(len(rnd.Shape.Faces), 10)
+        self.assertAlmostEqual(rnd.Shape.optimalBoundingBox().XLength, 30.0, places=6)
+        # the edge along x is 10 mm longer: its blend's (constant) section removes
+        # 10 mm more of the same cross-section area; corner and other blends are moved
+        edge_x = [n for n in names if abs(self.box.Shape.getElement(n).BoundBox.XLength - 30)
+                  < 1e-9]
+        self.assertEqual(len(edge_x), 1)
+        single = makeRound(self.box, edge_x, 3.0, name="Single")
+        area = (12000.0 - single.Shape.Volume) / 30.0
+        self.assertAlmostEqual(12000.0 - rnd.Shape.Volume, removed + 10.0 * area,
+                               delta=1e-6 * removed)
+
+    def test_top_edges_mitred(self):
+        names = ["Edge%d" % (i + 1) for i, e in enumerate(self.box.Shape.Edges)
+                 if abs(e.BoundBox.ZMin - 20) < 1e-9 and abs(e.BoundBox.ZMax - 20) < 1e-9]
+        rnd = makeRound(self.box, names, 3.0, "G1")
+        self.assertTrue(rnd.Shape.isValid())
+        self.assertEqual(len(rnd.Shape.Faces), 10)
+
     def test_bad_arguments(self):
         with self.assertRaises(ValueError):
             makeRound(None, ["Edge1"], 1.0)

@@ -222,3 +222,64 @@ def revolved_vase():
                          Part.makeLine(V(vase_top_radius(), 0, 12), V(0, 0, 12)),
                          Part.makeLine(V(0, 0, 12), V(0, 0, 0))])
     return Part.Face(profile).revolve(V(0, 0, 0), V(0, 0, 1), 360)
+
+
+def at_vertex(shape, point):
+    """Names of the edges of ``shape`` that end at ``point``."""
+    return edges_where(shape, lambda e: any((v.Point - point).Length < 1e-9 for v in e.Vertexes),
+                       "at %s" % point)
+
+
+def flush_rib():
+    """A 40 x 40 x 5 plate with a 10 x 8 x 10 rib standing flush with its front face."""
+    return Part.makeBox(40, 40, 5, V(0, 0, -5)).fuse(
+        Part.makeBox(10, 8, 10, V(15, 0, 0))).removeSplitter()
+
+
+def flush_rib_edges(shape):
+    """The rib's base (concave, three edges), the plate's front top edges beside it and
+    the rib's four vertical edges (convex)."""
+    def box_edge(e, x0, x1, y0, y1, z0, z1):
+        b = e.BoundBox
+        return (x0 - 1e-9 <= b.XMin and b.XMax <= x1 + 1e-9 and y0 - 1e-9 <= b.YMin and
+                b.YMax <= y1 + 1e-9 and z0 - 1e-9 <= b.ZMin and b.ZMax <= z1 + 1e-9)
+    base = edges_where(shape, lambda e: box_edge(e, 15, 25, 0, 8, 0, 0) and e.BoundBox.YMax > 1e-9,
+                       "rib base")
+    front = edges_where(shape, lambda e: box_edge(e, 0, 40, 0, 0, 0, 0), "plate front")
+    vertical = edges_where(shape, lambda e: box_edge(e, 15, 25, 0, 8, 0, 10) and
+                           e.BoundBox.ZMax - e.BoundBox.ZMin > 9.99, "rib verticals")
+    return base + front + vertical
+
+
+def vertex_cases():
+    """Selected edges that meet at vertices (issue 6): corners, miters, mixed vertices."""
+    out = []
+    box = Part.makeBox(20, 20, 20)
+    out.append(Case("cube_corner", box, at_vertex(box, V(20, 20, 20)), 3.0,
+                    "three convex edges at a box corner: corner patch"))
+    out.append(Case("box_all_edges", box, ["Edge%d" % (i + 1) for i in range(12)], 3.0,
+                    "all 12 edges of a box: 8 corner patches"))
+    out.append(Case("box_top_edges", box, edges_where(
+        box, lambda e: abs(e.BoundBox.ZMin - 20) < 1e-9 and abs(e.BoundBox.ZMax - 20) < 1e-9,
+        "top"), 3.0, "the 4 top edges of a box: mitred corners, vertical edges stay sharp"))
+    pocket = rectangular_pocket()
+    out.append(Case("pocket_floor_edges", pocket, edges_where(
+        pocket, lambda e: abs(e.BoundBox.ZMin - 10) < 1e-9 and abs(e.BoundBox.ZMax - 10) < 1e-9,
+        "pocket floor"), 2.0, "the 4 floor edges of a pocket: concave mitred corners"))
+    out.append(Case("pocket_all_edges", pocket, edges_where(
+        pocket, lambda e: e.BoundBox.XMin > 9.9 and e.BoundBox.XMax < 30.1 and
+        e.BoundBox.YMin > 11.9 and e.BoundBox.YMax < 28.1 and e.BoundBox.ZMin > 9.9 and
+        e.BoundBox.ZMin < 19.9, "pocket floor and corners"), 2.0,
+        "a pocket's floor and corner edges: 4 concave corner patches"))
+    quarter = Part.makeCylinder(20, 10, V(0, 0, 0), V(0, 0, 1), 90)
+    out.append(Case("quarter_cylinder_corner", quarter, at_vertex(quarter, V(20, 0, 10)), 2.0,
+                    "corner patch on a plane, a plane and a cylinder"))
+    bracket = build_round_bracket()
+    inner = edges_near(bracket, V(6, 20, 6))
+    out.append(Case("l_bracket_corner", bracket, inner + edges_near(bracket, V(33, 0, 6)) +
+                    edges_near(bracket, V(6, 0, 23)), 2.5,
+                    "an L's concave inner edge and the convex edges around its end: two passes"))
+    rib = flush_rib()
+    out.append(Case("rib_on_plate_edge", rib, flush_rib_edges(rib), 1.5,
+                    "a rib's base meeting the plate's front edge: three passes"))
+    return out

@@ -70,6 +70,31 @@ class TestRefusals(unittest.TestCase):
             self.assertIn(name, str(err))
         self.assertIn("select %s too" % wall, str(err))
 
+    def test_skewed_corner_refused_in_g2_rounded_in_g1(self):
+        # a prism over a parallelogram: the corner's end sections meet at 71.6 degrees
+        points = [(0, 0), (20, 0), (26, 18), (6, 18)]
+        wire = Part.makePolygon([V(x, y, 0) for x, y in points] + [V(0, 0, 0)])
+        prism = Part.Face(wire).extrude(V(0, 0, 20))
+        names = corpus.at_vertex(prism, V(26, 18, 20))
+        err = self.assertRefused("square", prism, names, 2.0)
+        self.assertTrue(err.element.startswith("Vertex"))
+        self.assertIn("71.6", str(err))
+        self.assertTrue(round_edges(prism, names, 2.0, "G1").isValid())
+
+    def test_four_edges_at_a_vertex(self):
+        # the apex of a square pyramid: four rounded edges, four faces
+        corners = [V(-10, -10, 0), V(10, -10, 0), V(10, 10, 0), V(-10, 10, 0)]
+        top = V(0, 0, 12)
+        sides = [Part.Face(Part.makePolygon([p, q, top, p]))
+                 for p, q in zip(corners, corners[1:] + corners[:1])]
+        base = Part.Face(Part.makePolygon(corners + corners[:1]))
+        pyramid = Part.Solid(Part.Shell([base] + sides))
+        names = corpus.at_vertex(pyramid, top)
+        self.assertEqual(len(names), 4)
+        err = self.assertRefused("4 faces and 4 edges meet", pyramid, names, 1.0)
+        self.assertIn("exactly three faces", str(err))
+        self.assertTrue(err.element.startswith("Vertex"))
+
     def test_bad_arguments(self):
         self.assertRefused("the shape has no Edge99", self.box, ["Edge99"], 2.0)
         self.assertRefused("not an edge name", self.box, ["Face1"], 2.0)
