@@ -1,104 +1,17 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""round_edges on the corpus: validity, continuity measured by the independent
-checker at every new seam, removed volume against OCCT's fillet, STEP export."""
+"""round_edges on the corpus of separate edges and tangent chains (issue 5):
+validity, continuity measured by the independent checker at every new seam,
+removed volume against OCCT's fillet, STEP export (corpus_checks.py)."""
 
-import os
-import tempfile
 import unittest
 
-import Part
-
-from DNurbsWorkbench.geometry import round_edges
-from DNurbsWorkbench.geometry.continuity import shape_seams
 from tests.geometry import corpus
-
-GAP = 1e-7          # mm
-ANGLE = 1e-4        # degrees
-R_DK = 1e-3         # radius x |normal-curvature jump|, G2
-# the D-NURBS section is a little fuller or flatter than the ball's arc (at the
-# default fullness 0.87-1.02 of Part Fillet's removed volume on planar wedges)
-VOLUME_BAND = (0.8, 1.25)
+from tests.geometry.corpus_checks import CorpusChecks
 
 
-class RoundingCorpus(unittest.TestCase):
+class RoundingCorpus(CorpusChecks, unittest.TestCase):
     continuity = "G2"
-
-    @classmethod
-    def setUpClass(cls):
-        cls.cases = corpus.cases()
-        cls.results = {}
-        for case in cls.cases:
-            try:
-                cls.results[case.name] = round_edges(case.shape, case.edges, case.radius,
-                                                     cls.continuity)
-            except ValueError as exc:
-                cls.results[case.name] = exc
-
-    def result(self, case):
-        out = self.results[case.name]
-        if isinstance(out, Exception):
-            self.fail("%s (%s): %s" % (case.name, case.kind, out))
-        return out
-
-    def test_valid_closed_solid(self):
-        for case in self.cases:
-            with self.subTest(case=case.name):
-                solid = self.result(case)
-                self.assertTrue(solid.isValid())
-                self.assertEqual(len(solid.Solids), 1)
-                self.assertEqual(len(solid.Shells), 1)
-                self.assertTrue(solid.Shells[0].isClosed())
-
-    def test_new_faces_are_bspline(self):
-        for case in self.cases:
-            with self.subTest(case=case.name):
-                solid = self.result(case)
-                new = corpus.new_faces(case.shape, solid)
-                self.assertTrue(new)
-                for face in new:
-                    self.assertEqual(face.Surface.TypeId, "Part::GeomBSplineSurface")
-
-    def test_seams(self):
-        for case in self.cases:
-            with self.subTest(case=case.name):
-                solid = self.result(case)
-                new = corpus.new_faces(case.shape, solid)
-                seams = [s for s in shape_seams(solid, new, samples=64, radius=case.radius)
-                         if s["smooth"]]
-                self.assertTrue(seams)
-                for s in seams:
-                    self.assertLessEqual(s["gap"], GAP)
-                    self.assertLessEqual(s["angle"], ANGLE)
-                    # where two blend faces of a tangent chain meet, the faces themselves
-                    # jump in curvature: only G1 is possible there (see round_edges)
-                    joint = all(any(solid.Faces[i - 1].isSame(f) for f in new)
-                                for i in s["faces"])
-                    if self.continuity == "G2" and not joint:
-                        self.assertLessEqual(s["r_dk"], R_DK)
-
-    def test_removed_volume_near_occt(self):
-        for case in self.cases:
-            with self.subTest(case=case.name):
-                solid = self.result(case)
-                edges = [case.shape.getElement(n) for n in case.edges]
-                occt = case.shape.Volume - case.shape.makeFillet(case.radius, edges).Volume
-                ours = case.shape.Volume - solid.Volume
-                self.assertGreater(ours * occt, 0.0)          # both remove, or both add
-                ratio = ours / occt
-                self.assertGreater(ratio, VOLUME_BAND[0])
-                self.assertLess(ratio, VOLUME_BAND[1])
-
-    def test_step_round_trip(self):
-        folder = tempfile.mkdtemp(prefix="dnurbs-round-")
-        for case in self.cases:
-            with self.subTest(case=case.name):
-                solid = self.result(case)
-                path = os.path.join(folder, case.name + ".step")
-                solid.exportStep(path)
-                back = Part.read(path)
-                self.assertTrue(back.isValid())
-                self.assertEqual(len(back.Solids), 1)
-                self.assertAlmostEqual(back.Volume, solid.Volume, delta=1e-6 * solid.Volume)
+    case_source = staticmethod(corpus.cases)
 
 
 class RoundingCorpusG1(RoundingCorpus):
