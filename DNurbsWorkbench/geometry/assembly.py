@@ -86,7 +86,7 @@ def assemble(shape, blends, corners=()):
         solid = Part.Solid(shell)
     except Part.OCCError as exc:
         raise RoundError("the rounded faces do not make a solid (%s)" % exc) from None
-    if solid.Volume < 0:
+    if _inside_out(solid, kept):
         solid.reverse()
     # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
     # corner faces in the result again so that validation measures the right seams
@@ -95,6 +95,17 @@ def assemble(shape, blends, corners=()):
     for c in corners:
         c.face = _same_or_matching(solid, c.face)
     return solid
+
+
+def _inside_out(solid, kept):
+    """True when ``solid`` came out reversed.  The kept faces keep the original
+    solid's (outward) orientation, so one of them found in the solid tells; the
+    volume (slow on high-degree corner patches) is the fallback."""
+    for face in kept:
+        for candidate in solid.Faces:
+            if candidate.isSame(face):
+                return candidate.Orientation != face.Orientation
+    return solid.Volume < 0
 
 
 def _same_or_matching(shape, face):

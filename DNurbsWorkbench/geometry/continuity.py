@@ -18,6 +18,7 @@ both faces and compares
 import math
 
 import numpy as np
+import FreeCAD
 import Part
 
 __all__ = ["seam_continuity", "shape_seams", "normal_curvature", "new_faces"]
@@ -26,50 +27,57 @@ __all__ = ["seam_continuity", "shape_seams", "normal_curvature", "new_faces"]
 _SMOOTH_COS = math.cos(math.radians(1.0))
 
 
-def _vec(v):
-    return np.array((v.x, v.y, v.z), dtype=float)
-
-
 def normal_curvature(surface, u, v, direction, normal):
     """Normal curvature of ``surface`` at (u, v) in the 3D tangent ``direction``.
 
     ``normal`` (3,) is the oriented unit normal that gives the curvature its sign.
     The direction is expressed in the (S_u, S_v) basis by least squares, then
     kappa = II(w, w) / I(w, w) with the fundamental forms built from getDN.
+    (Plain floats and FreeCAD vectors: numpy costs microseconds per 3-vector.)
     """
-    su = _vec(surface.getDN(u, v, 1, 0))
-    sv = _vec(surface.getDN(u, v, 0, 1))
-    suu = _vec(surface.getDN(u, v, 2, 0))
-    suv = _vec(surface.getDN(u, v, 1, 1))
-    svv = _vec(surface.getDN(u, v, 0, 2))
-    basis = np.column_stack((su, sv))                      # (3, 2)
-    (a, b), *_ = np.linalg.lstsq(basis, direction, rcond=None)
-    first = a * a * su.dot(su) + 2 * a * b * su.dot(sv) + b * b * sv.dot(sv)
-    second = (a * a * suu.dot(normal) + 2 * a * b * suv.dot(normal)
-              + b * b * svv.dot(normal))
+    d = _vector(direction)
+    n = _vector(normal)
+    su = surface.getDN(u, v, 1, 0)
+    sv = surface.getDN(u, v, 0, 1)
+    e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
+    du, dv = su.dot(d), sv.dot(d)
+    det = e * g - f * f
+    a = (g * du - f * dv) / det
+    b = (e * dv - f * du) / det
+    first = a * a * e + 2 * a * b * f + b * b * g
+    second = (a * a * surface.getDN(u, v, 2, 0).dot(n) + 2 * a * b * surface.getDN(u, v, 1, 1).dot(n)
+              + b * b * surface.getDN(u, v, 0, 2).dot(n))
     return second / first
 
 
-def _cross(a, b):
-    return np.array((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]))
+def _vector(x):
+    return x if isinstance(x, FreeCAD.Vector) else FreeCAD.Vector(float(x[0]), float(x[1]),
+                                                                  float(x[2]))
 
 
 class _Projector:
     """Orthogonal projection onto one face's surface along a seam.
 
-    The first point goes through OpenCASCADE's projection; later ones start
-    Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the previous
-    foot point (the seam is sampled in order), falling back to OpenCASCADE's
-    projection when Newton does not converge.  Each Surface.parameter call on a
-    large B-spline surface costs about a millisecond; a Newton step, a few
-    microseconds.
+    Each point starts Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the
+    previous foot point (the seam is sampled in order); the first from the seam's
+    own curve on the face when it has one (a start only: Newton still finds the
+    foot), else from a coarse grid; OpenCASCADE's projection is the fallback when
+    Newton does not converge.  Each Surface.parameter call on a large B-spline
+    surface costs about a millisecond; a Newton step, a few microseconds.
     """
 
-    def __init__(self, face):
+    def __init__(self, face, edge=None):
         self.face = face
         self.surface = face.Surface        # each access copies the geometry
         self.uv = None
+        self.pcurve = None
+        if edge is not None:
+            try:
+                found = face.curveOnSurface(edge)
+            except Exception:
+                found = None
+            if found is not None:
+                self.pcurve = found[0]
 
     def _newton(self, x, u, v):
         """Foot point by Gauss-Newton on |S(u, v) - x|^2 from (u, v), each step kept only
@@ -77,31 +85,32 @@ class _Projector:
         sampled points lie on the surface, so the residual vanishes at the solution
         and the iteration converges quadratically."""
         s = self.surface
-
-        def residual(uu, vv):
-            return np.array(tuple(s.value(uu, vv))) - x
-
-        r = residual(u, v)
+        r = s.value(u, v) - x
         dist = r.dot(r)
+        scale = 1e-12 * (1.0 + x.Length)
         for _ in range(30):
-            su = np.array(tuple(s.getDN(u, v, 1, 0)))
-            sv = np.array(tuple(s.getDN(u, v, 0, 1)))
-            h = np.array(((su.dot(su), su.dot(sv)), (su.dot(sv), sv.dot(sv))))
-            du, dv = np.linalg.solve(h, -np.array((r.dot(su), r.dot(sv))))
+            su = s.getDN(u, v, 1, 0)
+            sv = s.getDN(u, v, 0, 1)
+            e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
+            p, q = -r.dot(su), -r.dot(sv)
+            det = e * g - f * f
+            if det == 0.0:
+                raise ArithmeticError("singular")
+            du, dv = (g * p - f * q) / det, (e * q - f * p) / det
             step = 1.0
             while step > 1e-4:
-                r_new = residual(u + step * du, v + step * dv)
-                if r_new.dot(r_new) < dist:
+                r_new = s.value(u + step * du, v + step * dv) - x
+                d_new = r_new.dot(r_new)
+                if d_new < dist:
                     break
                 step *= 0.5
             else:
                 break                                  # no descent left: at the minimum
-            u, v, r, dist = u + step * du, v + step * dv, r_new, r_new.dot(r_new)
-            if step * (abs(du) * np.linalg.norm(su) + abs(dv) * np.linalg.norm(sv)) < \
-                    1e-12 * (1.0 + np.linalg.norm(x)):
+            u, v, r, dist = u + step * du, v + step * dv, r_new, d_new
+            if step * (abs(du) * math.sqrt(e) + abs(dv) * math.sqrt(g)) < scale:
                 return u, v
         # stopped without a tiny step: accept only a point that is (nearly) on the surface
-        if math.sqrt(dist) < 1e-9 * (1.0 + np.linalg.norm(x)):
+        if math.sqrt(dist) < 1e-9 * (1.0 + x.Length):
             return u, v
         raise ArithmeticError("no convergence")
 
@@ -114,30 +123,38 @@ class _Projector:
         best, best_uv = None, None
         for u in np.linspace(u0, u1, count):
             for v in np.linspace(v0, v1, count):
-                p = self.surface.value(u, v)
-                d = (p.x - x[0]) ** 2 + (p.y - x[1]) ** 2 + (p.z - x[2]) ** 2
+                d = self.surface.value(u, v).distanceToPoint(x)
                 if best is None or d < best:
                     best, best_uv = d, (u, v)
         return best_uv
 
-    def foot(self, point):
-        """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``."""
-        x = np.array((point.x, point.y, point.z))
+    def foot(self, point, t=None):
+        """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``
+        (``t``: its parameter on the seam edge, for the first start)."""
+        x = point
         uv = None
+        starts = []
         if self.uv is not None:
+            starts.append(self.uv)
+        elif self.pcurve is not None and t is not None:
+            p = self.pcurve.value(t)
+            starts.append((p.x, p.y))
+        for start in starts:
             try:
-                uv = self._newton(x, *self.uv)
-            except (ArithmeticError, np.linalg.LinAlgError):
+                uv = self._newton(x, *start)
+                break
+            except ArithmeticError:
                 uv = None
         if uv is None:
             try:
                 uv = self._newton(x, *self._nearest_grid_point(x))
-            except (ArithmeticError, np.linalg.LinAlgError):
+            except ArithmeticError:
                 uv = self.surface.parameter(point)
         u, v = self.uv = uv
-        foot = np.array(tuple(self.surface.value(u, v)))
-        normal = np.array(tuple(self.face.normalAt(u, v)))
-        return u, v, foot, normal / np.linalg.norm(normal)
+        foot = self.surface.value(u, v)
+        normal = self.face.normalAt(u, v)
+        normal.normalize()
+        return u, v, foot, normal
 
 
 def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
@@ -161,7 +178,7 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
     sharp edge.
     """
     first, last = edge.ParameterRange
-    proj_a, proj_b = _Projector(face_a), _Projector(face_b)
+    proj_a, proj_b = _Projector(face_a, edge), _Projector(face_b, edge)
     surf_a, surf_b = proj_a.surface, proj_b.surface
     gap = angle = dk = 0.0
     smooth = True
@@ -169,17 +186,17 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
     for k in range(samples):
         t = first + (last - first) * (k + 0.5) / samples
         point = edge.valueAt(t)
-        tangent = _vec(edge.tangentAt(t))
-        ua, va, foot_a, n_a = proj_a.foot(point)
-        ub, vb, foot_b, n_b = proj_b.foot(point)
-        gap = max(gap, float(np.linalg.norm(foot_a - foot_b)))
-        angle = max(angle, math.degrees(math.atan2(np.linalg.norm(_cross(n_a, n_b)),
-                                                   float(n_a.dot(n_b)))))
-        if not smooth or float(n_a.dot(n_b)) < _SMOOTH_COS:
+        tangent = edge.tangentAt(t)
+        ua, va, foot_a, n_a = proj_a.foot(point, t)
+        ub, vb, foot_b, n_b = proj_b.foot(point, t)
+        gap = max(gap, foot_a.distanceToPoint(foot_b))
+        cos = n_a.dot(n_b)
+        angle = max(angle, math.degrees(math.atan2(n_a.cross(n_b).Length, cos)))
+        if not smooth or cos < _SMOOTH_COS:
             smooth = False                    # a sharp edge: no common tangent plane
             continue
-        across = _cross(n_a, tangent)
-        across /= np.linalg.norm(across)
+        across = n_a.cross(tangent)
+        across.normalize()
         ka = normal_curvature(surf_a, ua, va, across, n_a)
         kb = normal_curvature(surf_b, ub, vb, across, n_b)
         kappa_a.append(float(ka))

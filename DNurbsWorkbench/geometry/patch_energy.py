@@ -20,8 +20,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
+import scipy.linalg as sla
 from scipy.interpolate import BSpline
 
 
@@ -106,34 +105,37 @@ def relax(K, poles, fixed, planes=()):
 
     poles : (N, 3) start values; those of ``fixed`` (boolean (N,)) are kept.
     planes : (index, normal (3,), offset) constraints normal . P_index = offset on
-        free poles (they couple the coordinates).
-    The free unknowns and the plane constraints form one symmetric KKT system.
+        free poles, all with one normal (a flat collapsed corner).
+    The energy does not change under a rotation of space, so in a frame whose third
+    axis is the planes' normal the constraints hold single coordinates and the
+    three coordinates decouple: three Cholesky solves with the stiffness of the
+    free poles (eq. 21: the reduction p = G q + q0 just selects the free ones).
     """
     poles = np.asarray(poles, dtype=float)
-    free = np.flatnonzero(~np.asarray(fixed))
-    held = np.flatnonzero(np.asarray(fixed))
-    nf = free.size
-    if nf == 0:
-        return poles.copy()
-    Kff = K[np.ix_(free, free)]
-    rhs = -(K[np.ix_(free, held)] @ poles[held])           # (nf, 3)
-    position = {int(i): k for k, i in enumerate(free)}
-    rows, cols, vals, b = [], [], [], []
-    for r, (index, normal, offset) in enumerate(planes):
-        k = position[int(index)]
-        for c in range(3):
-            rows.append(r)
-            cols.append(3 * k + c)
-            vals.append(float(normal[c]))
-        b.append(float(offset))
-    H = sp.kron(sp.csr_matrix(Kff), sp.identity(3), format="csr")   # unknowns (pole, coord)
-    if b:
-        C = sp.csr_matrix((vals, (rows, cols)), shape=(len(b), 3 * nf))
-        A = sp.bmat([[H, C.T], [C, None]], format="csc")
-        f = np.r_[rhs.ravel(), b]
+    fixed = np.asarray(fixed, dtype=bool)
+    if planes:
+        normal = np.asarray(planes[0][1], dtype=float)
+        normal = normal / np.linalg.norm(normal)
+        for _, n, _ in planes:
+            if np.linalg.norm(np.cross(normal, n)) > 1e-12 * np.linalg.norm(n):
+                raise ValueError("relax: the plane constraints must share one normal")
+        frame = np.linalg.svd(normal.reshape(1, 3))[2][[1, 2, 0]]   # rows: e1, e2, normal
     else:
-        A, f = H.tocsc(), rhs.ravel()
-    x = spla.spsolve(A, f)
-    out = poles.copy()
-    out[free] = x[:3 * nf].reshape(nf, 3)
-    return out
+        frame = np.eye(3)
+    local = poles @ frame.T
+    held = [fixed.copy(), fixed.copy(), fixed.copy()]
+    for index, n, offset in planes:
+        local[index, 2] = offset / float(np.dot(n, frame[2]))
+        held[2][index] = True
+    out = local.copy()
+    factors = {}
+    for c in range(3):
+        free = np.flatnonzero(~held[c])
+        if free.size == 0:
+            continue
+        key = held[c].tobytes()
+        if key not in factors:
+            factors[key] = sla.cho_factor(K[np.ix_(free, free)])
+        rhs = -(K[np.ix_(free, np.flatnonzero(held[c]))] @ local[held[c], c])
+        out[free, c] = sla.cho_solve(factors[key], rhs)
+    return out @ frame
