@@ -64,18 +64,20 @@ def make_surface(basis, poles, v_knots, v_degree):
 
 
 
-def boundary_errors(surface, t, sides, continuity, radius):
+def boundary_errors(surface, t, sides, continuity, radius, section=None):
     """(gap, angle, r_dk) of the surface's two boundaries at u = t against the faces.
 
     sides : (surface 1, surface 2, curvature 1, curvature 2) from the source.
+    section : the SectionEnds at t, whose contacts start the projections.
     The foot point on each face is found by projection (as an independent checker
     would); the blend's curvature is taken across its boundary isoline.
     """
     worst = [0.0, 0.0, 0.0]
     surf1, surf2, curv1, curv2 = sides
-    for v, surf_face, curv in ((0.0, surf1, curv1), (1.0, surf2, curv2)):
+    nears = (section.uv1, section.uv2) if section is not None else (None, None)
+    for v, surf_face, curv, near in ((0.0, surf1, curv1, nears[0]), (1.0, surf2, curv2, nears[1])):
         x = vec(surface.value(t, v))
-        uf, vf = surf_face.parameter(x)
+        uf, vf = surf_face.parameter(x, near=near)
         foot = surf_face.value(uf, vf)
         n_face = surf_face.normal(uf, vf)
         su = vec(surface.getDN(t, v, 1, 0))
@@ -137,8 +139,9 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
         new, worst = [], [0.0, 0.0, 0.0]
         for a, b in zip(bounded[:-1], bounded[1:]):
             tm = 0.5 * (a + b)
-            source.section(tm, link)
-            errs = boundary_errors(surface, tm, source.sides(tm, link), continuity, radius)
+            section = source.section(tm, link)
+            errs = boundary_errors(surface, tm, source.sides(tm, link), continuity, radius,
+                                   section)
             worst = [max(w, e) for w, e in zip(worst, errs)]
             if errs[0] > tol.gap or errs[1] > tol.angle or errs[2] > tol.curvature:
                 new.append(tm)
@@ -175,9 +178,9 @@ def midpoint_errors(surface, patch, source, continuity):
     out = []
     for a, b in zip(params[:-1], params[1:]):
         tm = 0.5 * (a + b)
-        source.section(tm, patch.link)
+        section = source.section(tm, patch.link)
         out.append((tm, boundary_errors(surface, tm, source.sides(tm, patch.link), continuity,
-                                        source.radius)))
+                                        source.radius, section)))
     return out
 
 

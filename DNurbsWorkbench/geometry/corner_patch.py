@@ -39,7 +39,7 @@ import Part
 
 from . import bernstein
 from .patch_energy import Basis1D, relax, stiffness
-from .vec3 import cross, norm, vec
+from .vec3 import norm, vec
 
 POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
 ROWS = {"G1": 2, "G2": 3}               # rows each side fixes

@@ -19,17 +19,26 @@ from .vec3 import vec
 
 
 
-def _signed_distance(end, x):
-    u, v = end.parameter(x)
-    foot = end.value(u, v)
-    n = end.normal(u, v)
-    return float((x - foot).dot(n)), n
+class _Distance:
+    """Signed distance to the end face's surface, each foot point found from the
+    previous one (the cut is traced in small steps)."""
+
+    def __init__(self, end):
+        self.end = end
+        self.uv = None
+
+    def __call__(self, x):
+        end = self.end
+        u, v = self.uv = end.parameter(x, near=self.uv)
+        foot = end.value(u, v)
+        n = end.normal(u, v)
+        return float((x - foot).dot(n)), n
 
 
 def _root(surface, end, v, t, tol, max_iter=50):
     for _ in range(max_iter):
         x = vec(surface.value(t, v))
-        g, n = _signed_distance(end, x)
+        g, n = end(x)
         if abs(g) <= tol:
             return t
         slope = vec(surface.getDN(t, v, 1, 0)).dot(n)
@@ -53,7 +62,7 @@ class EndCut:
     def __init__(self, surface, face, t_guess, tol=1e-9, max_samples=200, fixed=None):
         """fixed : {v: t} cut parameters known beforehand (where the blend only touches
         the face tangentially and Newton's method cannot find them accurately)."""
-        end = OrientedSurface(face)
+        end = _Distance(OrientedSurface(face))
         count = 6
         vs = list(np.linspace(0.0, 1.0, count))
         ts = dict(fixed or {})
@@ -68,7 +77,7 @@ class EndCut:
             worst, new = 0.0, []
             mids = 0.5 * (np.array(vs[:-1]) + np.array(vs[1:]))
             for sm, (t, v) in zip(mids, basis.matrix(mids) @ poles):
-                g, _ = _signed_distance(end, vec(surface.value(t, v)))
+                g, _ = end(vec(surface.value(t, v)))
                 worst = max(worst, abs(g))
                 if abs(g) > tol:
                     new.append(sm)

@@ -7,10 +7,11 @@ the rolling ball may touch it slightly outside the face near the edge ends.
 ``Reversed`` so that every normal here is the solid's outward normal.
 """
 
-import numpy as np
+import math
+
 import FreeCAD
 
-from .vec3 import vec, cross, norm
+from .vec3 import vec
 
 # surfaces whose projection OpenCASCADE does not clamp to a parameter box
 _UNBOUNDED = ("Plane", "Cylinder", "Cone", "Sphere", "Toroid")
@@ -29,8 +30,19 @@ class OrientedSurface:
         self.sign = -1.0 if face.Orientation == "Reversed" else 1.0
         self.unbounded = type(self.surface).__name__ in _UNBOUNDED
 
+    # The arithmetic runs on FreeCAD vectors (C++) and floats: on (3,) numpy arrays
+    # every operation costs about a microsecond, the evaluation itself a third of that.
+
     def value(self, u, v):
         return vec(self.surface.value(u, v))
+
+    def _unit_normal(self, su, sv):
+        """Outward unit normal (FreeCAD.Vector) and |S_u x S_v|."""
+        normal = su.cross(sv)
+        length = normal.Length
+        if length < 1e-14:
+            raise ArithmeticError("degenerate surface point")
+        return normal * (self.sign / length), length
 
     def derivatives(self, u, v):
         """(S_u, S_v, S_uu, S_uv, S_vv), each (3,)."""
@@ -41,49 +53,52 @@ class OrientedSurface:
 
     def frame(self, u, v):
         """Point, unit outward normal n and its derivatives n_u, n_v (Weingarten)."""
-        point = self.value(u, v)
-        su, sv, suu, suv, svv = self.derivatives(u, v)
-        normal_vec = cross(su, sv)
-        length = norm(normal_vec)
-        if length < 1e-14:
-            raise ArithmeticError("degenerate surface point")
-        unit = normal_vec / length
+        s = self.surface
+        su, sv = s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
+        suu, suv, svv = s.getDN(u, v, 2, 0), s.getDN(u, v, 1, 1), s.getDN(u, v, 0, 2)
+        n, length = self._unit_normal(su, sv)
         # derivative of the unit vector N/|N| is (N' - (N'.m) m) / |N|, N = S_u x S_v
-        dcross_u = cross(suu, sv) + cross(su, suv)
-        dcross_v = cross(suv, sv) + cross(su, svv)
-        n = self.sign * unit
-        n_u = self.sign * (dcross_u - dcross_u.dot(unit) * unit) / length
-        n_v = self.sign * (dcross_v - dcross_v.dot(unit) * unit) / length
-        return point, n, (su, sv), (n_u, n_v)
+        dcross_u = suu.cross(sv) + su.cross(suv)
+        dcross_v = suv.cross(sv) + su.cross(svv)
+        k = self.sign / length
+        n_u = (dcross_u - n * dcross_u.dot(n)) * k
+        n_v = (dcross_v - n * dcross_v.dot(n)) * k
+        return (vec(s.value(u, v)), vec(n), (vec(su), vec(sv)), (vec(n_u), vec(n_v)))
 
     def normal(self, u, v):
-        su, sv = self.derivatives(u, v)[:2]
-        normal_vec = cross(su, sv)
-        return self.sign * normal_vec / norm(normal_vec)
+        s = self.surface
+        return vec(self._unit_normal(s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1))[0])
+
+    def _forms(self, u, v):
+        """First and second fundamental forms ((E, F, G), (L, M, N)), outward normal."""
+        s = self.surface
+        su, sv = s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
+        n, _ = self._unit_normal(su, sv)
+        return ((su.dot(su), su.dot(sv), sv.dot(sv)),
+                (s.getDN(u, v, 2, 0).dot(n), s.getDN(u, v, 1, 1).dot(n),
+                 s.getDN(u, v, 0, 2).dot(n)), su, sv)
 
     def normal_curvature(self, u, v, direction):
         """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w (3,), outward normal."""
-        su, sv, suu, suv, svv = self.derivatives(u, v)
-        normal_vec = cross(su, sv)
-        n = self.sign * normal_vec / norm(normal_vec)
-        metric = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
-        a, b = np.linalg.solve(metric, np.array([su.dot(direction), sv.dot(direction)]))
-        first = a * a * metric[0, 0] + 2 * a * b * metric[0, 1] + b * b * metric[1, 1]
-        second = a * a * suu.dot(n) + 2 * a * b * suv.dot(n) + b * b * svv.dot(n)
-        return second / first
+        (e, f, g), (l, m, n), su, sv = self._forms(u, v)
+        w = FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
+        p, q = su.dot(w), sv.dot(w)
+        det = e * g - f * f
+        a, b = (g * p - f * q) / det, (e * q - f * p) / det
+        return (a * a * l + 2 * a * b * m + b * b * n) / (a * a * e + 2 * a * b * f + b * b * g)
 
     def principal_curvatures(self, u, v):
         """(kappa_min, kappa_max) with the outward normal's sign (1/mm)."""
-        su, sv, suu, suv, svv = self.derivatives(u, v)
-        normal_vec = cross(su, sv)
-        n = self.sign * normal_vec / norm(normal_vec)
-        first = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
-        second = np.array([[suu.dot(n), suv.dot(n)], [suv.dot(n), svv.dot(n)]])
-        # the shape operator I^-1 II has the principal curvatures as eigenvalues
-        values = np.linalg.eigvals(np.linalg.solve(first, second)).real
-        return float(values.min()), float(values.max())
+        (e, f, g), (l, m, n), _, _ = self._forms(u, v)
+        # eigenvalues of the shape operator I^-1 II: k^2 det I - k (E N - 2 F M + G L)
+        # + det II = 0
+        det_i = e * g - f * f
+        mean = 0.5 * (e * n - 2 * f * m + g * l) / det_i
+        gauss = (l * n - m * m) / det_i
+        root = math.sqrt(max(mean * mean - gauss, 0.0))
+        return mean - root, mean + root
 
-    def parameter(self, point, tol=1e-13, max_iter=12):
+    def parameter(self, point, tol=1e-13, max_iter=12, near=None):
         """(u, v) of the orthogonal projection of ``point`` (3,) onto the surface.
 
         OpenCASCADE's projection stays inside a bounded surface's domain; the
@@ -91,27 +106,43 @@ class OrientedSurface:
         surface continued, so for bounded surfaces the foot point is refined by
         Newton's method on (S - x) . S_u = (S - x) . S_v = 0 without bounds
         (B-spline evaluation extrapolates the end spans).
+
+        near : (u, v) of a nearby foot point (the previous one of a sequence);
+            Newton's method then starts there and OpenCASCADE's projection (about
+            a millisecond on a B-spline surface, which builds a search grid on
+            every call) is needed only when that start does not converge.
         """
-        u, v = self.surface.parameter(FreeCAD.Vector(*point))
+        x = FreeCAD.Vector(float(point[0]), float(point[1]), float(point[2]))
+        if near is not None and not self.unbounded:
+            found = self._refine(x, near[0], near[1], tol, 3 * max_iter)
+            if found is not None:
+                return found
+        u, v = self.surface.parameter(x)
         if self.unbounded:
             return u, v
-        x = np.asarray(point, dtype=float)
-        r = self.value(u, v) - x
-        dist = norm(r)
+        found = self._refine(x, u, v, tol, max_iter)
+        return found if found is not None else (u, v)
+
+    def _refine(self, x, u, v, tol, max_iter):
+        """Gauss-Newton on |S(u, v) - x|^2 from (u, v), each step kept only while the
+        distance falls; (u, v) once the step is negligible, None if it never is."""
+        s = self.surface
+        r = s.value(u, v) - x
+        dist = r.Length
+        scale = tol * max(1.0, x.Length)
         for _ in range(max_iter):
-            su, sv = self.derivatives(u, v)[:2]
-            # Gauss-Newton on |S - x|^2, accepted only while the distance decreases
-            h = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
-            try:
-                du, dv = np.linalg.solve(h, -np.array([r.dot(su), r.dot(sv)]))
-            except np.linalg.LinAlgError:
-                break
-            r_new = self.value(u + du, v + dv) - x
-            d_new = norm(r_new)
-            if d_new >= dist:
-                break
+            su, sv = s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
+            e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
+            p, q = -r.dot(su), -r.dot(sv)
+            det = e * g - f * f
+            if det <= 0.0:
+                return None
+            du, dv = (g * p - f * q) / det, (e * q - f * p) / det
+            if abs(du) * math.sqrt(e) + abs(dv) * math.sqrt(g) < scale:
+                return u, v
+            r_new = s.value(u + du, v + dv) - x
+            d_new = r_new.Length
+            if d_new > dist + scale:
+                return None
             u, v, r, dist = u + du, v + dv, r_new, d_new
-            if abs(du) * norm(su) + abs(dv) * norm(sv) < \
-                    tol * max(1.0, norm(x)):
-                break
-        return u, v
+        return None

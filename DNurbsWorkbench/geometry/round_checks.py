@@ -53,12 +53,18 @@ def check_edge_shape(link):
                          link.name)
 
 
-def _inside(face, surf, point, tol):
-    u, v = surf.parameter(point)
+def _inside(face, surf, point, uv):
+    """True when ``point`` (the contact, whose parameters ``uv`` Newton found on the
+    unbounded surface) lies on the trimmed face."""
+    u, v = surf.parameter(point, near=uv)
     return face.isPartOfDomain(u, v)
 
 
-def _fits(edge, faces, radius, probes):
+def _flat(surf):
+    return type(surf.surface).__name__ == "Plane"
+
+
+def _fits(edge, faces, radius, probes, spine=None):
     """True when the rolling ball of ``radius`` touches both faces inside them.
 
     Also where a face curves round the ball (a hole's wall, a convex cylinder
@@ -66,16 +72,17 @@ def _fits(edge, faces, radius, probes):
     radius of curvature there: the offset surface S - side r n stays regular
     while 1 + side r kappa > 0 for both principal curvatures kappa.
     """
-    spine = Spine(edge, faces[0], faces[1], radius)
+    if spine is None or spine.radius != radius:
+        spine = Spine(edge, faces[0], faces[1], radius)
     try:
         for t in probes:
             ball = spine.contact(t)
             for face, surf, p, uv in ((faces[0], spine.s1, ball.p1, ball.uv1),
                                       (faces[1], spine.s2, ball.p2, ball.uv2)):
-                if not _inside(face, surf, p, 0):
+                if not _inside(face, surf, p, uv):
                     return False
-                if min(1.0 + spine.side * radius * k
-                       for k in surf.principal_curvatures(*uv)) < 1e-6:
+                if not _flat(surf) and min(1.0 + spine.side * radius * k
+                                           for k in surf.principal_curvatures(*uv)) < 1e-6:
                     return False
     except ContactFailure:
         return False
@@ -91,7 +98,8 @@ def radius_limit(link, radius, span=None):
     first, last = span if span is not None else link.edge.ParameterRange
     inset = 0.0 if span is not None else 0.02
     probes = first + (last - first) * np.linspace(inset, 1.0 - inset, 9)
-    if _fits(link.edge, link.faces, radius, probes):
+    # the chain's own spine: its solved sections seed the blend's sampling later
+    if _fits(link.edge, link.faces, radius, probes, link.spine):
         return
     lo, hi = 0.0, radius
     for _ in range(14):

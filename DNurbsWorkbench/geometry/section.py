@@ -41,6 +41,8 @@ class SectionEnds:
     a1: float
     a2: float
     ball_curvature: float   # signed curvature of the rolling-ball arc (outward normal)
+    uv1: tuple = None       # the contact points' face parameters, when known
+    uv2: tuple = None
 
 
 def _across(p_from, p_to, normal):
@@ -65,7 +67,7 @@ def section_ends(contact, curvature1, curvature2, radius, side, fullness):
     arc = angle(contact.n1, contact.n2)
     a = fullness * radius * arc
     return SectionEnds(contact.p1, contact.n1, d1, float(k1), contact.p2, contact.n2, d2,
-                       float(k2), a, a, -side / radius)
+                       float(k2), a, a, -side / radius, tuple(contact.uv1), tuple(contact.uv2))
 
 
 def hermite_quintic(ends, continuity):

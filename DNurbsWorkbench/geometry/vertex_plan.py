@@ -20,7 +20,6 @@ be trihedral (three faces, three edges) and is handled by kind:
 
 from dataclasses import dataclass, field
 
-import numpy as np
 import Part
 
 from .corner_ball import corner_ball, section_through
