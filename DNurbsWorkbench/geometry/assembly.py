@@ -86,26 +86,28 @@ def assemble(shape, blends, corners=()):
         solid = Part.Solid(shell)
     except Part.OCCError as exc:
         raise RoundError("the rounded faces do not make a solid (%s)" % exc) from None
-    if _inside_out(solid, kept):
-        solid.reverse()
     # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
     # corner faces in the result again so that validation measures the right seams
+    built = [p for b in blends for p in b.pieces] + [c.face for c in corners]
+    found = [_same_or_matching(solid, p) for p in built]
+    if _inside_out(built[0], found[0]):
+        solid.reverse()
+    k = 0
     for b in blends:
-        b.pieces = [_same_or_matching(solid, p) for p in b.pieces]
+        b.pieces, k = found[k:k + len(b.pieces)], k + len(b.pieces)
     for c in corners:
-        c.face = _same_or_matching(solid, c.face)
+        c.face, k = found[k], k + 1
     return solid
 
 
-def _inside_out(solid, kept):
-    """True when ``solid`` came out reversed.  The kept faces keep the original
-    solid's (outward) orientation, so one of them found in the solid tells; the
-    volume (slow on high-degree corner patches) is the fallback."""
-    for face in kept:
-        for candidate in solid.Faces:
-            if candidate.isSame(face):
-                return candidate.Orientation != face.Orientation
-    return solid.Volume < 0
+def _inside_out(built, found):
+    """True when the solid came out reversed: its copy ``found`` of the face ``built``
+    (oriented outward when it was made) points the other way.  Both lie on the same
+    surface, so one parameter point compares them; the solid's volume would tell too
+    but costs up to a second on high-degree corner patches."""
+    u0, u1, v0, v1 = built.ParameterRange
+    u, v = 0.5 * (u0 + u1), 0.5 * (v0 + v1)
+    return built.normalAt(u, v).dot(found.normalAt(u, v)) < 0
 
 
 def _same_or_matching(shape, face):

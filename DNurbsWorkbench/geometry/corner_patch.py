@@ -38,7 +38,7 @@ import FreeCAD
 import Part
 
 from . import bernstein
-from .patch_energy import Basis1D, relax, stiffness
+from .patch_energy import Basis1D, relax_grid
 from .vec3 import norm, vec
 
 POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
@@ -384,10 +384,9 @@ class CornerPatch:
                     planes.append((i * nv + j, self.normal_a, float(self.normal_a.dot(self.c_a))))
         wu = self.scale
         wv = max(norm(self.sides[2].end.end - self.sides[2].end.start), 1e-9)
-        K = stiffness(self.bu, self.bv, (self.tension / wu ** 2, self.tension / wv ** 2),
-                      (1.0 / wu ** 4, 2.0 / (wu * wv) ** 2, 1.0 / wv ** 4))
-        flat = relax(K, poles.reshape(-1, 3), fixed.ravel(), planes)
-        self.poles = flat.reshape(nu, nv, 3)
+        self.poles = relax_grid(self.bu, self.bv, (self.tension / wu ** 2, self.tension / wv ** 2),
+                                (1.0 / wu ** 4, 2.0 / (wu * wv) ** 2, 1.0 / wv ** 4),
+                                poles, fixed, planes)
         self.fixed = fixed
         self.surface = self._part_surface()
         return self.surface

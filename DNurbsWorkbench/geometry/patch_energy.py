@@ -139,3 +139,71 @@ def relax(K, poles, fixed, planes=()):
         rhs = -(K[np.ix_(free, np.flatnonzero(held[c]))] @ local[held[c], c])
         out[free, c] = sla.cho_solve(factors[key], rhs)
     return out @ frame
+
+
+def _terms(basis_u, basis_v, tension, rigidity):
+    """[(coefficient, A_u, B_v)] with K = sum c (A_u x B_v)."""
+    Mu, K1u, K2u = gram_matrices(basis_u)
+    Mv, K1v, K2v = gram_matrices(basis_v)
+    a11, a22 = tension
+    b11, b12, b22 = rigidity
+    out = [(b11, K2u, Mv), (b12, K1u, K1v), (b22, Mu, K2v)]
+    if a11 or a22:
+        out += [(a11, K1u, Mv), (a22, Mu, K1v)]
+    return out
+
+
+def _rectangle(free):
+    """(rows, cols) when the boolean grid ``free`` is a full product of index sets."""
+    rows = np.flatnonzero(free.any(axis=1))
+    cols = np.flatnonzero(free.any(axis=0))
+    if free.sum() != rows.size * cols.size or not free[np.ix_(rows, cols)].all():
+        return None
+    return rows, cols
+
+
+def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
+    """``relax`` for a tensor-product patch, using the Kronecker structure of K.
+
+    poles : (nu, nv, 3); fixed : (nu, nv) boolean; planes as for ``relax`` with
+    flat indices i * nv + j.  When each coordinate's free poles form a grid block
+    (rows I x columns J) the stiffness of the free poles is sum c (A[I, I] x B[J, J])
+    and the fixed poles' pull is sum c A X B^T: the full K (nu nv)^2 is never formed.
+    Otherwise the dense ``relax`` does it.
+    """
+    poles = np.asarray(poles, dtype=float)
+    nu, nv = fixed.shape
+    terms = _terms(basis_u, basis_v, tension, rigidity)
+    if planes:
+        normal = np.asarray(planes[0][1], dtype=float)
+        normal = normal / np.linalg.norm(normal)
+        frame = np.linalg.svd(normal.reshape(1, 3))[2][[1, 2, 0]]
+    else:
+        frame = np.eye(3)
+    local = poles.reshape(-1, 3) @ frame.T
+    held = [fixed.ravel().copy() for _ in range(3)]
+    for index, n, offset in planes:
+        if np.linalg.norm(np.cross(normal, n)) > 1e-12 * np.linalg.norm(n):
+            raise ValueError("relax: the plane constraints must share one normal")
+        local[index, 2] = offset / float(np.dot(n, frame[2]))
+        held[2][index] = True
+    blocks = [_rectangle(~h.reshape(nu, nv)) for h in held]
+    if any(b is None for b in blocks):
+        K = sum(c * np.kron(A, B) for c, A, B in terms)
+        return relax(K, poles.reshape(-1, 3), fixed.ravel(), planes).reshape(poles.shape)
+    out = local.copy()
+    factors = {}
+    for c in range(3):
+        rows, cols = blocks[c]
+        X = local[:, c].reshape(nu, nv).copy()
+        X[np.ix_(rows, cols)] = 0.0
+        pull = sum(k * (A @ X @ B.T) for k, A, B in terms)[np.ix_(rows, cols)].ravel()
+        key = (tuple(rows), tuple(cols))
+        if key not in factors:
+            Kff = sum(k * np.kron(A[np.ix_(rows, rows)], B[np.ix_(cols, cols)])
+                      for k, A, B in terms)
+            factors[key] = sla.cho_factor(Kff)
+        solution = sla.cho_solve(factors[key], -pull)
+        grid = out[:, c].reshape(nu, nv)
+        grid[np.ix_(rows, cols)] = solution.reshape(rows.size, cols.size)
+    return (out @ frame).reshape(poles.shape)

@@ -17,7 +17,7 @@ from DNurbsWorkbench.geometry import bernstein, round_edges
 from DNurbsWorkbench.geometry import corner_patch
 from DNurbsWorkbench.geometry.corner_ball import corner_ball
 from DNurbsWorkbench.geometry.oriented_surface import OrientedSurface
-from DNurbsWorkbench.geometry.patch_energy import Basis1D, relax, stiffness
+from DNurbsWorkbench.geometry.patch_energy import Basis1D, relax, relax_grid, stiffness
 from tests.geometry import corpus
 
 V = FreeCAD.Vector
@@ -69,6 +69,23 @@ class TestPatchEnergy(unittest.TestCase):
         y = np.linalg.solve(Z.T @ H @ Z, -Z.T @ (H @ x0 + g))
         direct = (x0 + Z @ y).reshape(-1, 3)
         self.assertLess(np.abs(direct - out[free]).max(), 1e-9)
+
+
+    def test_grid_path_equals_the_dense_one(self):
+        bu = Basis1D(5, (0,) * 6 + (0.4,) * 3 + (1,) * 6)
+        bv = Basis1D(4, (0,) * 5 + (0.5,) + (1,) * 5)
+        tension, rigidity = (0.2, 0.1), (1.0, 2.0, 0.5)
+        K = stiffness(bu, bv, tension, rigidity)
+        rng = np.random.default_rng(11)
+        poles = rng.random((bu.count, bv.count, 3))
+        fixed = np.zeros((bu.count, bv.count), dtype=bool)
+        fixed[:2, :] = fixed[-2:, :] = fixed[:, :2] = fixed[:, -1:] = True
+        normal = np.array([0.0, 0.6, 0.8])
+        nv = bv.count
+        planes = [(2 * nv + j, normal, 0.3) for j in range(2, nv - 1)]
+        dense = relax(K, poles.reshape(-1, 3), fixed.ravel(), planes).reshape(poles.shape)
+        grid = relax_grid(bu, bv, tension, rigidity, poles, fixed, planes)
+        self.assertLess(np.abs(grid - dense).max(), 1e-10)
 
 
 class TestBernstein(unittest.TestCase):
