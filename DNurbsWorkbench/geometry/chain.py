@@ -23,7 +23,8 @@ from .errors import RoundError
 from .oriented_surface import OrientedSurface
 from .section import section_ends
 from .spine import Spine
-from .topology import edge_ends, edge_faces, element_index, tangent_continuations
+from .topology import (edge_ends, edge_faces, element_index, tangent_continuations,
+                       uv_of_vertex)
 
 
 @dataclass
@@ -72,8 +73,8 @@ class Chain:
         return ([0.0] + out) if self.closed and len(self.links) > 1 else out
 
 
-def _normal_at(face, point):
-    u, v = face.Surface.parameter(point)
+def _normal_at(face, vertex):
+    u, v = uv_of_vertex(face, vertex)
     n = face.normalAt(u, v)
     return np.array((n.x, n.y, n.z))
 
@@ -93,11 +94,10 @@ def _orient_next(edge, vertex):
 
 def _match_sides(previous_faces, faces, vertex):
     """``faces`` ordered to continue ``previous_faces`` side by side at ``vertex``."""
-    p = vertex.Point
     out = []
     for old in previous_faces:
-        n_old = _normal_at(old, p)
-        best = max(faces, key=lambda f: (f.isSame(old), float(n_old.dot(_normal_at(f, p)))))
+        n_old = _normal_at(old, vertex)
+        best = max(faces, key=lambda f: (f.isSame(old), float(n_old.dot(_normal_at(f, vertex)))))
         out.append(best)
     if out[0].isSame(out[1]):
         raise RoundError("the faces along the tangent chain cannot be matched side by side")

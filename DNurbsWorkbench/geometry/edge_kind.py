@@ -37,16 +37,32 @@ def face_orientation_of(face, edge):
     raise ValueError("edge does not bound the face")
 
 
-def inward_direction(face, surf, point, tangent, orientation):
+def inward_direction(face, surf, point, tangent, orientation, uv=None):
     """Unit tangent of ``face`` at ``point`` perpendicular to the edge, into the face.
 
     A face lies on the left of its boundary edges walked in their orientation in
     the face, seen from the outward normal: m = n x (orientation * tangent).
+    uv : the point's face parameters when known (from the edge's curve on the face).
     """
-    u, v = surf.parameter(point)
+    u, v = uv if uv is not None else surf.parameter(point)
     n = surf.normal(u, v)
     m = cross(n, orientation * tangent)
     return m / norm(m), n
+
+
+def _on_face(face, edge, param):
+    """(u, v) of the edge's point at ``param`` from its curve on ``face`` (exact, and
+    far cheaper than projecting onto a B-spline face), None if it has none."""
+    try:
+        found = face.curveOnSurface(edge)
+    except Exception:
+        return None
+    if found is None:
+        return None
+    curve, first, last = found[0], found[1], found[2]
+    # the curve on the face shares the edge's parameter range
+    p = curve.value(param)
+    return p.x, p.y
 
 
 def edge_shape(edge, face1, face2, param):
@@ -55,6 +71,8 @@ def edge_shape(edge, face1, face2, param):
     tangent = vec(edge.tangentAt(param))
     tangent /= norm(tangent)
     s1, s2 = OrientedSurface(face1), OrientedSurface(face2)
-    m1, n1 = inward_direction(face1, s1, point, tangent, face_orientation_of(face1, edge))
-    m2, n2 = inward_direction(face2, s2, point, tangent, face_orientation_of(face2, edge))
+    m1, n1 = inward_direction(face1, s1, point, tangent, face_orientation_of(face1, edge),
+                              _on_face(face1, edge, param))
+    m2, n2 = inward_direction(face2, s2, point, tangent, face_orientation_of(face2, edge),
+                              _on_face(face2, edge, param))
     return EdgeShape(point, tangent, m1, m2, n1, n2, bool(m1.dot(n2) < 0.0), angle(m1, m2))

@@ -177,3 +177,19 @@ def _tangent_at_vertex(edge, vertex):
     v = np.array((d.x, d.y, d.z))
     n = np.linalg.norm(v)
     return v / n if n > 0 else None
+
+
+def uv_of_vertex(face, vertex):
+    """(u, v) of ``vertex`` on ``face``, from the curve on the face of an edge ending
+    there (exact and cheap); projection when no edge has one."""
+    for edge in face.Edges:
+        if not any(v.isSame(vertex) for v in edge.Vertexes):
+            continue
+        try:
+            found = face.curveOnSurface(edge)
+        except Exception:
+            found = None
+        if found is not None:
+            p = found[0].value(edge.parameterAt(vertex))
+            return p.x, p.y
+    return face.Surface.parameter(vertex.Point)
