@@ -17,7 +17,7 @@ import Part
 
 from .section import hermite_quintic
 from .spline_interp import compress_knots, interpolate, interpolation_basis
-from .vec3 import vec, cross, norm, angle
+from .vec3 import vec, cross
 
 DEGREE_ALONG = 5
 
@@ -70,27 +70,30 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
     sides : (surface 1, surface 2, curvature 1, curvature 2) from the source.
     section : the SectionEnds at t, whose contacts start the projections.
     The foot point on each face is found by projection (as an independent checker
-    would); the blend's curvature is taken across its boundary isoline.
+    would); the blend's curvature is taken across its boundary isoline.  (FreeCAD
+    vectors and floats: this runs for every sample of every blend.)
     """
     worst = [0.0, 0.0, 0.0]
     surf1, surf2, curv1, curv2 = sides
     nears = (section.uv1, section.uv2) if section is not None else (None, None)
-    for v, surf_face, curv, near in ((0.0, surf1, curv1, nears[0]), (1.0, surf2, curv2, nears[1])):
-        x = vec(surface.value(t, v))
-        uf, vf = surf_face.parameter(x, near=near)
-        foot = surf_face.value(uf, vf)
-        n_face = surf_face.normal(uf, vf)
-        su = vec(surface.getDN(t, v, 1, 0))
-        sv = vec(surface.getDN(t, v, 0, 1))
-        n_b = cross(su, sv)
-        n_b /= norm(n_b)
+    for v, face, curv, near in ((0.0, surf1, curv1, nears[0]), (1.0, surf2, curv2, nears[1])):
+        x = surface.value(t, v)
+        uf, vf = face.parameter((x.x, x.y, x.z), near=near)
+        geometry = face.surface
+        foot = geometry.value(uf, vf)
+        n_face = geometry.getDN(uf, vf, 1, 0).cross(geometry.getDN(uf, vf, 0, 1))
+        n_face.normalize()
+        n_face = n_face * face.sign
+        su, sv = surface.getDN(t, v, 1, 0), surface.getDN(t, v, 0, 1)
+        n_b = su.cross(sv)
+        n_b.normalize()
         if n_b.dot(n_face) < 0:
-            n_b = -n_b
-        worst[0] = max(worst[0], float(norm(x - foot)))
-        worst[1] = max(worst[1], angle(n_b, n_face))
+            n_b = n_b * -1.0
+        worst[0] = max(worst[0], x.distanceToPoint(foot))
+        worst[1] = max(worst[1], math.atan2(n_b.cross(n_face).Length, n_b.dot(n_face)))
         if continuity == "G2":
-            across = cross(n_face, su)
-            across /= norm(across)
+            across = n_face.cross(su)
+            across.normalize()
             k_face = curv((uf, vf), foot, across)
             k_blend = _surface_curvature(surface, t, v, across, n_b)
             worst[2] = max(worst[2], radius * abs(k_face - k_blend))
@@ -98,14 +101,17 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
 
 
 def _surface_curvature(surface, u, v, direction, normal):
-    su = vec(surface.getDN(u, v, 1, 0))
-    sv = vec(surface.getDN(u, v, 0, 1))
-    metric = np.array([[su.dot(su), su.dot(sv)], [su.dot(sv), sv.dot(sv)]])
-    a, b = np.linalg.solve(metric, np.array([su.dot(direction), sv.dot(direction)]))
-    second = (a * a * vec(surface.getDN(u, v, 2, 0)).dot(normal)
-              + 2 * a * b * vec(surface.getDN(u, v, 1, 1)).dot(normal)
-              + b * b * vec(surface.getDN(u, v, 0, 2)).dot(normal))
-    return second / (a * a * metric[0, 0] + 2 * a * b * metric[0, 1] + b * b * metric[1, 1])
+    """Normal curvature of ``surface`` at (u, v) along the tangent ``direction``
+    (FreeCAD vectors), signed by ``normal``."""
+    su, sv = surface.getDN(u, v, 1, 0), surface.getDN(u, v, 0, 1)
+    e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
+    p, q = su.dot(direction), sv.dot(direction)
+    det = e * g - f * f
+    a, b = (g * p - f * q) / det, (e * q - f * p) / det
+    second = (a * a * surface.getDN(u, v, 2, 0).dot(normal)
+              + 2 * a * b * surface.getDN(u, v, 1, 1).dot(normal)
+              + b * b * surface.getDN(u, v, 0, 2).dot(normal))
+    return second / (a * a * e + 2 * a * b * f + b * b * g)
 
 
 def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=None,

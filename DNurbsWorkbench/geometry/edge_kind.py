@@ -59,7 +59,7 @@ def _on_face(face, edge, param):
         return None
     if found is None:
         return None
-    curve, first, last = found[0], found[1], found[2]
+    curve = found[0]
     # the curve on the face shares the edge's parameter range
     p = curve.value(param)
     return p.x, p.y
