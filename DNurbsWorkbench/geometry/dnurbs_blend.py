@@ -37,6 +37,7 @@ from .spline_interp import interpolate
 
 V_DEGREE = 5
 RELAX_TOL = 1e-10      # equilibrium residual at which relaxation stops
+QUADRATURE = 6         # Gauss points per direction (exact here, see relax_blend)
 
 
 @dataclass
@@ -243,7 +244,10 @@ def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False):
     """
     from .. import solver as dn_solver
     model, cons, material, net = blend_system(patches, joined, continuity, shape, vb, closed)
-    sim = dn_solver.Simulation(model, material, cons, dt=1e3, weights="frozen")
+    # non-rational degree 5 x 5 with uniform densities: every integrand of M and K
+    # has degree <= 10 per direction, which 6 Gauss points integrate exactly
+    sim = dn_solver.Simulation(model, material, cons, dt=1e3, weights="frozen",
+                               quadrature=QUADRATURE)
     result = sim.relax(tol=RELAX_TOL, max_steps=500)
     # the geometry is checked against the faces afterwards; a residual a little above
     # the target after the last step is round-off, not a blend that has not settled
