@@ -4,13 +4,19 @@
 
     /usr/bin/python3 bench/round_vs_occt.py [CASE ...] [--repeat N]
 
+The corpus has two groups: ``edges`` (separate edges and tangent chains, issue 5)
+and ``vertex`` (edges meeting at vertices: corner patches, miters, mixed
+vertices, issue 6; for equal radii at a box corner OCCT builds an exact sphere
+patch, G1 only).
+
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash), timed
 inside it around the rounding call only (best of N repeats, after a warm-up on
 a small box).  Each result is measured with the independent seam checker
 (DNurbsWorkbench.geometry.continuity) on the faces the operation created.
-``r_dk`` is the worst radius x curvature jump where a new face meets an old one;
-``r_dk_joint`` where two new faces meet (tangent-chain joints, G1 only: the
-chain's faces themselves jump in curvature there).
+``r_dk`` is the worst radius x curvature jump where a new face meets an old one
+or another new face (corner patches included); ``r_dk_joint`` where two pieces of
+one tangent chain's blend meet (G1 only: the chain's faces themselves jump in
+curvature there).
 Prints the JSON and writes bench/results/round_vs_occt.{json,md}.
 """
 
@@ -44,9 +50,10 @@ def _operate(method, case):
 def worker(case_name, method, repeat):
     _setup_paths()
     import Part
-    from tests.geometry.corpus import cases, new_faces
+    from tests.geometry.corpus import new_faces
+    from tests.geometry.corpus_checks import chain_joint
     from DNurbsWorkbench.geometry.continuity import shape_seams
-    case = {c.name: c for c in cases()}[case_name]
+    case = {c.name: c for c in all_cases()}[case_name]
     warm = Part.makeBox(10, 10, 10)
     try:
         if method == "occt":
@@ -56,7 +63,8 @@ def worker(case_name, method, repeat):
             round_edges(warm, ["Edge1"], 1.0, method.split("_")[1])
     except Exception:
         pass
-    out = {"case": case_name, "method": method, "kind": case.kind, "radius": case.radius}
+    out = {"case": case_name, "method": method, "kind": case.kind, "radius": case.radius,
+           "group": case.group}
     times = []
     try:
         for _ in range(repeat):
@@ -75,12 +83,8 @@ def worker(case_name, method, repeat):
     out["removed_volume"] = case.shape.Volume - result.Volume
     new = new_faces(case.shape, result)
     seams = [s for s in shape_seams(result, new, samples=64, radius=case.radius) if s["smooth"]]
-    faces = result.Faces
-
-    def between_new_faces(seam):      # a joint of a tangent chain (blend meets blend)
-        return all(any(faces[i - 1].isSame(f) for f in new) for i in seam["faces"])
-    contact = [s for s in seams if not between_new_faces(s)]
-    joints = [s for s in seams if between_new_faces(s)]
+    contact = [s for s in seams if not chain_joint(result, s)]
+    joints = [s for s in seams if chain_joint(result, s)]
     out["new_faces"] = len(new)
     out["seams"] = len(seams)
     if seams:
@@ -98,6 +102,17 @@ def worker(case_name, method, repeat):
     except Exception as exc:
         out["step"] = False
         out["step_error"] = str(exc)
+    return out
+
+
+def all_cases():
+    """Both groups of the corpus; each case gets ``group`` ("edges" or "vertex")."""
+    from tests.geometry.corpus import cases, vertex_cases
+    out = []
+    for group, source in (("edges", cases), ("vertex", vertex_cases)):
+        for case in source():
+            case.group = group
+            out.append(case)
     return out
 
 
@@ -136,11 +151,11 @@ def markdown(rows):
     return "\n".join(lines)
 
 
-def summary(rows):
+def summary(rows, group=None):
     out = {}
     occt = {r["case"]: r for r in rows if r["method"] == "occt"}
     for method in METHODS:
-        mine = [r for r in rows if r["method"] == method]
+        mine = [r for r in rows if r["method"] == method and group in (None, r.get("group"))]
         ok = [r for r in mine if r.get("success") and r.get("valid")]
         ratios = [r["time"] / occt[r["case"]]["time"] for r in ok
                   if occt.get(r["case"], {}).get("time")]
@@ -164,8 +179,7 @@ def main(argv):
         repeat = int(argv[i + 1])
         argv = argv[:i] + argv[i + 2:]
     _setup_paths()
-    from tests.geometry.corpus import cases
-    names = argv or [c.name for c in cases()]
+    names = argv or [c.name for c in all_cases()]
     rows = []
     for name in names:
         for method in METHODS:
@@ -173,12 +187,14 @@ def main(argv):
             rows.append(row)
             print("%-16s %-10s %s" % (name, method, "ok" if row.get("success") else
                                       row.get("error", "")[:80]), file=sys.stderr)
-    result = {"bench": "round_vs_occt", "rows": rows, "summary": summary(rows)}
+    result = {"bench": "round_vs_occt", "rows": rows, "summary": summary(rows),
+              "summary_by_group": {g: summary(rows, g) for g in ("edges", "vertex")}}
     os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
     with open(os.path.join(ROOT, "bench", "results", "round_vs_occt.json"), "w") as f:
         json.dump(result, f, indent=1)
     with open(os.path.join(ROOT, "bench", "results", "round_vs_occt.md"), "w") as f:
-        f.write(markdown(rows) + "\n\n```\n" + json.dumps(result["summary"], indent=1) + "\n```\n")
+        f.write(markdown(rows) + "\n\n```\n" + json.dumps(
+            {"all": result["summary"], **result["summary_by_group"]}, indent=1) + "\n```\n")
     print(json.dumps(result))
     return 0
 

@@ -85,11 +85,19 @@ def round_in_stages(plan, named, settings, plan_class):
         edges = [(n, e) for n, e in named if _chain_of(plan, e) in layer]
         if k:
             edges = map_edges(solid, edges)
-        step = plan_class(solid, edges, settings, forbidden)
-        if step.sequence:
-            raise RoundError("convex and concave rounded edges meet here in a way that cannot "
-                             "be rounded pass by pass", step.sequence[0].name)
-        solid, info = step.round()
+        try:
+            step = plan_class(solid, edges, settings, forbidden)
+            if step.sequence:
+                raise RoundError("convex and concave rounded edges meet here in a way that "
+                                 "cannot be rounded pass by pass", step.sequence[0].name)
+            solid, info = step.round()
+        except RoundError as exc:
+            if not k:
+                raise
+            earlier = ", ".join(plan.chains[i].name for i in _layers(plan)[k - 1])
+            raise RoundError("%s (pass %d, rolling over the blends of %s made before; where "
+                             "the ball leaves them the vertex cannot be rounded in passes)"
+                             % (exc, k + 1, earlier), exc.element) from None
         infos.append(info)
     info = {"stages": infos}
     for key in ("time_build", "time_assemble", "time_validate", "corners"):

@@ -81,6 +81,24 @@ class TestRefusals(unittest.TestCase):
         self.assertIn("71.6", str(err))
         self.assertTrue(round_edges(prism, names, 2.0, "G1").isValid())
 
+    def test_half_round_boss_on_a_plate_edge_refused(self):
+        # a half-round boss flush with the plate's front: the second pass's ball runs
+        # off the boss base's blend onto the plate (its faces change away from the
+        # joint); refused, never a wrong solid
+        plate = Part.makeBox(40, 40, 5, V(0, 0, -5))
+        boss = Part.makeCylinder(6, 10, V(20, 0, 0)).common(Part.makeBox(20, 10, 10, V(10, 0, 0)))
+        solid = plate.fuse(boss).removeSplitter()
+        base = corpus.edges_where(solid, lambda e: hasattr(e.Curve, "Radius") and
+                                  abs(e.CenterOfMass.z) < 1e-9, "base arc")
+        front = corpus.edges_where(solid, lambda e: abs(e.BoundBox.YMax) < 1e-9 and
+                                   abs(e.BoundBox.ZMin) < 1e-9 and abs(e.BoundBox.ZMax) < 1e-9,
+                                   "plate front")
+        vertical = corpus.edges_where(solid, lambda e: abs(e.BoundBox.YMax) < 1e-9 and
+                                      abs(e.BoundBox.ZMin) < 1e-9 and
+                                      abs(e.BoundBox.ZMax - 10) < 1e-9, "boss verticals")
+        err = self.assertRefused("pass 2", solid, base + front + vertical, 1.5)
+        self.assertIn(base[0], str(err))
+
     def test_four_edges_at_a_vertex(self):
         # the apex of a square pyramid: four rounded edges, four faces
         corners = [V(-10, -10, 0), V(10, -10, 0), V(10, 10, 0), V(-10, 10, 0)]
