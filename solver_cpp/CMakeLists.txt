@@ -15,7 +15,8 @@ option(DNURBS_NATIVE "Optimize for the build machine's CPU" ON)
 add_library(dnurbs_core STATIC
     src/basis.cpp src/quadrature.cpp src/derivs.cpp src/model.cpp src/material.cpp
     src/element.cpp src/element_matrices.cpp src/physics.cpp src/kronecker.cpp
-    src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp)
+    src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp
+    src/spatial.cpp)
 target_include_directories(dnurbs_core PUBLIC include)
 target_link_libraries(dnurbs_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Parallelism is ours (over elements); Eigen must not nest its own in small GEMMs.
@@ -26,7 +27,7 @@ if(DNURBS_NATIVE)
     target_compile_options(dnurbs_core PUBLIC -march=native)
 endif()
 
-pybind11_add_module(_dnurbs bindings/module.cpp)
+pybind11_add_module(_dnurbs bindings/module.cpp bindings/spatial.cpp)
 target_link_libraries(_dnurbs PRIVATE dnurbs_core)
 set_target_properties(_dnurbs PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/DNurbsWorkbench)
 

@@ -1,0 +1,385 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dnurbs/spatial.hpp"
+
+#include <CGAL/Euclidean_distance.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include "dnurbs/errors.hpp"
+
+namespace dnurbs {
+namespace {
+
+// A kd-tree item: coordinates and the index of the point it came from.
+struct Sample {
+    double xyz[3];
+    int index;
+};
+
+struct SampleCoordinates {
+    using result_type = const double*;
+    const double* operator()(const Sample& s) const { return s.xyz; }
+    const double* operator()(const Sample& s, int) const { return s.xyz + 3; }  // past-the-end
+};
+
+using Traits = CGAL::Search_traits<double, Sample, const double*, SampleCoordinates, CGAL::Dimension_tag<3>>;
+using Search = CGAL::Orthogonal_k_neighbor_search<Traits, CGAL::Euclidean_distance<Traits>>;
+using Tree = Search::Tree;
+
+// Runs body(i) for i in [0, n) on `threads` threads; the first exception
+// thrown by any iteration is rethrown after the loop (none may leave an
+// OpenMP region).
+template <class Body>
+void parallel_for(int n, int threads, Body body) {
+    std::exception_ptr error;
+#pragma omp parallel for schedule(dynamic, 64) num_threads(std::max(threads, 1))
+    for (int i = 0; i < n; ++i) {
+        try {
+            body(i);
+        } catch (...) {
+#pragma omp critical(dnurbs_spatial_error)
+            if (!error) error = std::current_exception();
+        }
+    }
+    if (error) std::rethrow_exception(error);
+}
+
+struct Domain {
+    double lo[2], hi[2];
+    bool periodic[2];
+    explicit Domain(const Model& m) {
+        for (int d = 0; d < 2; ++d) {
+            lo[d] = m.basis(d).domain_start();
+            hi[d] = m.basis(d).domain_end();
+            periodic[d] = m.basis(d).periodic();
+        }
+    }
+    double clamp(int d, double u) const { return periodic[d] ? u : std::min(hi[d], std::max(lo[d], u)); }
+    bool at_lower(int d, double u) const { return !periodic[d] && u <= lo[d]; }
+    bool at_upper(int d, double u) const { return !periodic[d] && u >= hi[d]; }
+};
+
+// Rational surface point and its parametric derivatives up to order 2 (the
+// quotient rule on the homogeneous form A / W), without the weight columns
+// of the Jacobian and without allocation: the hot loop of the projection.
+class SurfaceEvaluator {
+public:
+    explicit SurfaceEvaluator(const Model& m) : m_(m), p_(m.p().data()), nv_(m.count(1)) {
+        for (int d = 0; d < 2; ++d) deg_[d] = m.basis(d).degree();
+    }
+
+    // Rows of d: s, s_u, s_v, s_uu, s_uv, s_vv (terms up to `order`).
+    void point(const double uv[2], int order, Eigen::Vector3d d[6]) {
+        basis(uv, order);
+        double A[6][3] = {{0}}, W[6] = {0};
+        const int nt = order == 0 ? 1 : order == 1 ? 3 : 6;
+        static const int du[6] = {0, 1, 0, 2, 1, 0}, dv[6] = {0, 0, 1, 0, 1, 2};
+        for (int a = 0; a <= deg_[0]; ++a)
+            for (int b = 0; b <= deg_[1]; ++b) {
+                const double* P = p_ + 4 * (pole_[0][a] * nv_ + pole_[1][b]);
+                for (int k = 0; k < nt; ++k) {
+                    const double B = P[3] * N_[0](du[k], a) * N_[1](dv[k], b);
+                    W[k] += B;
+                    for (int x = 0; x < 3; ++x) A[k][x] += B * P[x];
+                }
+            }
+        Eigen::Vector3d Av[6];
+        for (int k = 0; k < nt; ++k) Av[k] = Eigen::Vector3d(A[k][0], A[k][1], A[k][2]);
+        const double iW = 1.0 / W[0];
+        d[0] = Av[0] * iW;
+        if (order < 1) return;
+        d[1] = (Av[1] - W[1] * d[0]) * iW;
+        d[2] = (Av[2] - W[2] * d[0]) * iW;
+        if (order < 2) return;
+        d[3] = (Av[3] - 2 * W[1] * d[1] - W[3] * d[0]) * iW;
+        d[4] = (Av[4] - W[1] * d[2] - W[2] * d[1] - W[4] * d[0]) * iW;
+        d[5] = (Av[5] - 2 * W[2] * d[2] - W[5] * d[0]) * iW;
+    }
+
+    // Control points and rational basis values R_i = w_i B_i / W (frozen
+    // weights: the collocation row) at uv; returns their number.
+    int collocation(const double uv[2], int* cp, double* R) {
+        basis(uv, 0);
+        int l = 0;
+        double W = 0;
+        for (int a = 0; a <= deg_[0]; ++a)
+            for (int b = 0; b <= deg_[1]; ++b, ++l) {
+                cp[l] = pole_[0][a] * nv_ + pole_[1][b];
+                R[l] = p_[4 * cp[l] + 3] * N_[0](0, a) * N_[1](0, b);
+                W += R[l];
+            }
+        for (int i = 0; i < l; ++i) R[i] /= W;
+        return l;
+    }
+
+private:
+    void basis(const double uv[2], int order) {
+        for (int d = 0; d < 2; ++d) {
+            const KnotVector& kv = m_.basis(d);
+            const double u = kv.wrap(uv[d]);
+            const int s = kv.find_span(u), p = deg_[d], nd = std::min(order, p);
+            kv.evaluate(s, u, nd, N_[d].topLeftCorner(nd + 1, p + 1));
+            for (int k = nd + 1; k <= order; ++k) N_[d].row(k).setZero();
+            for (int r = 0; r <= p; ++r) pole_[d][r] = kv.pole_of(s - p + r);
+        }
+    }
+
+    const Model& m_;
+    const double* p_;
+    int nv_;
+    int deg_[2];
+    Eigen::Matrix<double, 3, KnotVector::kMaxDegree + 1> N_[2];
+    int pole_[2][KnotVector::kMaxDegree + 1];
+};
+
+// Squared distance ½|s - x|² and its parametric gradient, Hessian and
+// Gauss-Newton matrix at (u, v).
+struct Objective {
+    double f = 0, g[2] = {0, 0}, H[2][2] = {{0, 0}, {0, 0}}, G[2][2] = {{0, 0}, {0, 0}};
+    Eigen::Vector3d s;
+    void at(SurfaceEvaluator& ev, const double uv[2], const Eigen::Vector3d& x) {
+        Eigen::Vector3d d[6];
+        ev.point(uv, 2, d);
+        s = d[0];
+        const Eigen::Vector3d r = d[0] - x;
+        f = 0.5 * r.squaredNorm();
+        g[0] = d[1].dot(r);
+        g[1] = d[2].dot(r);
+        G[0][0] = d[1].dot(d[1]);  // first fundamental form
+        G[0][1] = G[1][0] = d[1].dot(d[2]);
+        G[1][1] = d[2].dot(d[2]);
+        H[0][0] = G[0][0] + d[3].dot(r);
+        H[0][1] = H[1][0] = G[0][1] + d[4].dot(r);
+        H[1][1] = G[1][1] + d[5].dot(r);
+    }
+};
+
+// Solves A δ = -g over the free parameters; false if A is not positive
+// definite there.
+bool newton_direction(const double A[2][2], const double g[2], const bool free[2], double delta[2]) {
+    delta[0] = delta[1] = 0.0;
+    if (free[0] && free[1]) {
+        const double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+        if (!(A[0][0] > 0) || !(det > 1e-14 * A[0][0] * A[1][1])) return false;
+        delta[0] = (-g[0] * A[1][1] + g[1] * A[0][1]) / det;
+        delta[1] = (-g[1] * A[0][0] + g[0] * A[1][0]) / det;
+        return true;
+    }
+    for (int d = 0; d < 2; ++d)
+        if (free[d]) {
+            if (!(A[d][d] > 0)) return false;
+            delta[d] = -g[d] / A[d][d];
+        }
+    return true;
+}
+
+// Bounded Newton iteration on ½|s(u, v) - x|² from uv; uv is updated and ob
+// holds the objective there. Returns the iterations used (-1: not converged).
+int newton_project(SurfaceEvaluator& ev, const Domain& dom, const Eigen::Vector3d& x, double uv[2], int max_it,
+                   double tol, Objective& ob) {
+    const double range[2] = {dom.hi[0] - dom.lo[0], dom.hi[1] - dom.lo[1]};
+    ob.at(ev, uv, x);
+    for (int it = 0; it < max_it; ++it) {
+        // A parameter on its bound stays there while the gradient pushes outward.
+        bool free[2];
+        for (int d = 0; d < 2; ++d)
+            free[d] = !((dom.at_lower(d, uv[d]) && ob.g[d] > 0) || (dom.at_upper(d, uv[d]) && ob.g[d] < 0));
+        if (!free[0] && !free[1]) return it;
+        double delta[2];
+        if (!newton_direction(ob.H, ob.g, free, delta)) {
+            // Far from the surface the Hessian may be indefinite: Gauss-Newton
+            // with a small Levenberg shift always descends.
+            double A[2][2] = {{ob.G[0][0], ob.G[0][1]}, {ob.G[1][0], ob.G[1][1]}};
+            const double shift = 1e-10 * (A[0][0] + A[1][1]) + 1e-300;
+            A[0][0] += shift;
+            A[1][1] += shift;
+            if (!newton_direction(A, ob.g, free, delta)) return it;
+        }
+        // Backtracking on the clamped step.
+        double step = 1.0, moved = 0.0;
+        bool accepted = false;
+        for (int ls = 0; ls < 40 && !accepted; ++ls, step *= 0.5) {
+            double cand[2];
+            moved = 0.0;
+            for (int d = 0; d < 2; ++d) {
+                cand[d] = dom.clamp(d, uv[d] + step * delta[d]);
+                moved = std::max(moved, std::abs(cand[d] - uv[d]) / range[d]);
+            }
+            if (moved == 0.0) break;
+            Objective ot;
+            ot.at(ev, cand, x);
+            if (ot.f <= ob.f) {
+                uv[0] = cand[0];
+                uv[1] = cand[1];
+                ob = ot;
+                accepted = true;
+            }
+        }
+        if (!accepted || moved < tol) return it + 1;
+    }
+    return -1;
+}
+
+int default_samples(const Model& m, int d, int requested) {
+    if (requested > 0) return std::max(requested, 2);
+    const int spans = int(m.basis(d).spans().size());
+    return std::min(301, std::max(17, 6 * spans + 1));
+}
+
+}  // namespace
+
+struct PointTree::Impl {
+    Tree tree;
+};
+
+PointTree::PointTree(const RowMatrix3& points) : impl_(std::make_unique<Impl>()) {
+    require(points.rows() >= 1, "kd-tree: no points");
+    require(points.allFinite(), "kd-tree: points must be finite");
+    std::vector<Sample> items(size_t(points.rows()));
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        for (int x = 0; x < 3; ++x) items[size_t(i)].xyz[x] = points(i, x);
+        items[size_t(i)].index = int(i);
+    }
+    impl_->tree.insert(items.begin(), items.end());
+    impl_->tree.build();  // explicitly, so that queries may run in parallel
+}
+
+PointTree::~PointTree() = default;
+
+int PointTree::size() const { return int(impl_->tree.size()); }
+
+void PointTree::nearest(const RowMatrix3& queries, Eigen::VectorXi& index, Eigen::VectorXd& dist2, int threads) const {
+    require(queries.allFinite(), "kd-tree: query points must be finite");
+    const int n = int(queries.rows());
+    index.resize(n);
+    dist2.resize(n);
+    const Tree& tree = impl_->tree;
+    parallel_for(n, threads, [&](int i) {
+        Sample q{{queries(i, 0), queries(i, 1), queries(i, 2)}, -1};
+        Search search(tree, q, 1);
+        const auto& hit = *search.begin();
+        index[i] = hit.first.index;
+        dist2[i] = hit.second;  // the Euclidean transformed distance is squared
+    });
+}
+
+void sample_surface(const Model& m, int nu, int nv, RowMatrix2& params, RowMatrix3& points) {
+    require(m.dim() == 2, "sample_surface: the model is not a surface");
+    require(nu >= 2 && nv >= 2, "sample_surface: at least 2 samples per direction");
+    const Domain dom(m);
+    params.resize(Eigen::Index(nu) * nv, 2);
+    points.resize(Eigen::Index(nu) * nv, 3);
+    SurfaceEvaluator ev(m);
+    Eigen::Vector3d d[6];
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            // Periodic directions: the closing sample would repeat the first.
+            const double a = dom.periodic[0] ? double(i) / nu : double(i) / (nu - 1);
+            const double b = dom.periodic[1] ? double(j) / nv : double(j) / (nv - 1);
+            const double uv[2] = {dom.lo[0] + a * (dom.hi[0] - dom.lo[0]), dom.lo[1] + b * (dom.hi[1] - dom.lo[1])};
+            ev.point(uv, 0, d);
+            const Eigen::Index k = Eigen::Index(i) * nv + j;
+            params.row(k) << uv[0], uv[1];
+            points.row(k) = d[0].transpose();
+        }
+}
+
+SurfaceProjection project_points(const Model& m, const RowMatrix3& points, const RowMatrix2& start,
+                                 const ProjectionSettings& settings) {
+    require(m.dim() == 2, "projection: the model is not a surface");
+    require(start.rows() == points.rows(), "projection: one start per point expected");
+    require(points.allFinite(), "projection: points must be finite");
+    require(start.allFinite(), "projection: start parameters must be finite");
+    require(settings.max_iterations >= 0, "projection: max_iterations must be >= 0");
+    const Domain dom(m);
+    const int n = int(points.rows());
+    SurfaceProjection out;
+    out.params.resize(n, 2);
+    out.foot.resize(n, 3);
+    out.distance.resize(n);
+    out.iterations.resize(n);
+    const int T = std::max(settings.threads, 1);
+    parallel_for(n, T, [&](int i) {
+        SurfaceEvaluator ev(m);
+        const Eigen::Vector3d x = points.row(i).transpose();
+        double uv[2] = {dom.clamp(0, start(i, 0)), dom.clamp(1, start(i, 1))};
+        Objective ob;
+        const int its = newton_project(ev, dom, x, uv, settings.max_iterations, settings.tolerance, ob);
+        out.params.row(i) << uv[0], uv[1];
+        out.foot.row(i) = ob.s.transpose();
+        out.distance[i] = (ob.s - x).norm();
+        out.iterations[i] = its < 0 ? settings.max_iterations : its;
+        if (its < 0 && settings.max_iterations > 0) {
+#pragma omp atomic
+            ++out.not_converged;
+        }
+    });
+    return out;
+}
+
+SurfaceProjection closest_points(const Model& m, const RowMatrix3& points, const RowMatrix2* previous,
+                                 const ProjectionSettings& settings) {
+    require(m.dim() == 2, "closest points: the model is not a surface");
+    require(!previous || previous->rows() == points.rows(), "closest points: one previous parameter pair per point");
+    RowMatrix2 sp;
+    RowMatrix3 sx;
+    sample_surface(m, default_samples(m, 0, settings.samples[0]), default_samples(m, 1, settings.samples[1]), sp, sx);
+    const PointTree tree(sx);
+    Eigen::VectorXi nearest;
+    Eigen::VectorXd d2;
+    tree.nearest(points, nearest, d2, settings.threads);
+    RowMatrix2 start(points.rows(), 2);
+    for (Eigen::Index i = 0; i < points.rows(); ++i) start.row(i) = sp.row(nearest[i]);
+    if (previous) {
+        // Keep last round's correspondence where it is still the better start.
+        const Domain dom(m);
+        const int T = std::max(settings.threads, 1);
+        parallel_for(int(points.rows()), T, [&](int i) {
+            const double uv[2] = {dom.clamp(0, (*previous)(i, 0)), dom.clamp(1, (*previous)(i, 1))};
+            SurfaceEvaluator ev(m);
+            Eigen::Vector3d d[6];
+            ev.point(uv, 0, d);
+            if ((d[0].transpose() - points.row(i)).squaredNorm() < d2[i]) start.row(i) << uv[0], uv[1];
+        });
+    }
+    return project_points(m, points, start, settings);
+}
+
+void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points, Eigen::MatrixXi& cp,
+                    Eigen::MatrixXd& R) {
+    require(m.dim() == 2, "surface points: the model is not a surface");
+    require(params.allFinite(), "surface points: parameters must be finite");
+    const Domain dom(m);
+    const int n = int(params.rows()), nl = m.nloc();
+    points.resize(n, 3);
+    cp.resize(n, nl);
+    R.resize(n, nl);
+    SurfaceEvaluator ev(m);
+    Eigen::Vector3d pt[6];
+    int cpl[(KnotVector::kMaxDegree + 1) * (KnotVector::kMaxDegree + 1)];
+    double Rl[(KnotVector::kMaxDegree + 1) * (KnotVector::kMaxDegree + 1)];
+    for (int i = 0; i < n; ++i) {
+        for (int d = 0; d < 2; ++d) {
+            const double u = params(i, d);
+            const double tol = 1e-12 * (dom.hi[d] - dom.lo[d]);
+            require(dom.periodic[d] || (u >= dom.lo[d] - tol && u <= dom.hi[d] + tol),
+                    "surface points: parameter " + std::to_string(u) + " of point " + std::to_string(i) +
+                        " lies outside the domain");
+        }
+        const double uv[2] = {params(i, 0), params(i, 1)};
+        ev.point(uv, 0, pt);
+        points.row(i) = pt[0].transpose();
+        ev.collocation(uv, cpl, Rl);
+        for (int k = 0; k < nl; ++k) {
+            cp(i, k) = cpl[k];
+            R(i, k) = Rl[k];
+        }
+    }
+}
+
+}  // namespace dnurbs
