@@ -1,0 +1,224 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Shapes to round, shared by the rounding tests and bench/round_vs_occt.py.
+
+Each case builds a fresh solid and picks its edges by geometry (edge names are
+what a user would pass), so the cases do not depend on OpenCASCADE's numbering.
+"""
+
+from dataclasses import dataclass
+import math
+
+import FreeCAD
+import Part
+
+from DNurbsWorkbench.geometry.continuity import new_faces  # noqa: F401  (re-exported)
+
+V = FreeCAD.Vector
+
+
+@dataclass
+class Case:
+    """A solid, the names of the edges to round, the radius (mm) and what it covers."""
+    name: str
+    shape: object
+    edges: list
+    radius: float
+    kind: str
+
+
+def edges_where(shape, predicate, what):
+    """Names ("EdgeN") of the edges of ``shape`` for which ``predicate(edge)`` holds."""
+    out = ["Edge%d" % (i + 1) for i, e in enumerate(shape.Edges) if predicate(e)]
+    if not out:
+        raise LookupError("no edge %s" % what)
+    return out
+
+
+def edges_near(shape, point, tol=1e-6):
+    """Names of the edges whose centre of mass is at ``point``."""
+    return edges_where(shape, lambda e: (e.CenterOfMass - point).Length < tol, "at %s" % point)
+
+
+def circle_edges(shape, z, radius):
+    """Names of closed circular edges at height ``z`` with ``radius``."""
+    def is_circle(e):
+        return (not e.Degenerated and e.isClosed() and hasattr(e.Curve, "Radius") and
+                abs(e.Curve.Radius - radius) < 1e-6 and abs(e.CenterOfMass.z - z) < 1e-6)
+    return edges_where(shape, is_circle, "circle r=%g at z=%g" % (radius, z))
+
+
+def prism(points, height):
+    """Extrude the closed polygon ``points`` ((x, y) pairs) by ``height`` along z."""
+    wire = Part.makePolygon([V(x, y, 0) for x, y in points] + [V(*points[0], 0)])
+    return Part.Face(wire).extrude(V(0, 0, height))
+
+
+def wedge(angle_deg, convex=True, length=20.0, arm=15.0):
+    """A prism whose vertical edge through the origin has dihedral ``angle_deg``.
+
+    convex: a triangular prism, interior angle ``angle_deg`` at the origin.
+    Otherwise a block with a notch of opening ``angle_deg`` at the origin: the
+    edge there is concave.
+    """
+    a = math.radians(angle_deg)
+    tip = (arm * math.cos(a), arm * math.sin(a))
+    if convex:
+        pts = [(0.0, 0.0), (arm, 0.0), tip]
+    else:
+        pts = [(0.0, 0.0), (arm, 0.0), (arm, -arm), (-arm, -arm), (-arm, tip[1]), tip]
+    shape = prism(pts, length)
+    return shape, edges_near(shape, V(0, 0, length / 2))
+
+
+def cases():
+    """The rounding corpus: list of Case."""
+    out = []
+    box = Part.makeBox(20, 20, 20)
+    out.append(Case("box_edge", box, edges_near(box, V(10, 0, 20)), 3.0, "plane/plane convex 90"))
+    out.append(Case("box_two_edges", box, edges_near(box, V(10, 0, 20)) +
+                    edges_near(box, V(10, 20, 0)), 3.0, "two separate edges"))
+    cyl = Part.makeCylinder(10, 20)
+    out.append(Case("cylinder_rim", cyl, circle_edges(cyl, 20, 10), 2.0,
+                    "plane/cylinder convex closed"))
+    plate = Part.makeBox(40, 40, 5, V(-20, -20, -5))
+    boss = plate.fuse(Part.makeCylinder(6, 10)).removeSplitter()
+    out.append(Case("boss_on_plate", boss, circle_edges(boss, 0, 6), 2.0,
+                    "plane/cylinder concave closed"))
+    block = Part.makeBox(40, 40, 20, V(-20, -20, -20))
+    pocket = block.cut(Part.makeCylinder(8, 10, V(0, 0, -10))).removeSplitter()
+    out.append(Case("pocket_floor", pocket, circle_edges(pocket, -10, 8), 2.0,
+                    "plane/cylinder concave closed (pocket floor)"))
+    out.append(Case("pocket_rim", pocket, circle_edges(pocket, 0, 8), 2.0,
+                    "plane/cylinder convex closed (hole rim)"))
+    lshape = Part.makeBox(20, 30, 4, V(0, -10, 0)).fuse(
+        Part.makeBox(20, 10, 20, V(0, -10, 0))).removeSplitter()
+    out.append(Case("l_inner", lshape, edges_near(lshape, V(10, 0, 4)), 3.0,
+                    "plane/plane concave 90"))
+    for angle in (30, 60, 120, 150):
+        shape, edges = wedge(angle)
+        out.append(Case("wedge_%d" % angle, shape, edges, 2.0,
+                        "plane/plane convex %d" % angle))
+    for angle in (30, 60, 120, 150):
+        shape, edges = wedge(angle, convex=False)
+        out.append(Case("notch_%d" % angle, shape, edges, 2.0,
+                        "plane/plane concave %d" % angle))
+    cone = Part.makeCone(10, 4, 10)
+    out.append(Case("cone_base", cone, circle_edges(cone, 0, 10), 1.5,
+                    "plane/cone convex closed"))
+    slot = Part.makeBox(20, 10, 8).fuse([Part.makeCylinder(5, 8, V(0, 5, 0)),
+                                         Part.makeCylinder(5, 8, V(20, 5, 0))]).removeSplitter()
+    top = edges_where(slot, lambda e: abs(e.BoundBox.ZMin - 8) < 1e-9 and
+                      abs(e.BoundBox.ZMax - 8) < 1e-9, "on top of the slot")
+    out.append(Case("slot_rim", slot, top[:1], 1.5,
+                    "tangent chain, closed: lines and arcs, plane/plane and plane/cylinder"))
+    block = Part.makeBox(20, 20, 10)
+    corner = [e for e in block.Edges if (e.CenterOfMass - V(20, 20, 5)).Length < 1e-9]
+    rounded = block.makeFillet(6.0, corner)
+    arc = edges_where(rounded, lambda e: hasattr(e.Curve, "Radius") and
+                      abs(e.CenterOfMass.z - 10) < 1e-9, "arc on top")
+    out.append(Case("corner_chain", rounded, arc, 2.0,
+                    "tangent chain, open: line, arc, line on a filleted block"))
+    extruded = bspline_top_prism()
+    out.append(Case("extrusion_top", extruded, edges_where(
+        extruded, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9 and
+        e.BoundBox.ZMax > 8.5, "free-form front top"), 1.5,
+        "surface of extrusion / plane, free-form edge"))
+    loft = bspline_loft()
+    out.append(Case("bspline_face", loft, edges_where(
+        loft, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9 and
+        e.BoundBox.ZMax > 8.5, "free-form front top"), 1.5,
+        "BSpline surface / plane, free-form edge"))
+    vase = revolved_vase()
+    out.append(Case("revolution_rim", vase, circle_edges(vase, 12.0, vase_top_radius()), 1.0,
+                    "plane / surface of revolution, closed"))
+    bracket = build_round_bracket()
+    out.append(Case("bracket", bracket, bracket_edges(bracket), 2.5,
+                    "five separate edges: concave/convex lines and circles"))
+    pocketed = rectangular_pocket()
+    out.append(Case("square_pocket_floor", pocketed, edges_near(pocketed, V(20, 12, 10)), 2.0,
+                    "plane/plane concave, ending on the pocket's walls"))
+    out.append(Case("square_pocket_corner", pocketed, edges_near(pocketed, V(10, 12, 15)), 2.0,
+                    "plane/plane concave vertical corner of a pocket"))
+    donut = Part.makeBox(40, 40, 4, V(-20, -20, -4)).fuse(Part.makeTorus(10, 3)).removeSplitter()
+    out.append(Case("torus_on_plate", donut, circle_edges(donut, 0, 13), 1.0,
+                    "plane / torus concave closed"))
+    nurbs_box = Part.makeBox(20, 20, 20).toNurbs().Solids[0]
+    out.append(Case("nurbs_box", nurbs_box, edges_near(nurbs_box, V(10, 0, 20)), 3.0,
+                    "every face a B-spline surface, end faces too"))
+    notched = Part.makeBox(20, 20, 10).cut(Part.makeCylinder(6, 10, V(20, 0, 0)))
+    out.append(Case("cylinder_end", notched, edges_where(
+        notched, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9 and
+        abs(e.BoundBox.ZMin - 10) < 1e-9 and e.Length > 10, "front top"), 2.0,
+        "edge ending on a cylindrical end face"))
+    spline_prism = bspline_top_prism().toNurbs().Solids[0]
+    out.append(Case("bspline_prism", spline_prism, edges_where(
+        spline_prism, lambda e: abs(e.BoundBox.YMin) < 1e-9 and abs(e.BoundBox.YMax) < 1e-9
+        and e.BoundBox.ZMax > 8.5, "free-form front top"), 1.5,
+        "B-spline / B-spline free-form edge, B-spline end faces"))
+    dome = Part.makeBox(30, 30, 4, V(-15, -15, -4)).fuse(
+        Part.makeSphere(8, V(0, 0, -3))).removeSplitter()
+    ring = math.sqrt(8 ** 2 - 3 ** 2)
+    out.append(Case("sphere_on_plate", dome, circle_edges(dome, 0.0, ring), 1.5,
+                    "plane / sphere concave closed"))
+    return out
+
+
+def rectangular_pocket():
+    """A 40 x 40 x 20 block with a 20 x 16 x 10 pocket in its top."""
+    return Part.makeBox(40, 40, 20).cut(Part.makeBox(20, 16, 10, V(10, 12, 10)))
+
+
+def build_round_bracket():
+    """The rounding sample part (resources/samples/round_bracket.brep): an L bracket
+    60 x 40 mm with a 6 mm plate and wall, a boss (r 7, 8 high) on the plate and a
+    hole (r 5) through the wall."""
+    plate = Part.makeBox(60, 40, 6)
+    wall = Part.makeBox(6, 40, 40)
+    boss = Part.makeCylinder(7, 8, V(38, 20, 6))
+    hole = Part.makeCylinder(5, 6, V(0, 20, 26), V(1, 0, 0))
+    return plate.fuse([wall, boss]).removeSplitter().cut(hole).removeSplitter()
+
+
+def bracket_edges(shape):
+    """The bracket's edges to round: the inner (concave) and outer (convex) corner of
+    the L, the boss's base (concave) and top rim (convex), the hole's inner rim."""
+    hole_rim = edges_where(shape, lambda e: not e.Degenerated and e.isClosed() and
+                           hasattr(e.Curve, "Radius") and abs(e.Curve.Radius - 5) < 1e-9 and
+                           abs(e.CenterOfMass.x - 6) < 1e-9, "hole rim")
+    return (edges_near(shape, V(6, 20, 6)) + edges_near(shape, V(0, 20, 0)) +
+            circle_edges(shape, 6, 7) + circle_edges(shape, 14, 7) + hole_rim)
+
+
+def _top_profile(height_mid):
+    """Closed XZ profile: a 20 mm base, straight sides, a free-form (BSpline) top."""
+    top = Part.BSplineCurve()
+    top.interpolate([V(20, 0, 8), V(14, 0, height_mid), V(7, 0, 9.5), V(0, 0, 7.5)])
+    edges = [Part.makeLine(V(0, 0, 0), V(20, 0, 0)), Part.makeLine(V(20, 0, 0), V(20, 0, 8)),
+             top.toShape(), Part.makeLine(V(0, 0, 7.5), V(0, 0, 0))]
+    return Part.Wire(edges)
+
+
+def bspline_top_prism():
+    """The profile extruded along y: its top is a surface of extrusion."""
+    return Part.Face(_top_profile(11.0)).extrude(V(0, 15, 0))
+
+
+def bspline_loft():
+    """A loft between two different profiles: its top is a BSpline surface."""
+    back = _top_profile(9.0)
+    back.translate(V(0, 15, 0))
+    return Part.makeLoft([_top_profile(11.0), back], True, False)
+
+
+def vase_top_radius():
+    return 7.0
+
+
+def revolved_vase():
+    """A solid of revolution: free-form side (BSpline meridian), flat top and bottom."""
+    side = Part.BSplineCurve()
+    side.interpolate([V(9, 0, 0), V(11, 0, 4), V(8, 0, 9), V(vase_top_radius(), 0, 12)])
+    profile = Part.Wire([Part.makeLine(V(0, 0, 0), V(9, 0, 0)), side.toShape(),
+                         Part.makeLine(V(vase_top_radius(), 0, 12), V(0, 0, 12)),
+                         Part.makeLine(V(0, 0, 12), V(0, 0, 0))])
+    return Part.Face(profile).revolve(V(0, 0, 0), V(0, 0, 1), 360)
