@@ -36,6 +36,11 @@ py::dict projection_dict(const SurfaceProjection& r) {
     d["params"] = r.params;
     d["foot"] = r.foot;
     d["distance"] = r.distance;
+    d["du"] = r.du;
+    d["dv"] = r.dv;
+    d["bound"] = r.bound;
+    d["cp"] = r.cp;
+    d["R"] = r.R;
     d["iterations"] = r.iterations;
     d["not_converged"] = r.not_converged;
     return d;
@@ -67,10 +72,11 @@ void register_spatial(py::module_& m) {
         }
         return projection_dict(r);
     }, py::arg("model"), py::arg("points"), py::arg("previous") = py::none(),
-       py::arg("samples") = std::make_pair(0, 0), py::arg("max_iterations") = 30, py::arg("tolerance") = 1e-13,
+       py::arg("samples") = std::make_pair(0, 0), py::arg("max_iterations") = 30, py::arg("tolerance") = 1e-11,
        py::arg("threads") = 1,
        "closest material points of a surface to points (n, 3): dict params (n, 2), foot (n, 3), distance (n,), "
-       "iterations (n,), not_converged");
+       "du, dv (n, 3) tangents s_u, s_v there, bound (n,) 1 = u / 2 = v on the domain's bound, cp, R (n, nloc) collocation rows, iterations (n,), "
+       "not_converged");
 
     m.def("project_points", [](const Model& model, const RowMatrix3& points, const RowMatrix2& start,
                                int max_iterations, double tolerance, int threads) {
@@ -82,7 +88,7 @@ void register_spatial(py::module_& m) {
         }
         return projection_dict(r);
     }, py::arg("model"), py::arg("points"), py::arg("start"), py::arg("max_iterations") = 30,
-       py::arg("tolerance") = 1e-13, py::arg("threads") = 1, "bounded Newton projection from start (n, 2)");
+       py::arg("tolerance") = 1e-11, py::arg("threads") = 1, "bounded Newton projection from start (n, 2)");
 
     m.def("sample_surface", [](const Model& model, int nu, int nv) {
         RowMatrix2 params;

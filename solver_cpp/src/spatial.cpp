@@ -141,11 +141,13 @@ private:
 // Gauss-Newton matrix at (u, v).
 struct Objective {
     double f = 0, g[2] = {0, 0}, H[2][2] = {{0, 0}, {0, 0}}, G[2][2] = {{0, 0}, {0, 0}};
-    Eigen::Vector3d s;
+    Eigen::Vector3d s, su, sv;
     void at(SurfaceEvaluator& ev, const double uv[2], const Eigen::Vector3d& x) {
         Eigen::Vector3d d[6];
         ev.point(uv, 2, d);
         s = d[0];
+        su = d[1];
+        sv = d[2];
         const Eigen::Vector3d r = d[0] - x;
         f = 0.5 * r.squaredNorm();
         g[0] = d[1].dot(r);
@@ -200,6 +202,10 @@ int newton_project(SurfaceEvaluator& ev, const Domain& dom, const Eigen::Vector3
             A[1][1] += shift;
             if (!newton_direction(A, ob.g, free, delta)) return it;
         }
+        // A step below the tolerance changes nothing worth an evaluation.
+        double full = 0.0;
+        for (int d = 0; d < 2; ++d) full = std::max(full, std::abs(dom.clamp(d, uv[d] + delta[d]) - uv[d]) / range[d]);
+        if (full < tol) return it + 1;
         // Backtracking on the clamped step.
         double step = 1.0, moved = 0.0;
         bool accepted = false;
@@ -302,6 +308,12 @@ SurfaceProjection project_points(const Model& m, const RowMatrix3& points, const
     out.params.resize(n, 2);
     out.foot.resize(n, 3);
     out.distance.resize(n);
+    out.du.resize(n, 3);
+    out.dv.resize(n, 3);
+    out.bound.resize(n);
+    const int nl = m.nloc();
+    out.cp.resize(n, nl);
+    out.R.resize(n, nl);
     out.iterations.resize(n);
     const int T = std::max(settings.threads, 1);
     parallel_for(n, T, [&](int i) {
@@ -313,6 +325,17 @@ SurfaceProjection project_points(const Model& m, const RowMatrix3& points, const
         out.params.row(i) << uv[0], uv[1];
         out.foot.row(i) = ob.s.transpose();
         out.distance[i] = (ob.s - x).norm();
+        out.du.row(i) = ob.su.transpose();
+        out.dv.row(i) = ob.sv.transpose();
+        out.bound[i] = (dom.at_lower(0, uv[0]) || dom.at_upper(0, uv[0]) ? 1 : 0) |
+                       (dom.at_lower(1, uv[1]) || dom.at_upper(1, uv[1]) ? 2 : 0);
+        int cpl[(KnotVector::kMaxDegree + 1) * (KnotVector::kMaxDegree + 1)];
+        double Rl[(KnotVector::kMaxDegree + 1) * (KnotVector::kMaxDegree + 1)];
+        ev.collocation(uv, cpl, Rl);
+        for (int k = 0; k < nl; ++k) {
+            out.cp(i, k) = cpl[k];
+            out.R(i, k) = Rl[k];
+        }
         out.iterations[i] = its < 0 ? settings.max_iterations : its;
         if (its < 0 && settings.max_iterations > 0) {
 #pragma omp atomic

@@ -34,7 +34,7 @@ private:
 struct ProjectionSettings {
     int samples[2] = {0, 0};     // sample grid for the kd-tree; 0 = 6 per knot span + 1 (at least 17)
     int max_iterations = 30;     // Newton iterations per point
-    double tolerance = 1e-13;    // stop when a step moves less than this (relative to the domain)
+    double tolerance = 1e-11;    // stop when a step moves less than this (relative to the domain)
     int threads = 1;
 };
 
@@ -43,6 +43,10 @@ struct SurfaceProjection {
     RowMatrix2 params;           // (n, 2) parameters (u, v) of the closest points
     RowMatrix3 foot;             // (n, 3) s(u, v)
     Eigen::VectorXd distance;    // (n) |d - s(u, v)|
+    RowMatrix3 du, dv;           // (n, 3) s_u and s_v there
+    Eigen::VectorXi bound;       // (n) 1: u on a bound of the domain, 2: v, 3: both (a corner)
+    Eigen::MatrixXi cp;          // (n, nloc) control points of the collocation row at (u, v)
+    Eigen::MatrixXd R;           // (n, nloc) rational basis values there (frozen weights)
     Eigen::VectorXi iterations;  // (n) Newton iterations used
     int not_converged = 0;       // points whose iteration hit max_iterations
 };
