@@ -70,12 +70,13 @@ def best_fit_plane(xyz):
 
 
 def plane_sheet(xyz, counts, degrees, margin=0.0):
-    """A flat net over the rectangle bounding the data in its best-fit plane,
-    grown by `margin` (a fraction of its sides) on every side.
+    """A flat net over the smallest rectangle holding the data in their
+    best-fit plane, grown by `margin` (a fraction of its sides) on every side.
 
     The data's first parameters are their projections onto that rectangle.
     """
     centre, e1, e2, normal = best_fit_plane(xyz)
+    e1, e2 = _rectangle_axes(np.column_stack([(xyz - centre) @ e1, (xyz - centre) @ e2]), e1, e2, normal)
     a = (xyz - centre) @ e1
     b = (xyz - centre) @ e2
     lo, hi = np.array([a.min(), b.min()]), np.array([a.max(), b.max()])
@@ -93,6 +94,35 @@ def plane_sheet(xyz, counts, degrees, margin=0.0):
     params = np.column_stack([(a - lo[0]) / size[0], (b - lo[1]) / size[1]])
     return Sheet(model, (float(size[0]), float(size[1])), np.clip(params, 0.0, 1.0),
                  frame=(centre, e1, e2, normal))
+
+
+def _rectangle_axes(ab, e1, e2, normal):
+    """In-plane axes of the smallest-area rectangle around the projected data
+    ab (n, 2): one side lies along an edge of their convex hull (rotating
+    calipers). The principal axes would waste the corners of, say, a square
+    scan whose principal directions are arbitrary. Signs as in best_fit_plane."""
+    from scipy.spatial import ConvexHull, QhullError
+    try:
+        hull = ab[ConvexHull(ab).vertices]
+    except (QhullError, ValueError):
+        return e1, e2
+    edges = np.diff(np.vstack([hull, hull[:1]]), axis=0)
+    angles = np.unique(np.mod(np.arctan2(edges[:, 1], edges[:, 0]), np.pi / 2))
+    best, best_area = 0.0, np.inf
+    for t in angles:
+        c, s = np.cos(t), np.sin(t)
+        x = hull @ np.array([c, s])
+        y = hull @ np.array([-s, c])
+        area = np.ptp(x) * np.ptp(y)
+        if area < best_area * (1 - 1e-12):
+            best, best_area = t, area
+    c, s = np.cos(best), np.sin(best)
+    f1, f2 = c * e1 + s * e2, -s * e1 + c * e2
+    if np.ptp(ab @ np.array([-s, c])) > np.ptp(ab @ np.array([c, s])):
+        f1, f2 = f2, -f1  # the first axis along the longer side
+    if f1[np.argmax(np.abs(f1))] < 0:
+        f1 = -f1
+    return f1, np.cross(normal, f1)
 
 
 def greville(knots, degree, count):

@@ -151,9 +151,8 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     (decrease of the step's quadratic model), as in Nielsen's rule (Madsen,
     Nielsen and Tingleff, "Methods for non-linear least squares problems",
     2004), and grows while a slide would exceed half a knot span.
-    Stops when the data's distances to the surface change by less than
-    tolerance x size (its shape has settled) or E falls by less than
-    tolerance x E. Returns (model, projection dict, iterations, converged,
+    Stops when the data's distances to the surface settle (`shape_settled`)
+    or E falls by less than tolerance x E. Returns (model, projection dict, iterations, converged,
     energy history).
     """
     system = NormalSystem(K)
@@ -194,7 +193,7 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
         E_new = energy(K, P_new, proj_new["distance"], c)
         if E_new <= E:
             rho = (E - E_new) / predicted if predicted > 0 else 1.0
-            still = shape_settled(proj["distance"], proj_new["distance"], tolerance * size) or \
+            still = shape_settled(proj["distance"], proj_new["distance"], tolerance, size) or \
                 E - E_new <= tolerance * E
             model, P, proj, E = trial, P_new, proj_new, E_new
             history.append(E)
@@ -215,14 +214,14 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     return model, proj, it, converged, history
 
 
-def shape_settled(before, after, tol):
+def shape_settled(before, after, tolerance, size):
     """True when no data point's distance to the surface changed by more than
-    tol, or by more than 1 % of the residuals' rms: the surface, as a set of
-    points, has stopped moving (it may still slide along itself, which
-    changes its parametrization but not its shape), or moves by amounts far
-    below the scatter of the data."""
+    tolerance x (size + 10⁴ rms): the surface, as a set of points, has
+    stopped moving (it may still slide along itself, which changes its
+    parametrization but not its shape), or moves by amounts far below the
+    scatter of the data (1 % of the residuals' rms at the default 1e-6)."""
     rms = float(np.sqrt(np.mean(after ** 2))) if after.size else 0.0
-    return float(np.max(np.abs(after - before), initial=0.0)) <= max(tol, 0.01 * rms)
+    return float(np.max(np.abs(after - before), initial=0.0)) <= tolerance * (size + 1e4 * rms)
 
 
 def _with_poles(model, P):

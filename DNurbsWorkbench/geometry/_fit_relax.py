@@ -55,8 +55,8 @@ class SpringFit:
 
     def run(self, max_rounds, tolerance, size, follow=True):
         """Relax, re-project (update_springs), repeat until the data's
-        distances change by less than tolerance x size or E falls by less
-        than tolerance x E; follow=False keeps the correspondences."""
+        distances settle (`shape_settled`) or E falls by less than
+        tolerance x E; follow=False keeps the correspondences."""
         for _ in range(max_rounds):
             self.relax()
             if not follow:
@@ -65,7 +65,7 @@ class SpringFit:
             self.params = proj["params"]
             self.sim.update_springs(self.handle, params=self.params)
             energy = self.energy_at(proj["distance"])
-            settled = self.distances is not None and shape_settled(self.distances, proj["distance"], tolerance * size)
+            settled = self.distances is not None and shape_settled(self.distances, proj["distance"], tolerance, size)
             stalled = bool(self.history) and self.history[-1] - energy <= tolerance * max(energy, 1e-300)
             self.history.append(energy)
             self.distances = proj["distance"]

@@ -90,6 +90,9 @@ class LinearSmoother:
     # -- the smoother
     def poles(self, c):
         """Control point positions P (ncp, 3) at spring constant c."""
+        return self._centred_poles(c) + self.D.mean(axis=0)
+
+    def _centred_poles(self, c):
         if self.method == "exact":
             t = self._t(c)
             d = t / (1.0 - self._mu + t * self._mu)
@@ -98,12 +101,12 @@ class LinearSmoother:
 
     def fitted(self, c):
         """Ŝ = H(c) D, the fitted material points (n, 3)."""
-        return self.B @ self.poles(c) + self.D.mean(axis=0)
+        return self.B @ self.poles(c)
 
     def rss(self, c):
         """|D - Ŝ|² = |D|² - 2 <BᵀD, P> + <P, C P> (centred data, P the poles),
         or from the residuals themselves when that difference cancels."""
-        P = self.poles(c)
+        P = self._centred_poles(c)
         r2 = self.DtD - 2.0 * float(np.sum(self.BtD * P)) + float(np.sum(P * (self.C @ P)))
         if r2 > 1e-6 * self.DtD:
             return r2
