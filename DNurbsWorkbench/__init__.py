@@ -21,6 +21,7 @@ _EXPORTS = {
     "fit_surface": (".geometry.fit", "fit_surface"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeFit": (".features.fit", "makeFit"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -4,7 +4,8 @@
 Accepted: an (n, 3) array or nested list, a list of ``FreeCAD.Vector`` (or of
 objects with x, y, z), a ``Points.Points`` kernel, a ``Mesh.Mesh`` (its
 vertices), a ``Part.Shape`` (its vertices), or a document object holding one of
-these (``Points``, ``Mesh`` or ``Shape`` property; its placement applied).
+these (``Points``, ``Mesh`` or ``Shape`` property). Kernels read from a
+document object already carry its placement: the points come out placed.
 """
 
 import numpy as np
@@ -42,10 +43,8 @@ def check_points(xyz, name="points"):
 
 
 def _coordinates(points, name):
-    obj = _unwrap_document_object(points)
-    if obj is not points:
-        xyz, placement = obj
-        return _placed(xyz, placement, name)
+    if _is_document_object(points):
+        return _document_object_points(points)
     # Kernel objects of FreeCAD's Points, Mesh and Part modules.
     if _is_shape(points):
         return _vector_list([v.Point for v in points.Vertexes], name)
@@ -63,37 +62,27 @@ def _coordinates(points, name):
     return _array(seq, name)
 
 
-def _unwrap_document_object(obj):
-    """(coordinates, placement) of a document object's point data, or obj itself."""
-    if not (hasattr(obj, "TypeId") and hasattr(obj, "Document")):
-        return obj
+def _is_document_object(obj):
+    return hasattr(obj, "TypeId") and hasattr(obj, "Document")
+
+
+def _document_object_points(obj):
+    """The point data of a document object (Points, Mesh or Shape, in that order)."""
     label = getattr(obj, "Label", getattr(obj, "Name", "object"))
-    placement = getattr(obj, "Placement", None)
     for prop in ("Points", "Mesh"):
         kernel = getattr(obj, prop, None)
         if kernel is not None and hasattr(kernel, "Points"):
-            # Point and mesh kernels keep local coordinates; the feature's
-            # placement puts them in the document.
-            return _vector_list(kernel.Points, label), placement
+            return _vector_list(kernel.Points, label)
     shape = getattr(obj, "Shape", None)
     if shape is not None and _is_shape(shape):
         if shape.isNull() or not shape.Vertexes:
             raise FitError("%s: its shape has no vertices to fit" % label)
-        return _vector_list([v.Point for v in shape.Vertexes], label), None  # shapes are already placed
+        return _vector_list([v.Point for v in shape.Vertexes], label)
     raise FitError("%s: it holds no points, mesh or shape to fit" % label)
 
 
 def _is_shape(x):
     return hasattr(x, "Vertexes") and hasattr(x, "ShapeType")
-
-
-def _placed(xyz, placement, name):
-    if placement is None or placement.isIdentity():
-        return xyz
-    m = placement.toMatrix()
-    A = np.array([[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]])
-    t = np.array([m.A14, m.A24, m.A34])
-    return xyz @ A.T + t
 
 
 def _vector_list(vectors, name):

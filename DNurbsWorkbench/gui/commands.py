@@ -13,6 +13,7 @@ import importlib
 # (command id, module, class), in toolbar and menu order.
 COMMANDS = (
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_Fit", "DNurbsWorkbench.gui.fit_command", "CommandDNurbsFit"),
 )
 
 
