@@ -22,7 +22,7 @@ import numpy as np
 import FreeCAD  # noqa: F401  (Part needs FreeCAD first)
 
 from ._equilibrium import GeneratorSystem, solve
-from ._errors import CrossSectionError
+from ._cross_section_errors import CrossSectionError
 from ._solid import closed_solid
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import solver
 from ._cross_section import surface_springs
-from ._errors import CrossSectionError
+from ._cross_section_errors import CrossSectionError
 from ._solid import closed_solid
 
 

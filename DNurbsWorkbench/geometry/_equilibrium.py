@@ -26,7 +26,7 @@ import numpy as np
 import scipy.linalg
 
 from .. import solver
-from ._errors import CrossSectionError
+from ._cross_section_errors import CrossSectionError
 
 
 class GeneratorSystem:

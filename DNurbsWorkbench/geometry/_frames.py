@@ -17,7 +17,7 @@ twist is spread evenly over the arc length (the normal is turned back by
 import numpy as np
 
 from ._basis import rational_basis
-from ._errors import GeneratorError
+from ._cross_section_errors import GeneratorError
 
 PER_SPAN = 64
 

@@ -23,7 +23,7 @@ import FreeCAD  # noqa: F401  (Part needs FreeCAD first)
 import Part
 
 from .. import convert
-from ._errors import GeneratorError
+from ._cross_section_errors import GeneratorError
 
 SOLVER_MAX_DEGREE = 5
 ZERO_LENGTH = 1e-7  # mm: OpenCASCADE's Precision::Confusion

@@ -11,7 +11,7 @@ ends on the axis the boundary is a point (a degenerated edge), no cap either.
 import FreeCAD  # noqa: F401  (Part needs FreeCAD first)
 import Part
 
-from ._errors import CrossSectionError
+from ._cross_section_errors import CrossSectionError
 
 TOLERANCE = 1e-7  # mm: OpenCASCADE's Precision::Confusion
 

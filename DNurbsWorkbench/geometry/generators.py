@@ -24,7 +24,7 @@ are frozen (s_u = J_u p with the weights fixed): they need ``weights="frozen"``.
 import numpy as np
 
 from .. import solver
-from ._errors import GeneratorError
+from ._cross_section_errors import GeneratorError
 from ._generator_curve import generator_arrays
 
 DEFAULT_TENSION = 1.0

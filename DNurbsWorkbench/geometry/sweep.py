@@ -25,7 +25,7 @@ import numpy as np
 
 from ._cross_section import build
 from ._curve_samples import first_crossing, plane_fit, sample_parameters, sample_points
-from ._errors import CrossSectionError, GeneratorError
+from ._cross_section_errors import CrossSectionError, GeneratorError
 from ._frames import transport
 from ._sweep_net import FRAMES, sweep_net_jacobian, sweep_surface
 from .generators import as_generator

@@ -24,7 +24,7 @@ import numpy as np
 
 from ._cross_section import build
 from ._curve_samples import first_crossing, sample_derivatives, sample_parameters
-from ._errors import CrossSectionError, GeneratorError
+from ._cross_section_errors import CrossSectionError, GeneratorError
 from ._placed import placed_result, to_local
 from ._swing_net import swing_net_jacobian, swing_surface
 from .generators import as_generator
