@@ -17,8 +17,13 @@ __version__ = "0.1.0"
 _EXPORTS = {
     # the solver facade over the compiled core (shared/API.md §1)
     "solver": (".solver", None),
+    # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
+    "sweep": (".geometry.sweep", "sweep"),
+    "swing": (".geometry.swing", "swing"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeSweep": (".features.sweep", "makeSweep"),
+    "makeSwing": (".features.swing", "makeSwing"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -57,7 +57,31 @@ class SweepBuilder:
                                      "so the ends of the sweep cannot be capped" % (profile.name, deviation))
 
     def add_constraints(self, constraints, models):
-        pass  # any two curves sweep
+        """The profile stays attached to the trajectory's start c = T(v0): its control
+        points' centroid keeps its drawn offset from c (so a free profile cannot slide
+        off the spine at no cost), and a planar profile stays in its plane, moved
+        with c (so the ends can still be capped). Linear with frozen weights."""
+        profile, trajectory = models
+        nP = profile.ncp
+        v0 = trajectory.domain(0)[0]
+        Jc = trajectory.jacobian(v0)
+        Jc[:, 3::4] = 0.0  # weights frozen: c moves with the positions
+        c = trajectory.evaluate(v0)
+        poles = profile.poles
+        start_P, start_T = constraints.dof(0, 0, model=0), constraints.dof(0, 0, model=1)
+        A = np.zeros((3, constraints.ndof))
+        for i in range(nP):
+            A[:, start_P + 4 * i:start_P + 4 * i + 3] = np.eye(3) / nP
+        A[:, start_T:start_T + Jc.shape[1]] = -Jc
+        constraints.linear(A, -(poles.mean(axis=0) - c), label="profile attached to the trajectory")
+        if _planarity(profile) is not None:
+            return
+        _, normal, _ = plane_fit(poles)
+        rows = np.zeros((nP, constraints.ndof))
+        for i in range(nP):
+            rows[i, start_P + 4 * i:start_P + 4 * i + 3] = normal
+            rows[i, start_T:start_T + Jc.shape[1]] = -(normal @ Jc)
+        constraints.linear(rows, -((poles - c) @ normal), label="profile in its plane")
 
     def surface(self, profile_curve, trajectory_curve):
         return sweep_surface(profile_curve, trajectory_curve, self.frame)

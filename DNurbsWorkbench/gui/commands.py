@@ -13,6 +13,8 @@ import importlib
 # (command id, module, class), in toolbar and menu order.
 COMMANDS = (
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_Sweep", "DNurbsWorkbench.gui.sweep_command", "CommandDNurbsSweep"),
+    ("DNurbs_Swing", "DNurbsWorkbench.gui.swing_command", "CommandDNurbsSwing"),
 )
 
 
