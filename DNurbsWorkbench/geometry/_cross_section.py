@@ -7,7 +7,7 @@ A *builder* (sweep.SweepBuilder, swing.SwingBuilder) knows one construction:
     what                         "the sweep" / "the swing" (for messages)
     generators(profile, traj)    Generator pair with names and closedness checked
     check_solid(profile, traj)   raises when no solid can enclose a volume
-    check(pc, tc, stage)         raises when the curves give a bad surface
+    check(pc, tc, stage, names)  raises when the curves give a bad surface
     add_constraints(c, models)   constraints of the construction itself
     surface(pc, tc)              solver.Surface, exact net of the two curves
     net_jacobian(pc, tc)         D = ∂p_S/∂[p_P, p_T] (4 nP nT, 4 nP + 4 nT)
@@ -82,7 +82,8 @@ def build(builder, profile, trajectory, springs=(), solid=True, rest="drawn", to
     springs = surface_springs(springs, profile, trajectory, builder.what)
     if solid:
         builder.check_solid(profile, trajectory)
-    builder.check(profile.curve, trajectory.curve, "drawn")
+    names = (profile.name, trajectory.name)
+    builder.check(profile.curve, trajectory.curve, "drawn", names)
     acted_on = springs or profile.has_forces or trajectory.has_forces or \
         profile.has_constraints or trajectory.has_constraints or rest != "drawn"
     report = {"iterations": 0, "converged": True, "step": 0.0, "energy": 0.0, "notes": []}
@@ -96,7 +97,7 @@ def build(builder, profile, trajectory, springs=(), solid=True, rest="drawn", to
                                     "step %.3g mm); hold them (fixed points) or soften the springs"
                                     % (builder.what, max_iterations, outcome["step"]))
         profile_curve, trajectory_curve = system.curves(p)
-        builder.check(profile_curve, trajectory_curve, "deformed")
+        builder.check(profile_curve, trajectory_curve, "deformed", names)
     else:
         profile_curve, trajectory_curve = profile.curve.copy(), trajectory.curve.copy()
     surface = builder.surface(profile_curve, trajectory_curve)

@@ -40,7 +40,8 @@ class CrossSectionSimulation:
             raise CrossSectionError("rest: must be 'drawn' or 'none', got %r" % (rest,))
         self.builder = builder
         self.generators = builder.generators(profile, trajectory)
-        builder.check(self.generators[0].curve, self.generators[1].curve, "drawn")
+        builder.check(self.generators[0].curve, self.generators[1].curve, "drawn",
+                      tuple(g.name for g in self.generators))
         models = [g.curve.copy() for g in self.generators]
         constraints = solver.Constraints(models)
         if weights == "frozen":

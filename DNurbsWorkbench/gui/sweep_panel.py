@@ -198,12 +198,13 @@ class CrossSectionPanel:
                 if value != getattr(self.obj, name)]
 
     def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly."""
+        """Write the changes and recompute; True when the feature recomputed cleanly,
+        None when the form itself holds a bad value (already reported)."""
         try:
             assignments = self.changed_assignments()
         except ValueError as error:
             show_error(self.title, str(error))
-            return False
+            return None
         FreeCADGui.doCommand("obj = %s" % object_source(self.obj))
         for line in assignments:
             FreeCADGui.doCommand(line)
@@ -213,8 +214,10 @@ class CrossSectionPanel:
 
     # Closing the edit mode commits a pending transaction, so Cancel aborts first.
     def accept(self):
-        if not self.apply():
-            show_error(self.title, self.obj.getStatusString() or self.obj.Status)
+        applied = self.apply()
+        if not applied:
+            if applied is False:
+                show_error(self.title, self.obj.getStatusString() or self.obj.Status)
             return False
         self.doc.commitTransaction()
         FreeCADGui.ActiveDocument.resetEdit()
