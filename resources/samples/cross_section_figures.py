@@ -146,5 +146,5 @@ def main():
     return made
 
 
-if __name__ in ("__main__", "cross_section_figures") or FreeCAD.GuiUp:
+if __name__ in ("__main__", "cross_section_figures"):  # FreeCAD runs files under their stem
     MADE = main()
