@@ -19,8 +19,6 @@ a face or a capped solid.
 
 import numpy as np
 
-import FreeCAD  # noqa: F401  (Part needs FreeCAD first)
-
 from ._equilibrium import GeneratorSystem, solve
 from ._cross_section_errors import CrossSectionError
 from ._solid import closed_solid

@@ -49,7 +49,7 @@ class SweepBuilder:
     def check_solid(self, profile, trajectory):
         if not profile.closed:
             raise GeneratorError("the sweep: the %s is open; a swept solid needs a closed profile "
-                                 "(or use solid=False for an open surface)" % profile.name)
+                                 "(turn solid off for an open surface)" % profile.name)
         if not trajectory.closed:
             deviation = _planarity(profile.curve)
             if deviation is not None:

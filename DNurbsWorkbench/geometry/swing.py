@@ -52,7 +52,7 @@ class SwingBuilder:
     def check_solid(self, profile, trajectory):
         if not profile.closed and not trajectory.closed:
             raise GeneratorError("the swing: the %s is open; with an open %s a swung solid needs a "
-                                 "closed trajectory (or use solid=False for an open surface)"
+                                 "closed trajectory (turn solid off for an open surface)"
                                  % (trajectory.name, profile.name))
 
     def add_constraints(self, constraints, models):
