@@ -42,6 +42,11 @@ def _core():
     return _core_module
 
 
+def require_built():
+    """Raise SolverNotBuilt (saying whether the module is missing or stale) unless the core loads."""
+    _core()
+
+
 def available():
     """True if the compiled core can be imported."""
     try:

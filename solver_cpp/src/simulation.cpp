@@ -444,21 +444,6 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     const double floor = 1e-15 * (G.transpose() * r).norm();
     CGReport rep = preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
     iterations = rep.iterations;
-    // Far from converged (stiff steps): keep iterating rather than take a
-    // step that is not implicit any more.
-    for (int extra = 0; extra < 19 && !rep.indefinite && rep.residual > 0.1; ++extra) {
-        const double before = rep.residual;
-        Eigen::VectorXd rhs2 = rhs;
-        Eigen::VectorXd Ad(q.size());
-        A_q(delta, Ad);
-        rhs2 -= Ad;
-        mask(rhs2);
-        Eigen::VectorXd dd = Eigen::VectorXd::Zero(q.size());
-        rep = preconditioned_cg(A_q, rhs2, precond, dd, max_iter, tol, floor);
-        delta += dd;
-        iterations += rep.iterations;
-        rep.residual *= before;
-    }
     q += delta;
     residual = rep.residual;
     if (rep.indefinite) return false;
