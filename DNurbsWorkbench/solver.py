@@ -18,6 +18,7 @@ If the compiled module is missing or stale, using anything here raises
 """
 
 import numbers
+import os
 
 import numpy as np
 
@@ -32,6 +33,10 @@ class SolverNotBuilt(ImportError):
 def _core():
     global _core_module
     if _core_module is None:
+        # OpenMP threads that spin while they wait steal the core from
+        # FreeCAD (and from each other on a busy machine): wait passively.
+        # libgomp reads this when it is first loaded, i.e. with the module.
+        os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
         try:
             from . import _dnurbs
         except ImportError as exc:

@@ -6,6 +6,7 @@
 //   jacobian     (3, 4 ncp)
 //   matrices     scipy.sparse (4 N, 4 N)
 // C++ InvalidArgument -> ValueError, NumericalError -> RuntimeError.
+#include <malloc.h>
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -84,6 +85,11 @@ py::dict step_dict(const StepReport& r) {
 
 PYBIND11_MODULE(_dnurbs, m) {
     m.doc() = "D-NURBS core (Terzopoulos & Qin 1994)";
+    // Every step allocates work vectors of a few hundred kB: keep freed heap
+    // and large blocks in the process instead of returning them to the
+    // system and faulting them in again on the next step.
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     m.attr("ABI_VERSION") = 1;
     py::register_exception_translator([](std::exception_ptr ep) {
         try {

@@ -119,52 +119,81 @@ KroneckerOperator::KroneckerOperator(const Patch& patch) : mat_(patch.material) 
     v_ = build(m, 1, b, patch.elements.points_per_direction(1));
 }
 
-// (A ⊗ B) vec(X) = vec(A X Bᵀ): first along v (rows of X), then along u.
-// Each control point's [x y z w] is one 4-lane vector.
-void KroneckerOperator::kron_add(const Banded& A, const Banded& B, const double* x, double* tmp, double* y) const {
-    const int wa = int(A.band.cols()), wb = int(B.band.cols());
+// Y = Lu X Mvᵀ + Mu X Rvᵀ + c12 K1u X K1vᵀ ((A ⊗ B) vec(X) = vec(A X Bᵀ)), in
+// two fused passes: along v (rows of X) into three temporaries, then along
+// u. Each control point's [x y z w] is one 4-lane vector; the matrices of a
+// direction share their band pattern.
+void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    const Terms& T = terms(a, b, c);
+    const int n = 4 * nu_ * nv_;
+    if (scratch_.size() != 3 * n) scratch_.resize(3 * n);
+    double* t1 = scratch_.data();
+    double* t2 = t1 + n;
+    double* t3 = t2 + n;
+    const bool second = T.has_rv, cross = T.c12 != 0.0;
+    const int wv = int(v_.M.band.cols()), wu = int(u_.M.band.cols());
+    const double* X = x.data();
+    double* Y = y.data();
 #pragma omp parallel num_threads(threads_)
     {
 #pragma omp for schedule(static)
         for (int i = 0; i < nu_; ++i)
             for (int j = 0; j < nv_; ++j) {
-                double acc[4] = {0, 0, 0, 0};
-                for (int k = 0; k < wb; ++k) {
-                    const double c = B.band(j, k);
-                    const double* xs = x + 4 * (i * nv_ + B.col(j, k));
-                    for (int l = 0; l < 4; ++l) acc[l] += c * xs[l];
+                double a1[4] = {0, 0, 0, 0}, a2[4] = {0, 0, 0, 0}, a3[4] = {0, 0, 0, 0};
+                for (int k = 0; k < wv; ++k) {
+                    const double* xs = X + 4 * (i * nv_ + v_.M.col(j, k));
+                    const double m = v_.M.band(j, k), r = T.Rv.band(j, k), q = v_.K1.band(j, k);
+                    for (int l = 0; l < 4; ++l) {
+                        a1[l] += m * xs[l];
+                        a2[l] += r * xs[l];
+                        a3[l] += q * xs[l];
+                    }
                 }
-                double* t = tmp + 4 * (i * nv_ + j);
-                for (int l = 0; l < 4; ++l) t[l] = acc[l];
+                const int o = 4 * (i * nv_ + j);
+                for (int l = 0; l < 4; ++l) {
+                    t1[o + l] = a1[l];
+                    t2[o + l] = a2[l];
+                    t3[o + l] = a3[l];
+                }
             }
 #pragma omp for schedule(static)
-        for (int i = 0; i < nu_; ++i)
-            for (int k = 0; k < wa; ++k) {
-                const double c = A.band(i, k);
-                if (c == 0.0) continue;
-                const double* ts = tmp + 4 * (A.col(i, k) * nv_);
-                double* yr = y + 4 * (i * nv_);
-                for (int j = 0; j < 4 * nv_; ++j) yr[j] += c * ts[j];
+        for (int i = 0; i < nu_; ++i) {
+            double* yr = Y + 4 * (i * nv_);
+            for (int k = 0; k < wu; ++k) {
+                const int row = 4 * (u_.M.col(i, k) * nv_);
+                const double l1 = T.Lu.band(i, k), l2 = second ? u_.M.band(i, k) : 0.0,
+                             l3 = cross ? T.c12 * u_.K1.band(i, k) : 0.0;
+                const double *s1 = t1 + row, *s2 = t2 + row, *s3 = t3 + row;
+                for (int j = 0; j < 4 * nv_; ++j) yr[j] += l1 * s1[j] + l2 * s2[j] + l3 * s3[j];
             }
+            for (int j = 3; j < 4 * nv_; j += 4) yr[j] = 0.0;  // weights are frozen
+        }
     }
 }
 
-void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
-    const double m0 = a * mat_.mu + b * mat_.gamma;
-    const Banded Lu = u_.M.combined(m0, u_.K1, c * mat_.alpha[0]).combined(1.0, u_.K2, c * mat_.beta[0]);
-    const Banded Rv = v_.K1.combined(c * mat_.alpha[1], v_.K2, c * mat_.beta[2]);
-    const double c12 = c * mat_.beta[1];
-    Eigen::VectorXd tmp(x.size());
-    kron_add(Lu, v_.M, x.data(), tmp.data(), y.data());
-    kron_add(u_.M, Rv, x.data(), tmp.data(), y.data());
-    if (c12 != 0.0) {
-        const Banded K1c = u_.K1.combined(c12, u_.K1, 0.0);
-        kron_add(K1c, v_.K1, x.data(), tmp.data(), y.data());
+const KroneckerOperator::Terms& KroneckerOperator::terms(double a, double b, double c) const {
+    // A step uses two or three combinations in turn: keep a few.
+    for (const Terms& t : cache_)
+        if (t.a == a && t.b == b && t.c == c) return t;
+    if (cache_.size() >= 4) cache_.erase(cache_.begin());
+    cache_.emplace_back();
+    Terms& cached_ = cache_.back();
+    {
+        const double m0 = a * mat_.mu + b * mat_.gamma;
+        cached_.Lu = u_.M.combined(m0, u_.K1, c * mat_.alpha[0]).combined(1.0, u_.K2, c * mat_.beta[0]);
+        cached_.Rv = v_.K1.combined(c * mat_.alpha[1], v_.K2, c * mat_.beta[2]);
+        cached_.has_rv = c * mat_.alpha[1] != 0.0 || c * mat_.beta[2] != 0.0;
+        cached_.c12 = c * mat_.beta[1];
+        cached_.a = a, cached_.b = b, cached_.c = c;
+        cached_.valid = true;
     }
-    for (Eigen::Index i = 3; i < y.size(); i += 4) y[i] = 0.0;  // weights are frozen
+    return cached_;
 }
 
 Eigen::VectorXd KroneckerOperator::diagonal(double a, double b, double c) const {
+    const Terms& T = terms(a, b, c);
+    if (T.diag.size()) return T.diag;
+    Terms& cached_ = const_cast<Terms&>(T);
     const double m0 = a * mat_.mu + b * mat_.gamma;
     Eigen::VectorXd d = Eigen::VectorXd::Zero(4 * nu_ * nv_);
     for (int i = 0; i < nu_; ++i)
@@ -175,6 +204,7 @@ Eigen::VectorXd KroneckerOperator::diagonal(double a, double b, double c) const 
                          mu * c * (mat_.alpha[1] * k1v + mat_.beta[2] * k2v) + c * mat_.beta[1] * k1u * k1v;
             for (int x = 0; x < 3; ++x) d[4 * (i * nv_ + j) + x] = val;
         }
+    cached_.diag = d;
     return d;
 }
 

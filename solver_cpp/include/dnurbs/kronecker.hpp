@@ -6,6 +6,7 @@
 // applied as Y = Σ A X Bᵀ on the (nu, nv) arrays of each coordinate.
 #pragma once
 #include <Eigen/Sparse>
+#include <vector>
 
 #include "dnurbs/physics.hpp"
 
@@ -33,10 +34,20 @@ private:
         Banded M, K1, K2;  // ∫ R_i R_j, ∫ R'_i R'_j, ∫ R''_i R''_j
     };
     static Direction build(const Model& model, int d, const Eigen::VectorXd& w1, int nq);
-    // y += (A ⊗ B) x on [x y z w] 4-vectors per control point.
-    void kron_add(const Banded& A, const Banded& B, const double* x, double* tmp, double* y) const;
+    // The combined 1-D matrices for one (a, b, c), cached: CG applies the
+    // same combination many times.
+    struct Terms {
+        double a = 0, b = 0, c = 0;
+        bool valid = false, has_rv = false;
+        Banded Lu, Rv;
+        double c12 = 0;
+        Eigen::VectorXd diag;
+    };
+    const Terms& terms(double a, double b, double c) const;
     Direction u_, v_;
     int threads_ = 1;
+    mutable std::vector<Terms> cache_;
+    mutable std::vector<double> scratch_;
     Material mat_;
     int nu_ = 0, nv_ = 0;
 };
