@@ -750,12 +750,16 @@ class Simulation:
     of its average share of M and D, default 10: weights of control points
     near the surface, and of planar nets, have almost no inertia of their
     own; 0 gives the raw equations of the paper). None of these changes an
-    equilibrium.
+    equilibrium. ``matrix_tolerance`` (dynamic weights, default 0): an
+    element keeps its matrices while its control points have moved less than
+    this fraction of its size since they were formed (e.g. 1e-3 for
+    interactive sculpting, where most of a surface is nearly still).
     """
 
     def __init__(self, model, material=None, constraints=None, dt=0.01, scheme="implicit", weights="dynamic",
                  quadrature=None, threads=1, least_squares=False, extrapolate=True, cg_iterations=10,
-                 cg_tolerance=1e-3, weight_min=0.0, weight_penalty=0.0, weight_inertia=10.0):
+                 cg_tolerance=1e-3, weight_min=0.0, weight_penalty=0.0, weight_inertia=10.0,
+                 matrix_tolerance=0.0):
         self._models_in = _as_models(model)
         self._single = not isinstance(model, (list, tuple))
         frozen = _weights_mode(weights)
@@ -776,7 +780,8 @@ class Simulation:
                                        _quadrature(quadrature, self._models_in), _int(threads, "threads", 1),
                                        _scalar(weight_min, "weight_min", 0.0),
                                        _scalar(weight_penalty, "weight_penalty", 0.0),
-                                       _scalar(weight_inertia, "weight_inertia", 0.0))
+                                       _scalar(weight_inertia, "weight_inertia", 0.0),
+                                       _scalar(matrix_tolerance, "matrix_tolerance", 0.0))
         self._sim.extrapolate = bool(extrapolate)
         self._sim.set_cg(_int(cg_iterations, "cg_iterations", 1), _scalar(cg_tolerance, "cg_tolerance"))
         self._force = np.zeros(3)

@@ -213,8 +213,9 @@ PYBIND11_MODULE(_dnurbs, m) {
         .def(py::init([](const std::vector<Model>& models, const std::vector<Material>& mats, const Constraints& c,
                          double dt, const std::string& scheme, bool frozen, bool least_squares,
                          const std::vector<std::vector<int>>& nq, int threads, double weight_min,
-                         double weight_penalty, double weight_inertia) {
+                         double weight_penalty, double weight_inertia, double matrix_tolerance) {
                  Settings s;
+                 s.matrix_tolerance = matrix_tolerance;
                  s.weight_inertia = weight_inertia;
                  s.weight_min = weight_min;
                  s.weight_penalty = weight_penalty;
@@ -227,7 +228,8 @@ PYBIND11_MODULE(_dnurbs, m) {
              }),
              py::arg("models"), py::arg("materials"), py::arg("constraints"), py::arg("dt"), py::arg("scheme"),
              py::arg("frozen"), py::arg("least_squares") = false, py::arg("quadrature") = std::vector<std::vector<int>>(),
-             py::arg("threads") = 1, py::arg("weight_min") = 0.0, py::arg("weight_penalty") = 0.0, py::arg("weight_inertia") = 10.0)
+             py::arg("threads") = 1, py::arg("weight_min") = 0.0, py::arg("weight_penalty") = 0.0, py::arg("weight_inertia") = 10.0,
+             py::arg("matrix_tolerance") = 0.0)
         .def_property("p", [](const Simulation& s) { return s.p(); }, &Simulation::set_p)
         .def_property("velocity", &Simulation::velocity, &Simulation::set_velocity)
         .def("model", &Simulation::model)

@@ -122,6 +122,26 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         req.force = loads.force.isZero() ? nullptr : &loads.force;
         req.pressure = loads.pressure;
         if (!refresh && !need_loads) return;
+        // Dynamic weights: an element whose control points have hardly moved
+        // since its matrices were formed keeps them (lazy_tolerance > 0).
+        if (dyn && lazy_tol_ > 0 && !first && st.formed.size()) {
+            const Eigen::MatrixXd pl = gather(p, el.cp, patch.offset);
+            const double dpos = (pl.leftCols<3>() - st.formed.leftCols<3>()).cwiseAbs().maxCoeff();
+            const double dw = (pl.col(3) - st.formed.col(3)).cwiseQuotient(st.formed.col(3)).cwiseAbs().maxCoeff();
+            if (dpos <= lazy_tol_ * st.size && dw <= lazy_tol_) {
+                st.prev = st.now;  // constant over this step
+                const Eigen::MatrixXd pml = gather(loads.p_prev ? *loads.p_prev : p, el.cp, patch.offset);
+                Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
+                st.now.M.apply(pml, yl);  // ∫μ Jᵀ s⁻ ≈ M p⁻ with the kept J
+                scatter(yl, el.cp, patch.offset, part_cross[size_t(t)]);
+                yl.setZero();
+                st.now.M.apply(pl, yl);
+                scatter(yl, el.cp, patch.offset, part_mp[size_t(t)]);
+                if (st.load.size()) scatter(st.load, el.cp, patch.offset, part_load[size_t(t)]);
+                s_prev_[size_t(k)][size_t(e)].resize(0, 0);  // next formation evaluates s⁻ afresh
+                return;
+            }
+        }
         Eigen::MatrixXd s_given;
         if (dyn && loads.cross && s_prev_[size_t(k)][size_t(e)].size() > 0 && !first) {
             req.s_prev = &s_prev_[size_t(k)][size_t(e)];
@@ -144,6 +164,12 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
             st.now.K = std::move(res.K);
             st.now.damping_scales_mass = res.damping_scales_mass;
             st.now.damping_scale = res.damping_scale;
+            if (dyn && lazy_tol_ > 0) {
+                st.formed = gather(p, el.cp, patch.offset);
+                const Eigen::MatrixXd xyz = st.formed.leftCols<3>();
+                st.size = (xyz.colwise().maxCoeff() - xyz.colwise().minCoeff()).norm() + 1e-300;
+                st.load = res.force;
+            }
         }
         if (res.force.size()) scatter(res.force, el.cp, patch.offset, part_load[size_t(t)]);
         if (dyn && loads.cross) {

@@ -28,6 +28,9 @@ Simulation::Simulation(std::vector<Patch> patches, const Constraints& constraint
     physics_ = std::make_unique<Physics>(patches_, set_.frozen);
     ndof_ = physics_->ndof();
     set_threads(settings.threads);
+    require(std::isfinite(settings.matrix_tolerance) && settings.matrix_tolerance >= 0 &&
+                settings.matrix_tolerance < 1, "matrix_tolerance: must lie in [0, 1)");
+    physics_->set_lazy_tolerance(settings.matrix_tolerance);
     p_.resize(ndof_);
     for (const Patch& patch : patches_) p_.segment(patch.offset, patch.model.ndof()) = patch.model.p();
     scale_ = 1.0;
@@ -240,6 +243,7 @@ std::pair<Eigen::MatrixXd, Eigen::VectorXd> Simulation::element_rule(int k, int 
 void Simulation::rebuild_physics() {
     physics_ = std::make_unique<Physics>(patches_, set_.frozen);
     physics_->set_threads(set_.threads);
+    physics_->set_lazy_tolerance(set_.matrix_tolerance);
     weight_terms_ready_ = false;
     fresh_ = true;
     p_prev_ = p_;

@@ -36,6 +36,10 @@ public:
     bool frozen() const { return frozen_; }
     int ndof() const { return ndof_; }
     void set_threads(int n);
+    // Dynamic weights: keep an element's matrices while its control points
+    // move less than tol x its size (and its weights less than tol,
+    // relative). 0 re-forms every element every step (the paper).
+    void set_lazy_tolerance(double tol) { lazy_tol_ = tol; }
     int threads() const { return threads_; }
 
     // Re-form element matrices at global coordinates p; the previous state's
@@ -82,6 +86,9 @@ public:
 private:
     struct ElementState {
         ElementResult now, prev;
+        Eigen::MatrixXd formed;  // (nloc, 4) coordinates the matrices were formed at (lazy mode)
+        Eigen::MatrixXd load;    // (nloc, 4) load integrated then
+        double size = 0;         // extent of the element's control points then
     };
     template <class F> void for_elements(F&& f) const;
     int terms_of(const ElementState& st, double a, double b, double c, bool extrapolate, const Blocks** terms,
@@ -92,6 +99,7 @@ private:
     bool frozen_;
     int ndof_ = 0;
     int threads_ = 1;
+    double lazy_tol_ = 0.0;
     bool have_prev_ = false;
     bool have_now_ = false;
     bool history_valid_ = false;

@@ -58,6 +58,7 @@ struct Settings {
     double baumgarte_b = -1.0;    // < 0: b = a
     bool least_squares = false;   // inconsistent linear constraints met in least squares
     int threads = 1;
+    double matrix_tolerance = 0.0;  // dynamic weights: keep element matrices while motion is below this
 };
 
 class Simulation {
