@@ -18,10 +18,12 @@ _EXPORTS = {
     # the solver facade over the compiled core (shared/API.md §1)
     "solver": (".solver", None),
     # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
+    "round_edges": (".geometry.round_edges", "round_edges"),
     "sweep": (".geometry.sweep", "sweep"),
     "swing": (".geometry.swing", "swing"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeRound": (".features.round", "makeRound"),
     "makeSweep": (".features.sweep", "makeSweep"),
     "makeSwing": (".features.swing", "makeSwing"),
 }
