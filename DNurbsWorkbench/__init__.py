@@ -19,8 +19,14 @@ _EXPORTS = {
     "solver": (".solver", None),
     # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
     "fit_surface": (".geometry.fit", "fit_surface"),
+    "round_edges": (".geometry.round_edges", "round_edges"),
+    "sweep": (".geometry.sweep", "sweep"),
+    "swing": (".geometry.swing", "swing"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeRound": (".features.round", "makeRound"),
+    "makeSweep": (".features.sweep", "makeSweep"),
+    "makeSwing": (".features.swing", "makeSwing"),
     "makeFit": (".features.fit", "makeFit"),
 }
 

@@ -12,7 +12,10 @@ import importlib
 
 # (command id, module, class), in toolbar and menu order.
 COMMANDS = (
+    ("DNurbs_Round", "DNurbsWorkbench.gui.round_command", "CommandDNurbsRound"),
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_Sweep", "DNurbsWorkbench.gui.sweep_command", "CommandDNurbsSweep"),
+    ("DNurbs_Swing", "DNurbsWorkbench.gui.swing_command", "CommandDNurbsSwing"),
     ("DNurbs_Fit", "DNurbsWorkbench.gui.fit_command", "CommandDNurbsFit"),
 )
 
