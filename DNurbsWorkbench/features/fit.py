@@ -36,7 +36,7 @@ PROPERTIES = (
      "Interpolate: the surface of least energy through every point", "Approximate"),
     ("App::PropertyFloat", "SpringConstant", "Fit",
      "Spring constant c relative to the sheet's thin-plate rigidity (a pure number: larger "
-     "fits closer)", 1.0e4),
+     "fits closer)", 1.0e5),
     ("App::PropertyBool", "ChooseByGCV", "Fit",
      "Choose the spring constant by generalized cross-validation instead", False),
     ("App::PropertyFloat", "Tension", "Fit",
@@ -154,7 +154,7 @@ def makeFit(points_obj, poles=(7, 7), degree=(2, 2), mode="approximate", c=None,
         The net's size and degrees.
     mode : "approximate" or "interpolate"
     c : float or "gcv", optional
-        The spring constant (default 1e4) or "gcv" to choose it.
+        The spring constant (default 1e5) or "gcv" to choose it.
     name : str
         Name of the new object.
 

@@ -109,29 +109,51 @@ class NormalSystem:
 
     def solve(self, cp, R, Q, y, c):
         """Poles (ncp, 3) minimizing the step's quadratic model."""
+        blocks, rhs, dofs = self._cell_blocks(cp, R, Q, y)
+        n = self.ndof
+        flat = (dofs[:, :, None] * n + dofs[:, None, :]).ravel()
+        b = np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
         import scipy.sparse as sp
         import scipy.sparse.linalg as sla
+        H = sp.csc_matrix((c * blocks.ravel(), (flat // n, flat % n)), shape=(n, n)) + self.K3
+        return sla.splu(H.tocsc()).solve(c * b).reshape(-1, 3)
+
+    def _cell_blocks(self, cp, R, Q, y):
+        """Per knot-span cell: Σ_i (R_i R_iᵀ) ⊗ Q_i (ncell, 3 nloc, 3 nloc),
+        Σ_i R_i ⊗ Q_i y_i (ncell, 3 nloc), and the cells' dofs (ncell, 3 nloc).
+
+        Points are padded per cell to one length so that each sum is one
+        batched matrix product."""
         nloc = cp.shape[1]
-        order = np.argsort(cp[:, 0], kind="stable")  # a cell's first control point names it
-        starts = np.flatnonzero(np.r_[True, np.diff(cp[order, 0]) != 0])
-        ends = np.r_[starts[1:], len(order)]
-        Qy = np.einsum("ixy,iy->ix", Q, y)
-        blocks = np.empty((len(starts), nloc, 3, nloc, 3))
-        rhs = np.zeros((self.ndof // 3, 3))
-        for k, (a, b) in enumerate(zip(starts, ends)):
-            idx = order[a:b]
-            Rc = R[idx]
-            # Σ_i R_ia R_ib Q_i[x, y], one small product per coordinate pair.
-            for x, z in self._PAIRS:
-                G = Rc.T @ (Rc * Q[idx, x, z][:, None])
-                blocks[k, :, x, :, z] = G
-                blocks[k, :, z, :, x] = G
-            np.add.at(rhs, cp[idx[0]], Rc.T @ Qy[idx])
-        dofs = (3 * cp[order[starts]][:, :, None] + np.arange(3)).reshape(len(starts), 3 * nloc)
-        rows = np.repeat(dofs, 3 * nloc, axis=1).ravel()
-        cols = np.tile(dofs, (1, 3 * nloc)).ravel()
-        H = sp.csc_matrix((c * blocks.ravel(), (rows, cols)), shape=(self.ndof, self.ndof)) + self.K3
-        return sla.splu(H.tocsc()).solve(c * rhs.ravel()).reshape(-1, 3)
+        cell, first, counts = _cells(cp)
+        order = np.argsort(first, kind="stable")
+        starts = np.r_[0, np.cumsum(counts)[:-1]]
+        slot = np.empty(len(order), dtype=np.int64)
+        slot[order] = np.arange(len(order)) - np.repeat(starts, counts)
+        ncell, width = len(counts), int(counts.max())
+        Rp = np.zeros((ncell, width, nloc))
+        Rp[first, slot] = R
+        Qp = np.zeros((ncell, width, 3, 3))
+        Qp[first, slot] = Q
+        Qy = np.zeros((ncell, width, 3))
+        Qy[first, slot] = np.einsum("ixy,iy->ix", Q, y)
+        blocks = np.empty((ncell, nloc, 3, nloc, 3))
+        Rt = Rp.transpose(0, 2, 1)
+        for x, z in self._PAIRS:
+            G = Rt @ (Rp * Qp[:, :, x, z, None])
+            blocks[:, :, x, :, z] = G
+            blocks[:, :, z, :, x] = G
+        rhs = Rt @ Qy  # (ncell, nloc, 3)
+        dofs = (3 * cell[:, :, None] + np.arange(3)).reshape(ncell, 3 * nloc)
+        return blocks.reshape(ncell, 3 * nloc, 3 * nloc), rhs.reshape(ncell, 3 * nloc), dofs
+
+
+def _cells(cp):
+    """(control points of each cell (ncell, nloc), cell of each point (n,), points per cell)."""
+    keys, first, counts = np.unique(cp[:, 0], return_inverse=True, return_counts=True)
+    rows = np.zeros(len(keys), dtype=np.int64)
+    rows[first] = np.arange(len(first))  # any point of the cell names its control points
+    return cp[rows], first, counts
 
 
 def apply_rows(cp, R, P):
@@ -163,8 +185,10 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     history = [E]
     eps, nu, converged, it = EPS_START, 2.0, False, 0
     max_slide = 0.5 * min(1.0 / len(model.spans(0)), 1.0 / len(model.spans(1)))
+    held = np.zeros(len(points), dtype=proj["bound"].dtype)
     for it in range(1, max_iterations + 1):
-        cp, R, bound = proj["cp"], proj["R"], proj["bound"].copy()
+        # Points held at an edge in the last step most likely need it again.
+        cp, R, bound = proj["cp"], proj["R"], proj["bound"] | held
         for _ in range(INNER_PASSES):
             M = normal_projectors(proj, bound)
             Q = M + eps * (np.eye(3) - M)
@@ -174,7 +198,7 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
             moved_s = apply_rows(cp, R, P_new)
             leaving, slid = predicted_slide(proj, bound, moved_s, points)
             if leaving.any():
-                bound |= leaving  # hold them where they are across that edge
+                bound = bound | leaving  # hold them where they are across that edge
                 continue
             # The linear model of a slide holds for short slides only: a
             # trust region of half a knot span, through ε.
@@ -192,6 +216,7 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
         proj_new = project_from(trial, points, slid, threads=threads)
         E_new = energy(K, P_new, proj_new["distance"], c)
         if E_new <= E:
+            held = bound & ~proj["bound"]
             rho = (E - E_new) / predicted if predicted > 0 else 1.0
             still = shape_settled(proj["distance"], proj_new["distance"], tolerance, size) or \
                 E - E_new <= tolerance * E

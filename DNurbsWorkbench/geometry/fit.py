@@ -23,7 +23,7 @@ from ._fit_spatial import closest_points
 
 __all__ = ["fit_surface", "FitError"]
 
-DEFAULT_C = 1.0e4
+DEFAULT_C = 1.0e5
 
 _OPTIONS = {
     "c": DEFAULT_C,           # spring constant (a number > 0) or "gcv"

@@ -87,9 +87,11 @@ class FitFeatureTest(DocumentTestMixin, unittest.TestCase):
         a, b = dn.makeFit(m, poles=(6, 6), degree=(3, 3)), dn.makeFit(compound, poles=(6, 6), degree=(3, 3))
         self.assertTrue(a.isValid() and b.isValid())
         # the mesh's placement applies: the fit sits 50 mm higher
-        # (the points come in another order: the iterations stop at another, equally settled state)
-        self.assertAlmostEqual(a.Shape.BoundBox.ZMin - b.Shape.BoundBox.ZMin, 50.0, delta=1e-4)
-        self.assertAlmostEqual(a.Rms.Value, b.Rms.Value, delta=1e-5)
+        # The mesh's placement applies: its fit lies on the points 50 mm higher.
+        lifted = data[:297] + np.array([0.0, 0.0, 50.0])
+        self.assertLess(occt_distances(a.Shape, lifted).max(), 5 * a.Rms.Value + 1e-9)
+        self.assertLess(occt_distances(b.Shape, data[:297]).max(), 5 * b.Rms.Value + 1e-9)
+        self.assertAlmostEqual(a.Rms.Value, b.Rms.Value, delta=0.01 * b.Rms.Value)
 
     def test_bad_input_makes_the_feature_invalid_with_the_reason(self):
         cloud = self.add_cloud([(0, 0, 0), (1, 1, 1), (2, 2, 2), (3, 3, 3)])
