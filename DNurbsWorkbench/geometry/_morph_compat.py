@@ -5,9 +5,9 @@ The skinned surface needs every shape on the same v basis (its rows of control p
 Exact first: degree elevation to the highest degree and knot insertion up to the union of
 the knot vectors (both done by OpenCASCADE, which keeps the curve). If the weights still
 differ (e.g. an ellipse, rational, against a polygon), every rational shape is
-re-approximated by a polynomial periodic cubic B-spline (least squares at corresponding
-parameters, poles doubled until the deviation is below ``tolerance``) and the exact step is
-repeated; the deviations are reported.
+re-approximated by a polynomial periodic cubic B-spline on its own knots (least squares
+at corresponding parameters, spans subdivided until the deviation is below
+``tolerance``) and the exact step is repeated; the deviations are reported.
 """
 
 import numpy as np
@@ -101,35 +101,47 @@ def _knot_union(curves):
 
 # --- re-approximation ---------------------------------------------------------------
 
-def uniform_cubic_basis(params, n):
-    """(k, n) values of the n periodic uniform cubic B-splines on knots i / n at params in
-    [0, 1); span [i/n, (i+1)/n] is influenced by poles i..i+3 (mod n), the solver's and
-    OpenCASCADE's numbering of periodic poles."""
-    x = np.asarray(params, float) % 1.0 * n
-    span = np.minimum(np.floor(x).astype(int), n - 1)
-    s = x - span
-    local = np.stack([(1 - s) ** 3, 3 * s ** 3 - 6 * s ** 2 + 4,
-                      -3 * s ** 3 + 3 * s ** 2 + 3 * s + 1, s ** 3], axis=1) / 6.0
-    basis = np.zeros((len(x), n))
-    rows = np.arange(len(x))
-    for i in range(4):
-        np.add.at(basis, (rows, (span + i) % n), local[:, i])
-    return basis
+FIT_DEGREE = 3
+
+
+def fit_knots(loop, pieces):
+    """Periodic cubic knots (solver convention) on the loop's own knots, each span cut into
+    ``pieces``: a knot of multiplicity m in degree p keeps its continuity C^(p-m) with
+    multiplicity m + 3 - p (so corners of a polygon or the C0 joints of a wire stay)."""
+    values, mults = np.unique(loop.knots[:-1], return_counts=True)
+    ends = np.append(values, 1.0)
+    knots = []
+    for value, mult, nxt in zip(values, mults, ends[1:]):
+        keep = int(np.clip(mult + FIT_DEGREE - loop.degree, 1, FIT_DEGREE))
+        knots.extend([value] * keep)
+        knots.extend(value + (nxt - value) * np.arange(1, pieces) / pieces)
+    return np.append(knots, 1.0)
+
+
+def fit_basis(solver, knots, params):
+    """(k, n) values of the periodic cubic B-splines on ``knots`` at ``params``."""
+    n = len(knots) - 1
+    curve = solver.Curve(np.zeros((n, 3)), np.ones(n), knots, FIT_DEGREE, periodic=True)
+    return np.array([curve.jacobian(float(v))[0, 0::4] for v in params])
 
 
 def approximate(loop, tolerance, max_poles):
-    """(polynomial cubic Loop, deviation mm): least squares at 8 samples per pole, the
-    deviation measured at the midpoints between those samples."""
-    n = max(8, 2 * loop.count)
+    """(polynomial cubic Loop, deviation mm): least squares at 6 samples per pole on the
+    loop's own knots refined, the deviation measured at 7 points between samples;
+    the spans are subdivided further until the tolerance or ``max_poles`` is reached."""
+    from ..features._solver import require_solver
+    solver = require_solver()
+    pieces = max(1, int(np.ceil(2 * loop.count / len(np.unique(loop.knots[:-1])))))
     while True:
-        n = min(n, max_poles)
-        fit_at = np.arange(8 * n) / (8 * n)
-        check_at = fit_at + 0.5 / (8 * n)
-        poles, *_ = np.linalg.lstsq(uniform_cubic_basis(fit_at, n), loop.values(fit_at),
+        knots = fit_knots(loop, pieces)
+        n = len(knots) - 1
+        samples = np.arange(6 * n) / (6 * n)
+        check = (samples[:, None] + np.arange(1, 8)[None, :] / (8 * 6 * n)).ravel()
+        poles, *_ = np.linalg.lstsq(fit_basis(solver, knots, samples), loop.values(samples),
                                     rcond=None)
-        fit = Loop(poles, np.ones(n), np.arange(n + 1) / n, 3)
-        deviation = float(np.linalg.norm(uniform_cubic_basis(check_at, n) @ poles
-                                         - loop.values(check_at), axis=1).max())
-        if deviation <= tolerance or n >= max_poles:
+        deviation = float(np.linalg.norm(fit_basis(solver, knots, check) @ poles
+                                         - loop.values(check), axis=1).max())
+        fit = Loop(poles, np.ones(n), knots, FIT_DEGREE)
+        if deviation <= tolerance or 2 * n > max_poles:
             return fit, deviation
-        n *= 2
+        pieces *= 2

@@ -11,7 +11,7 @@ poles at one height, i.e. every section is planar. Constraints (p = G q + q0, eq
   fixed"): row i at the height of its place along the blend;
 * shape k is the iso-curve at u = t_k: sum_i N_i(t_k) P[i, j] = shape_k pole j (x, y);
   for t = 0 and 1 these are the end rows (clamped u knots);
-* ``preserve_rotation``: see ``helical_rows``.
+* ``preserve_rotation``: see ``helical_net``.
 
 Everything else is free under the internal energy of eq. (15); with frozen weights and
 linear constraints ``Simulation.relax`` is one direct sparse solve (the exact minimum).
@@ -24,7 +24,7 @@ import scipy.sparse as sp
 
 from ._morph_errors import MorphError
 
-MAX_HELIX_ANGLE = 170.0  # degrees turned by one rational quadratic segment
+MAX_HELIX_ANGLE = 170.0  # degrees one helical segment may turn (cos(theta / 2) > 0.087)
 
 
 @dataclass
@@ -58,7 +58,8 @@ def u_basis(solver, knots_u, degree_u, t):
 
 
 def energy_net(solver, blend, rows):
-    """(poles (nu, nv, 3), weights (nu, nv), knots_u, constraint rows) of the free blend:
+    """(poles (nu, nv, 3), weights (nu, nv), knots_u, degree_u, constraint rows (A, b)) of
+    the free blend:
     ``rows`` control rows at the Greville places of uniform clamped quadratic u knots."""
     K, nv = blend.poles.shape[:2]
     if rows < max(3, K + 1 if K > 2 else 3):
@@ -81,7 +82,7 @@ def energy_net(solver, blend, rows):
         a, c = _iso_rows(N, nv, blend.poles[k])
         A.append(a)
         b.append(c)
-    return poles, weights, knots_u, (sp.vstack(A), np.concatenate(b))
+    return poles, weights, knots_u, 2, (sp.vstack(A), np.concatenate(b))
 
 
 def _iso_rows(N, nv, target):
@@ -104,22 +105,25 @@ ROTATION_CONSTRAINTS = ("arc", "radial")
 
 
 def helical_net(blend, constraint="arc"):
-    """(poles, weights, knots_u, constraint rows) of the rotation-preserving blend.
+    """(poles, weights, knots_u, degree_u, constraint rows) of the rotation-preserving blend.
 
-    One rational quadratic segment per pair of consecutive shapes (u knots of
-    multiplicity 2 at the inner shapes, so row 2k is shape k). With end shapes a and b,
-    angle theta between them (about their centroids c_a, c_b) and h = cos(theta / 2), the
-    middle row has weights h * wv, height (z_a + z_b) / 2 and, for ``constraint="arc"``,
-    the control points
+    One rational cubic segment per pair of consecutive shapes (u knots of multiplicity 3
+    at the inner shapes, so row 3k is shape k). Shapes a, b with centroids c_a, c_b and
+    the angle theta between them; with tau in [0, 1] along the segment the section is
 
-        m_j = (c_a + c_b) / 2 + R(theta / 2) g_j / h,  g_j = ((a_j - c_a) + R(-theta)(b_j - c_b)) / 2:
+        S(tau) = (1 - tau) c_a + tau c_b + R(phi(tau)) ((1 - tau) A_j + tau B_j),
+        A_j = a_j - c_a,  B_j = R(-theta) (b_j - c_b),
 
-    the circular-arc control point (weights 1, h, 1) of the blended shape g. If b is a
-    rotated (and moved) copy of a, every section is a rotated exactly by the arc angle
-    phi(t) in [0, theta] and moved along the line of the centroids: a helical surface whose
-    sections keep their area. ``constraint="radial"`` holds only the component of
-    m_j - (c_a + c_b) / 2 along R(theta / 2) g_j (one row per control point) and leaves the
-    component along the arc to the internal energy.
+    the linear blend of a and b turned back by theta, rotated by the circular-arc angle
+    phi in [0, theta] and carried along the line of the centroids. R(phi) is the rational
+    quadratic arc with matrix poles I, R(theta / 2) / h, R(theta), weights 1, h, 1
+    (h = cos(theta / 2)); multiplied by the linear factors it is a rational cubic whose
+    control rows ``_helix_rows`` computes. Rotated copies therefore turn rigidly (the
+    section keeps its area) instead of shrinking. ``constraint="arc"`` holds the two inner
+    rows of every segment there; ``"radial"`` holds only the component of each of their
+    control points along its direction from the segment's axis (its distance from the
+    axis, to first order) and leaves the placement along the arc to the internal energy
+    (eq. 15).
     """
     if constraint not in ROTATION_CONSTRAINTS:
         raise MorphError(f"rotation_constraint must be one of {ROTATION_CONSTRAINTS}, "
@@ -130,36 +134,60 @@ def helical_net(blend, constraint="arc"):
             raise MorphError(f"the rotation of {np.degrees(theta):.4g} degrees from shape {k + 1} "
                              f"to shape {k + 2} is too large for one helical segment (at most "
                              f"{MAX_HELIX_ANGLE:g}); add an intermediate shape")
-    nu = 2 * K - 1
-    knots_u = np.concatenate([[0.0] * 3, np.repeat(blend.times[1:-1], 2), [1.0] * 3])
+    nu = 3 * (K - 1) + 1
+    knots_u = np.concatenate([[0.0] * 4, np.repeat(blend.times[1:-1], 3), [1.0] * 4])
     wu = np.ones(nu)
     poles = np.empty((nu, nv, 3))
-    poles[0::2] = blend.poles
-    rows = [_hold_rows(poles, i, "xy") for i in range(0, nu, 2)]
+    poles[0::3] = blend.poles
+    rows = [_hold_rows(poles, i, "xy") for i in range(0, nu, 3)]
     for k, theta in enumerate(blend.angles):
-        i, h = 2 * k + 1, np.cos(0.5 * theta)
-        wu[i] = h
-        ca, cb = blend.centroids[k], blend.centroids[k + 1]
-        a, b = blend.poles[k, :, :2] - ca, blend.poles[k + 1, :, :2] - cb
-        g = 0.5 * (a + b @ _rotation(-theta).T)
-        centre = 0.5 * (ca + cb)
-        poles[i, :, :2] = centre + (g @ _rotation(0.5 * theta).T) / h
-        poles[i, :, 2] = 0.5 * (blend.heights[k] + blend.heights[k + 1])
-        if constraint == "arc":
-            rows.append(_hold_rows(poles, i, "xy"))
-        else:
-            rows.append(_radial_rows(poles, i, centre))
-            # start on the axis, away from the equilibrium (see energy_net)
-            poles[i, :, :2] = centre
+        inner, weights, centre = _helix_rows(blend, k, theta)
+        for r in (1, 2):
+            i = 3 * k + r
+            poles[i] = inner[r - 1]
+            wu[i] = weights[r - 1]
+            if constraint == "arc":
+                rows.append(_hold_rows(poles, i, "xy"))
+            else:
+                rows.append(_radial_rows(poles, i, centre[r - 1]))
+                poles[i, :, :2] = centre[r - 1]  # start away from the equilibrium (energy_net)
     weights = wu[:, None] * blend.wv[None, :]
     A = sp.vstack([r[0] for r in rows])
     b = np.concatenate([r[1] for r in rows])
-    return poles, weights, knots_u, (A, b)
+    return poles, weights, knots_u, 3, (A, b)
+
+
+def _helix_rows(blend, k, theta):
+    """The two inner rows (2, nv, 3), their u weights (2,) and the points (2, 2) of the
+    axis they refer to, for segment k.
+
+    Bernstein products (quadratic coefficients q0..q2 times linear l0, l1 = cubic
+    (q0 l0, (2 q1 l0 + q0 l1) / 3, (q2 l0 + 2 q1 l1) / 3, q2 l1)) of the arc's
+    homogeneous matrix poles (I, h R(theta / 2) / h, R(theta)) with the linear blend, and
+    of its weights (1, h, 1) with the centroids and heights."""
+    h = np.cos(0.5 * theta)
+    ca, cb = blend.centroids[k], blend.centroids[k + 1]
+    za, zb = blend.heights[k], blend.heights[k + 1]
+    A = blend.poles[k, :, :2] - ca
+    B = (blend.poles[k + 1, :, :2] - cb) @ _rotation(-theta).T
+    half, full = _rotation(0.5 * theta), _rotation(theta)
+    d = np.array([(2 * h + 1) / 3, (2 * h + 1) / 3])
+    homogeneous_xy = [(2 * (A @ half.T) + B) / 3, (A @ full.T + 2 * (B @ half.T)) / 3]
+    homogeneous_c = [(2 * h * ca + cb) / 3, (ca + 2 * h * cb) / 3]
+    homogeneous_z = [(2 * h * za + zb) / 3, (za + 2 * h * zb) / 3]
+    nv = A.shape[0]
+    rows = np.empty((2, nv, 3))
+    centre = np.empty((2, 2))
+    for r in range(2):
+        centre[r] = homogeneous_c[r] / d[r]
+        rows[r, :, :2] = (homogeneous_c[r] + homogeneous_xy[r]) / d[r]
+        rows[r, :, 2] = homogeneous_z[r] / d[r]
+    return rows, d, centre
 
 
 def _radial_rows(poles, i, centre):
     """d_j . (P[i, j] - centre) = |P[i, j] - centre| with d_j the unit direction from the
-    centre to the current P[i, j]: the distance from the axis is held, the rest is free."""
+    centre to the current P[i, j]: the radial component is held, the tangential is free."""
     nu, nv = poles.shape[:2]
     rows, cols, vals, b = [], [], [], []
     for j in range(nv):
@@ -192,10 +220,10 @@ def _hold_rows(poles, i, coords):
     return A, np.array(b)
 
 
-def solve(solver, blend, poles, weights, knots_u, linear, material, tolerance=1e-12):
+def solve(solver, blend, poles, weights, knots_u, degree_u, linear, material, tolerance=1e-12):
     """Relax the net to its energy minimum; (solver.Surface, relax report)."""
     nu, nv = poles.shape[:2]
-    surface = solver.Surface(poles, weights, knots_u, blend.knots_v, 2, blend.degree_v,
+    surface = solver.Surface(poles, weights, knots_u, blend.knots_v, degree_u, blend.degree_v,
                              False, True)
     constraints = solver.Constraints(surface)
     heights = [_hold_rows(poles, i, "z") for i in range(nu)]

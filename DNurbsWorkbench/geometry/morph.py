@@ -96,10 +96,12 @@ def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 
     tension : (alpha11, alpha22)        eq. (15); alpha11 = 1000 alone: the linear blend
     rigidity : (beta11, beta12, beta22) eq. (15)
     preserve_rotation : bool            helical blend that rotates instead of shrinking
-    rotation_constraint : "arc" (the middle rows are the rotated blend: exact for rotated
-        copies) or "radial" (only their distance from the axis is held; the energy places
-        them along the arc)
-    rotation : degrees (or one value per pair of consecutive shapes) overriding the
+    rotation_constraint : "arc" (the inner rows of each helical segment are held on the
+        rotated blend: rotated copies turn rigidly) or "radial" (only their distance from
+        the axis is held; the internal energy places them along the arc)
+    rotation : degrees counter-clockwise about the frame's normal (``report["normal"]``:
+        towards the later shapes, or making shape_a counter-clockwise when the shapes are
+        coplanar), one value or one per pair of consecutive shapes, overriding the
         least-squares (Procrustes) estimate from the correspondence
     offset : fraction of the period by which each later shape's parametrization is
         shifted (cyclic; one value, or one per later shape): new(v) = old(v + offset)
@@ -135,11 +137,11 @@ def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 
     if rotation is not None:
         blend.angles = np.radians(np.array(_per_pair(rotation, K, "rotation"), float))
     if preserve_rotation:
-        poles, weights, knots_u, linear = net.helical_net(blend, rotation_constraint)
+        net_setup = net.helical_net(blend, rotation_constraint)
     else:
-        poles, weights, knots_u, linear = net.energy_net(
-            solver, blend, 2 * K - 1 if rows is None else int(rows))
-    model, outcome = net.solve(solver, blend, poles, weights, knots_u, linear, material)
+        net_setup = net.energy_net(solver, blend, 2 * K - 1 if rows is None else int(rows))
+    model, outcome = net.solve(solver, blend, *net_setup, material)
+    poles = net_setup[0]
     if not outcome["converged"]:
         raise MorphError(f"the D-NURBS surface found no equilibrium (residual "
                          f"{outcome['residual']:.3g})")
@@ -149,6 +151,7 @@ def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 
     report = {"compatibility": method, "deviations": deviations, "poles_v": loops[0].count,
               "degree_v": loops[0].degree, "rows": poles.shape[0], "reversed": flipped,
               "estimated_angles": list(np.degrees(estimated)), "heights": list(heights),
+              "normal": list(frame.axes[2]),
               "solver": dict(outcome)}
     return Morph(surface, model, frame, coplanar, times, np.degrees(blend.angles), report)
 
