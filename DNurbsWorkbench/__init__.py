@@ -19,9 +19,11 @@ _EXPORTS = {
     "solver": (".solver", None),
     # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
     "round_edges": (".geometry.round_edges", "round_edges"),
+    "morph": (".geometry.morph", "morph"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
     "makeRound": (".features.round", "makeRound"),
+    "makeMorph": (".features.morph", "makeMorph"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -84,7 +84,8 @@ def _solver():
 
 def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 0.0, 0.0),
           preserve_rotation=False, rotation=None, offset=0.0, times=None, height=None,
-          rows=None, parametrization="edges", tolerance=None, max_poles=400, rotation_constraint="arc"):
+          rows=None, parametrization="edges", tolerance=None, max_poles=400, rotation_constraint="arc",
+          names=None):
     """Morph between closed planar shapes with a constrained D-NURBS surface.
 
     Parameters
@@ -112,13 +113,17 @@ def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 
     rows : control rows along u of the free blend (default 2K - 1; the paper's 3 for two)
     tolerance : mm allowed for re-approximating shapes whose weights cannot be made
         compatible exactly (default 1e-5 of the size); ``max_poles`` caps that fit
+    names : how error messages call the shapes (default "shape_a", "shape 2", ..., "shape_b")
 
     Returns a ``Morph`` (``.surface``, ``.section(t)``, ``.report``).
     """
     solver = _solver()
     shapes = [shape_a, shape_b] + list(more_shapes)
-    names = ["shape_a", "shape_b"] + [f"shape {k + 3}" for k in range(len(more_shapes))]
     K = len(shapes)
+    if names is None:
+        names = ["shape_a"] + [f"shape {k + 2}" for k in range(K - 2)] + ["shape_b"]
+    elif len(names) != K:
+        raise MorphError(f"names: one name per shape ({K}), got {len(names)}")
     material = _material(solver, tension, rigidity, preserve_rotation)
     loops = [profile_loop(s, n, parametrization) for s, n in zip(shapes, names)]
     loops = [loops[0]] + [shifted(l, s) for l, s in zip(loops[1:], _per_pair(offset, K, "offset"))]
