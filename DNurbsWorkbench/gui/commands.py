@@ -14,6 +14,8 @@ import importlib
 COMMANDS = (
     ("DNurbs_Round", "DNurbsWorkbench.gui.round_command", "CommandDNurbsRound"),
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_Morph", "DNurbsWorkbench.gui.morph_command", "CommandDNurbsMorph"),
+    ("DNurbs_MorphAnimate", "DNurbsWorkbench.gui.morph_animate", "CommandDNurbsMorphAnimate"),
 )
 
 
