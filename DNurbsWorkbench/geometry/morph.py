@@ -18,7 +18,7 @@ from .. import convert
 from . import _morph_net as net
 from ._morph_compat import compatible
 from ._morph_errors import MorphError
-from ._morph_loop import Loop, profile_loop, reversed_loop, shifted
+from ._morph_loop import profile_loop, reversed_loop, shifted
 from ._morph_plane import (Frame, check_parallel, fitted_plane, in_plane_axes,
                            polygon_area_centroid, procrustes_angle)
 
@@ -84,8 +84,8 @@ def _solver():
 
 def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 0.0, 0.0),
           preserve_rotation=False, rotation=None, offset=0.0, times=None, height=None,
-          rows=None, parametrization="edges", tolerance=None, max_poles=400, rotation_constraint="arc",
-          names=None):
+          rows=None, parametrization="edges", tolerance=None, max_poles=400,
+          rotation_constraint="arc", names=None):
     """Morph between closed planar shapes with a constrained D-NURBS surface.
 
     Parameters
@@ -146,7 +146,6 @@ def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 
     else:
         net_setup = net.energy_net(solver, blend, 2 * K - 1 if rows is None else int(rows))
     model, outcome = net.solve(solver, blend, *net_setup, material)
-    poles = net_setup[0]
     if not outcome["converged"]:
         raise MorphError(f"the D-NURBS surface found no equilibrium (residual "
                          f"{outcome['residual']:.3g})")
@@ -154,7 +153,7 @@ def morph(shape_a, shape_b, *more_shapes, tension=(1000.0, 0.0), rigidity=(0.0, 
     surface = convert.make_bspline_surface(P, model.weights, model.knots_u, model.knots_v,
                                            model.degree_u, model.degree_v, False, True)
     report = {"compatibility": method, "deviations": deviations, "poles_v": loops[0].count,
-              "degree_v": loops[0].degree, "rows": poles.shape[0], "reversed": flipped,
+              "degree_v": loops[0].degree, "rows": model.counts[0], "reversed": flipped,
               "estimated_angles": list(np.degrees(estimated)), "heights": list(heights),
               "normal": list(frame.axes[2]),
               "solver": dict(outcome)}

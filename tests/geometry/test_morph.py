@@ -170,7 +170,8 @@ class TestEllipsesHelical(unittest.TestCase):
         L = np.array([[math.cos(math.pi / 4), -math.sin(math.pi / 4)],
                       [math.sin(math.pi / 4), math.cos(math.pi / 4)]]) @ np.diag([A_AXIS, B_AXIS])
         points = np.array([tuple(p)[:2] for p in self.m.section(0.5).discretize(200)])
-        self.assertLess(np.abs(np.linalg.norm(np.linalg.solve(L, points.T), axis=0) - 1).max(), 1e-9)
+        radii = np.linalg.norm(np.linalg.solve(L, points.T), axis=0)
+        self.assertLess(np.abs(radii - 1).max(), 1e-9)
 
     def test_mid_section_leaves_the_convex_hull_of_the_ends(self):
         # Fig. 7(c): along (1, 1)/sqrt(2) the ends reach sqrt(9/2 + 1/2) = sqrt(5); the
@@ -232,7 +233,8 @@ class TestPolygons(unittest.TestCase):
 
     def test_self_intersection_test_finds_a_figure_eight(self):
         eight = polygon([(0, 0), (2, 2), (2, 0), (0, 2)])
-        m = morph(polygon([(0, 0), (2, 0), (2, 2), (0, 2)]), polygon([(0, 0), (2, 0), (2, 2), (0, 2)]))
+        square = [(0, 0), (2, 0), (2, 2), (0, 2)]
+        m = morph(polygon(square), polygon(square))
         self.assertEqual(crossings(m.section(0.5)), 0)
         curve = Part.BSplineCurve()
         curve.buildFromPoles([v.Point for v in eight.OrderedVertexes], True, 1)

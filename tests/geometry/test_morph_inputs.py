@@ -68,7 +68,8 @@ class TestCompatibility(unittest.TestCase):
 
     def test_wire_of_lines_and_arcs(self):
         base = Part.makeBox(4, 2, 1)
-        rounded = base.makeFillet(0.5, [e for e in base.Edges if abs(e.BoundBox.ZLength - 1) < 1e-9])
+        upright = [e for e in base.Edges if abs(e.BoundBox.ZLength - 1) < 1e-9]
+        rounded = base.makeFillet(0.5, upright)
         profile = min(rounded.Faces, key=lambda f: f.CenterOfMass.z).OuterWire
         a, _ = ellipses()
         m = morph(profile, a, tolerance=1e-3)
