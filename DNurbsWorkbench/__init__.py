@@ -22,12 +22,14 @@ _EXPORTS = {
     "round_edges": (".geometry.round_edges", "round_edges"),
     "sweep": (".geometry.sweep", "sweep"),
     "swing": (".geometry.swing", "swing"),
+    "morph": (".geometry.morph", "morph"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
     "makeRound": (".features.round", "makeRound"),
     "makeSweep": (".features.sweep", "makeSweep"),
     "makeSwing": (".features.swing", "makeSwing"),
     "makeFit": (".features.fit", "makeFit"),
+    "makeMorph": (".features.morph", "makeMorph"),
 }
 
 __all__ = sorted(_EXPORTS)

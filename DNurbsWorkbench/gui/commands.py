@@ -17,6 +17,8 @@ COMMANDS = (
     ("DNurbs_Sweep", "DNurbsWorkbench.gui.sweep_command", "CommandDNurbsSweep"),
     ("DNurbs_Swing", "DNurbsWorkbench.gui.swing_command", "CommandDNurbsSwing"),
     ("DNurbs_Fit", "DNurbsWorkbench.gui.fit_command", "CommandDNurbsFit"),
+    ("DNurbs_Morph", "DNurbsWorkbench.gui.morph_command", "CommandDNurbsMorph"),
+    ("DNurbs_MorphAnimate", "DNurbsWorkbench.gui.morph_animate", "CommandDNurbsMorphAnimate"),
 )
 
 

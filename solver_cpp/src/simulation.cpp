@@ -755,7 +755,11 @@ RelaxReport Simulation::relax_frozen(double tol, int max_steps) {
         const Eigen::VectorXd F = loads();
         const Eigen::VectorXd Ap = A * p_;
         const Eigen::VectorXd g = red_.G.transpose() * (F - Ap);
-        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Ap).norm(), 1e-300});
+        // The size of the individual elastic forces (diag(A) |p|) keeps the
+        // measure meaningful at an unloaded equilibrium, where f and A p vanish.
+        const Eigen::VectorXd own = A.diagonal().cwiseAbs().cwiseProduct(p_.cwiseAbs());
+        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Ap).norm(),
+                        1e-8 * (red_.G.transpose() * own).norm(), 1e-300});
         rep.residual = g.norm() / ref;
         rep.steps = it;
         if (rep.residual <= tol || g.norm() == 0.0) {
@@ -809,7 +813,11 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         // Nonlinear constraints are satisfied by multipliers: measure the
         // gradient in the directions they leave free.
         Eigen::VectorXd g = red_.G.transpose() * (F - Kp);
-        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Kp).norm(), 1e-300});
+        Eigen::VectorXd own(ndof_);
+        physics_->combine(0, 0, 1, false);
+        own = physics_->combined_diagonal().cwiseAbs().cwiseProduct(p_.cwiseAbs());
+        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Kp).norm(),
+                        1e-8 * (red_.G.transpose() * own).norm(), 1e-300});
         Eigen::VectorXd C = constraint_values();
         rep.drift = C.size() ? C.cwiseAbs().maxCoeff() : 0.0;
         double gn = g.norm();
