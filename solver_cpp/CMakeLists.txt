@@ -26,7 +26,22 @@ if(DNURBS_NATIVE)
     target_compile_options(dnurbs_core PUBLIC -march=native)
 endif()
 
-pybind11_add_module(_dnurbs bindings/module.cpp)
+# Trimming (§7.2) is the only CGAL user: its own object library keeps CGAL's
+# headers and flags (-frounding-math) away from the rest of the core.
+find_package(CGAL 5.5 REQUIRED)
+add_library(dnurbs_trimming OBJECT src/trimming.cpp)
+target_include_directories(dnurbs_trimming PUBLIC include)
+target_link_libraries(dnurbs_trimming PRIVATE CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_definitions(dnurbs_trimming PRIVATE EIGEN_DONT_PARALLELIZE)
+set_target_properties(dnurbs_trimming PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(dnurbs_trimming PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
+if(DNURBS_NATIVE)
+    target_compile_options(dnurbs_trimming PRIVATE -march=native)
+endif()
+target_sources(dnurbs_core PRIVATE $<TARGET_OBJECTS:dnurbs_trimming>)
+target_link_libraries(dnurbs_core PRIVATE $<LINK_ONLY:CGAL::CGAL>)
+
+pybind11_add_module(_dnurbs bindings/module.cpp bindings/trimming.cpp)
 target_link_libraries(_dnurbs PRIVATE dnurbs_core)
 set_target_properties(_dnurbs PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/DNurbsWorkbench)
 

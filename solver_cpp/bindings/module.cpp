@@ -17,6 +17,8 @@
 namespace py = pybind11;
 using namespace dnurbs;
 
+void register_trimming(py::module_& m);  // bindings/trimming.cpp
+
 namespace {
 
 Model make_model(const std::vector<std::vector<double>>& knots, const std::vector<int>& degrees,
@@ -85,6 +87,7 @@ py::dict step_dict(const StepReport& r) {
 PYBIND11_MODULE(_dnurbs, m) {
     m.doc() = "D-NURBS core (Terzopoulos & Qin 1994)";
     m.attr("ABI_VERSION") = 1;
+    register_trimming(m);
     py::register_exception_translator([](std::exception_ptr ep) {
         try {
             if (ep) std::rethrow_exception(ep);
