@@ -1,0 +1,266 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Independent measurement of continuity across a seam edge between two faces.
+
+This module deliberately shares no code with the rounding construction: it only
+uses Part's own evaluators (``Surface.parameter``, ``Surface.getDN``,
+``Face.normalAt``) so that it can judge any shape, including OpenCASCADE's own
+fillets.  At each sample point P of the seam edge (tangent t) it projects P onto
+both faces and compares
+
+* G0: the distance between the two foot points (mm),
+* G1: the angle between the two oriented face normals (degrees),
+* G2: the jump of the normal curvature in the direction across the seam,
+  d = n x t, kappa = II(d, d) / I(d, d) (1/mm).  Multiplied by a blend radius r
+  this is the dimensionless ``r_dk``: a rolling-ball fillet meeting a plane
+  gives exactly 1.
+"""
+
+import math
+
+import numpy as np
+import Part
+
+__all__ = ["seam_continuity", "shape_seams", "normal_curvature", "new_faces"]
+
+# Normals further apart than 1 degree anywhere: a sharp edge, curvature not compared.
+_SMOOTH_COS = math.cos(math.radians(1.0))
+
+
+def _vec(v):
+    return np.array((v.x, v.y, v.z), dtype=float)
+
+
+def normal_curvature(surface, u, v, direction, normal):
+    """Normal curvature of ``surface`` at (u, v) in the 3D tangent ``direction``.
+
+    ``normal`` (3,) is the oriented unit normal that gives the curvature its sign.
+    The direction is expressed in the (S_u, S_v) basis by least squares, then
+    kappa = II(w, w) / I(w, w) with the fundamental forms built from getDN.
+    """
+    su = _vec(surface.getDN(u, v, 1, 0))
+    sv = _vec(surface.getDN(u, v, 0, 1))
+    suu = _vec(surface.getDN(u, v, 2, 0))
+    suv = _vec(surface.getDN(u, v, 1, 1))
+    svv = _vec(surface.getDN(u, v, 0, 2))
+    basis = np.column_stack((su, sv))                      # (3, 2)
+    (a, b), *_ = np.linalg.lstsq(basis, direction, rcond=None)
+    first = a * a * su.dot(su) + 2 * a * b * su.dot(sv) + b * b * sv.dot(sv)
+    second = (a * a * suu.dot(normal) + 2 * a * b * suv.dot(normal)
+              + b * b * svv.dot(normal))
+    return second / first
+
+
+def _cross(a, b):
+    return np.array((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]))
+
+
+class _Projector:
+    """Orthogonal projection onto one face's surface along a seam.
+
+    The first point goes through OpenCASCADE's projection; later ones start
+    Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the previous
+    foot point (the seam is sampled in order), falling back to OpenCASCADE's
+    projection when Newton does not converge.  Each Surface.parameter call on a
+    large B-spline surface costs about a millisecond; a Newton step, a few
+    microseconds.
+    """
+
+    def __init__(self, face):
+        self.face = face
+        self.surface = face.Surface        # each access copies the geometry
+        self.uv = None
+
+    def _newton(self, x, u, v):
+        """Foot point by Gauss-Newton on |S(u, v) - x|^2 from (u, v), each step kept only
+        while the distance falls (so it ends at a minimum, never at a saddle).  The
+        sampled points lie on the surface, so the residual vanishes at the solution
+        and the iteration converges quadratically."""
+        s = self.surface
+
+        def residual(uu, vv):
+            return np.array(tuple(s.value(uu, vv))) - x
+
+        r = residual(u, v)
+        dist = r.dot(r)
+        for _ in range(30):
+            su = np.array(tuple(s.getDN(u, v, 1, 0)))
+            sv = np.array(tuple(s.getDN(u, v, 0, 1)))
+            h = np.array(((su.dot(su), su.dot(sv)), (su.dot(sv), sv.dot(sv))))
+            du, dv = np.linalg.solve(h, -np.array((r.dot(su), r.dot(sv))))
+            step = 1.0
+            while step > 1e-4:
+                r_new = residual(u + step * du, v + step * dv)
+                if r_new.dot(r_new) < dist:
+                    break
+                step *= 0.5
+            else:
+                break                                  # no descent left: at the minimum
+            u, v, r, dist = u + step * du, v + step * dv, r_new, r_new.dot(r_new)
+            if step * (abs(du) * np.linalg.norm(su) + abs(dv) * np.linalg.norm(sv)) < \
+                    1e-12 * (1.0 + np.linalg.norm(x)):
+                return u, v
+        # stopped without a tiny step: accept only a point that is (nearly) on the surface
+        if math.sqrt(dist) < 1e-9 * (1.0 + np.linalg.norm(x)):
+            return u, v
+        raise ArithmeticError("no convergence")
+
+    def _nearest_grid_point(self, x, count=16):
+        """(u, v) of the nearest of count x count points over the face's parameter box.
+
+        A start for Newton's method; far cheaper than OpenCASCADE's projection,
+        which builds a search grid of its own on every call."""
+        u0, u1, v0, v1 = self.face.ParameterRange
+        best, best_uv = None, None
+        for u in np.linspace(u0, u1, count):
+            for v in np.linspace(v0, v1, count):
+                p = self.surface.value(u, v)
+                d = (p.x - x[0]) ** 2 + (p.y - x[1]) ** 2 + (p.z - x[2]) ** 2
+                if best is None or d < best:
+                    best, best_uv = d, (u, v)
+        return best_uv
+
+    def foot(self, point):
+        """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``."""
+        x = np.array((point.x, point.y, point.z))
+        uv = None
+        if self.uv is not None:
+            try:
+                uv = self._newton(x, *self.uv)
+            except (ArithmeticError, np.linalg.LinAlgError):
+                uv = None
+        if uv is None:
+            try:
+                uv = self._newton(x, *self._nearest_grid_point(x))
+            except (ArithmeticError, np.linalg.LinAlgError):
+                uv = self.surface.parameter(point)
+        u, v = self.uv = uv
+        foot = np.array(tuple(self.surface.value(u, v)))
+        normal = np.array(tuple(self.face.normalAt(u, v)))
+        return u, v, foot, normal / np.linalg.norm(normal)
+
+
+def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
+    """Measure G0/G1/G2 continuity of ``face_a`` and ``face_b`` along ``edge``.
+
+    Parameters
+    ----------
+    edge : Part.Edge shared by both faces (any edge lying on both works).
+    face_a, face_b : Part.Face.
+    samples : int, number of points, placed at the midpoints of ``samples`` equal
+        parameter intervals (the end vertices are avoided: faces may legitimately
+        meet other faces there).
+    radius : float or None, scale for the dimensionless curvature jump.
+
+    Returns
+    -------
+    dict with ``gap`` (mm), ``angle`` (degrees), ``smooth`` (the normals agree
+    within 1 degree everywhere), ``dk`` (1/mm, max |kappa_a - kappa_b|), ``r_dk``
+    (radius * dk), ``dk_mean`` and the per-sample lists ``kappa_a``, ``kappa_b``
+    (1/mm) and ``points`` (x, y, z); the curvature entries are None / empty at a
+    sharp edge.
+    """
+    first, last = edge.ParameterRange
+    proj_a, proj_b = _Projector(face_a), _Projector(face_b)
+    surf_a, surf_b = proj_a.surface, proj_b.surface
+    gap = angle = dk = 0.0
+    smooth = True
+    kappa_a, kappa_b, points = [], [], []
+    for k in range(samples):
+        t = first + (last - first) * (k + 0.5) / samples
+        point = edge.valueAt(t)
+        tangent = _vec(edge.tangentAt(t))
+        ua, va, foot_a, n_a = proj_a.foot(point)
+        ub, vb, foot_b, n_b = proj_b.foot(point)
+        gap = max(gap, float(np.linalg.norm(foot_a - foot_b)))
+        angle = max(angle, math.degrees(math.atan2(np.linalg.norm(_cross(n_a, n_b)),
+                                                   float(n_a.dot(n_b)))))
+        if not smooth or float(n_a.dot(n_b)) < _SMOOTH_COS:
+            smooth = False                    # a sharp edge: no common tangent plane
+            continue
+        across = _cross(n_a, tangent)
+        across /= np.linalg.norm(across)
+        ka = normal_curvature(surf_a, ua, va, across, n_a)
+        kb = normal_curvature(surf_b, ub, vb, across, n_b)
+        kappa_a.append(float(ka))
+        kappa_b.append(float(kb))
+        points.append((point.x, point.y, point.z))
+        dk = max(dk, abs(ka - kb))
+    if not smooth:
+        dk = None
+        kappa_a, kappa_b, points = [], [], []
+    jumps = np.abs(np.array(kappa_a) - np.array(kappa_b))
+    return {
+        "gap": gap,
+        "angle": angle,
+        "smooth": smooth,
+        "dk": dk,
+        "dk_mean": float(jumps.mean()) if len(jumps) else None,
+        "r_dk": None if radius is None or dk is None else radius * dk,
+        "kappa_a": kappa_a,
+        "kappa_b": kappa_b,
+        "points": points,
+    }
+
+
+def shape_seams(shape, faces, samples=64, radius=None):
+    """Measure every edge where one of ``faces`` meets another face of ``shape``.
+
+    ``faces`` are faces of ``shape`` (e.g. the blend faces of a rounded solid).
+    Returns a list of dicts as from :func:`seam_continuity`, each with the extra
+    keys ``edge`` (Part.Edge) and ``faces`` (pair of face indices, 1-based like
+    FreeCAD's ``FaceN`` names).  ``smooth`` tells seams from sharp end edges.
+    """
+    all_faces = list(shape.Faces)
+
+    def index_of(face):
+        for i, candidate in enumerate(all_faces):
+            if candidate.isSame(face):
+                return i + 1
+        raise ValueError("face is not part of the shape")
+
+    results = []
+    done = set()
+    for face in faces:
+        for edge in face.Edges:
+            if edge.Degenerated or edge.hashCode() in done:
+                continue
+            done.add(edge.hashCode())
+            owners = shape.ancestorsOfType(edge, Part.Face)
+            distinct = []
+            for owner in owners:
+                if not any(owner.isSame(d) for d in distinct):
+                    distinct.append(owner)
+            if len(distinct) != 2:
+                continue                                   # a seam of a periodic face
+            result = seam_continuity(edge, distinct[0], distinct[1], samples, radius)
+            result["edge"] = edge
+            result["faces"] = (index_of(distinct[0]), index_of(distinct[1]))
+            results.append(result)
+    return results
+
+
+def interior_point(face):
+    """A point of ``face`` inside its trimmed domain (FreeCAD.Vector)."""
+    u0, u1, v0, v1 = face.ParameterRange
+    for fu in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
+        for fv in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
+            u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
+            if face.isPartOfDomain(u, v):
+                return face.Surface.value(u, v)
+    raise LookupError("no interior point found")
+
+
+def new_faces(original, result):
+    """Faces of ``result`` that lie on no face surface of ``original`` (the blends).
+
+    Works for any operation (ours, Part Fillet): a face is new when a point inside
+    it is off every original face's surface.
+    """
+    out = []
+    for face in result.Faces:
+        probe = interior_point(face)
+        if all(old.Surface.value(*old.Surface.parameter(probe)).distanceToPoint(probe) > 1e-6
+               for old in original.Faces):
+            out.append(face)
+    return out
