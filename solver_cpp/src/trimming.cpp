@@ -110,6 +110,10 @@ bool piece(const Seg& s, const double lo[2], const double hi[2], Point& p0, Poin
     return p0 != p1;
 }
 
+bool strictly_inside(const Point& p, const double lo[2], const double hi[2]) {
+    return lo[0] < p.x() && p.x() < hi[0] && lo[1] < p.y() && p.y() < hi[1];
+}
+
 // Does s pass through the open box? A segment inside the closed box either
 // runs along one side or has its relative interior in the open box, so the
 // midpoint of the clipped part decides.
@@ -524,15 +528,16 @@ private:
             double t0, t1;
             if (!piece(s, lo, hi, p0, p1, t0, t1)) continue;
             pieces.push_back({{p0.x(), p0.y()}, {p1.x(), p1.y()}});
-            // Where a loop leaves the cell the number of crossings changes.
+            // Where a loop reaches the cell's sides the number of crossings changes.
+            const bool inner0 = strictly_inside(p0, lo, hi), inner1 = strictly_inside(p1, lo, hi);
             for (int k = 0; k < 2; ++k) {
-                if (t0 != 0.0) breaks[k].push_back(k ? p0.y() : p0.x());
-                if (t1 != 1.0) breaks[k].push_back(k ? p1.y() : p1.x());
+                if (!inner0) breaks[k].push_back(k ? p0.y() : p0.x());
+                if (!inner1) breaks[k].push_back(k ? p1.y() : p1.x());
             }
             const double a[2] = {s.a.x(), s.a.y()}, b[2] = {s.b.x(), s.b.y()};
             for (int k = 0; k < 2; ++k)
                 if (a[k] == b[k]) breaks[k].push_back(a[k]);
-            if (t0 != 0.0) continue;
+            if (t0 != 0.0 || !inner0) continue;
             // s.a is a vertex in the cell. A corner only needs a break; where
             // a smoothly curved loop runs steeply against x_k, or turns back,
             // the inside length of the lines is (nearly) singular in x_k.
