@@ -17,6 +17,8 @@ __version__ = "0.1.0"
 _EXPORTS = {
     # the solver facade over the compiled core (shared/API.md §1)
     "solver": (".solver", None),
+    # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
+    "trimmed_patch": (".geometry.trim", "trimmed_patch"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
 }

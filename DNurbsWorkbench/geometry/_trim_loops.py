@@ -20,6 +20,8 @@ from .. import convert
 from .._convert_curve2d import reverse_arrays
 from ._trim_errors import TrimError, loop_name
 
+_CURVE_BASE = type(Part.Line()).__mro__[1]  # Part.Curve, the base of 3D curves (not exported)
+
 
 def loop_pieces(loops, gap):
     """Every loop as a list of chained pieces.
@@ -70,7 +72,7 @@ def piece_of(curve, name):
             arrays = convert.curve2d_arrays(curve, periodic_ok=False)
         elif isinstance(curve, solver.Curve):
             arrays = _planar(curve, name)
-        elif isinstance(curve, (Part.Shape, Part.Curve)):
+        elif isinstance(curve, (Part.Shape, _CURVE_BASE)):
             raise TrimError(f"{name}: {type(curve).__name__} is a 3D curve or shape; loops live in "
                             "the parameter plane (Part.Geom2d curves), or map a sketch onto it with "
                             "sketch_loops()")

@@ -9,6 +9,19 @@ elements wholly inside, adaptive for elements a loop cuts. A control point
 whose basis function is zero on all the material has no mass and no stiffness:
 it is held where it is (p = G q + q0, eq. 21), which keeps the system well
 posed and leaves it out of the unknowns.
+
+Beyond the paper, the outside part of each cut element gets a faint
+"ghost" material, ``ghost`` (default 1e-6) times the real densities (the
+ghost penalty of cut finite elements). Without it, a control point whose basis
+function meets only a thin sliver of material (cubic basis functions vanish to
+third order at the edge of their support) has almost no stiffness: measured on
+an 8 x 8 bicubic annulus of size 1 pulled by a spring, such control points
+settled 1400-2900 away from the patch, the surface outside the trim folded,
+OpenCASCADE reported the face's area as -1.16 (true 0.207) and its mesher ran
+for minutes. With a ghost of 1e-8 or 1e-6 they stay within 4 and 3, the area
+is right, the energy gains 1e-6 of the outside part's, the inside moves by
+about 1e-4 near the slivers only, and control points whose support lies wholly
+outside (no cut element) are still held and take no part.
 """
 
 import numpy as np
@@ -20,6 +33,7 @@ from ._trim_loops import loop_pieces, reversed_loop
 
 LEAF_RULES = ("slices", "points", "triangles")
 DEFAULT_DEPTH = 1
+DEFAULT_GHOST = 1e-6
 RELATIVE_TOLERANCE = 1e-7  # default polygon deflection, relative to the parameter domain
 GAP_FACTOR = 10.0          # loop gaps allowed, in deflections
 
@@ -47,6 +61,9 @@ class TrimmedModel:
     quadrature : (int, int), optional
         Gauss points per direction in every cell (default degree + 2, the
         solver's default).
+    ghost : float
+        Density of the outside part of cut elements, relative to the material
+        (default 1e-6; 0 is the paper's exact zero, see the module docstring).
     threads : int
 
     Attributes
@@ -61,7 +78,7 @@ class TrimmedModel:
     """
 
     def __init__(self, model, loops, tolerance=None, depth=DEFAULT_DEPTH, leaf="slices",
-                 quadrature=None, threads=1, extra_depth=4):
+                 quadrature=None, ghost=DEFAULT_GHOST, threads=1, extra_depth=4):
         from .. import solver
 
         if not isinstance(model, solver.Surface):
@@ -84,6 +101,9 @@ class TrimmedModel:
         self.nq = tuple(quadrature) if quadrature is not None else (model.degree_u + 2,
                                                                      model.degree_v + 2)
         self.depth, self.leaf = int(depth), leaf
+        self.ghost = float(ghost)
+        if not (np.isfinite(self.ghost) and 0.0 <= self.ghost < 1.0):
+            raise TrimError(f"ghost: must be in [0, 1) (got {ghost!r})")
         degree = 2 * (model.degree_u + model.degree_v)  # of N_i N_j on a non-rational element
         self.boxes = element_boxes(model)
         self.rules = self.region.rules(self.boxes.reshape(-1, 4), list(self.nq), self.depth, leaf,
@@ -113,7 +133,7 @@ class TrimmedModel:
                 "elements_inside": int(np.sum(self.status > 0)),
                 "quadrature_points": int(sum(len(w) for w in weights)),
                 "area": float(self.area), "quadrature_area": float(sum(w.sum() for w in weights)),
-                "polygon_vertices": [len(p) for p in self.polygons],
+                "polygon_vertices": [len(p) for p in self.polygons], "ghost": self.ghost,
                 "active_control_points": int(len(self.active)),
                 "outside_control_points": int(len(self.outside))}
 
@@ -131,31 +151,66 @@ class TrimmedModel:
         return c
 
     def simulation(self, material=None, constraints=None, weights="frozen", **options):
-        """A ``dn.solver.Simulation`` of the trimmed patch: the element rules set,
-        the outside control points held (``constraints`` must come from
-        ``self.constraints()``)."""
+        """A ``dn.solver.Simulation`` of the trimmed patch: the element rules and
+        densities set, the outside control points held (``constraints`` must come
+        from ``self.constraints()``)."""
         from .. import solver
 
+        if material is None:
+            material = solver.Material()
         if constraints is None:
             constraints = self.constraints(weights)
         sim = solver.Simulation(self.model, material, constraints, weights=weights,
                                 quadrature=list(self.nq), **options)
-        self.apply(sim)
+        self.apply(sim, material)
         return sim
 
-    def apply(self, sim, model=0):
-        """Set the trimmed rules on the elements of ``sim`` (built with quadrature ``self.nq``)."""
+    def apply(self, sim, material, model=0):
+        """Set the trimmed rules (and ghost densities) on the elements of ``sim``,
+        built with quadrature ``self.nq`` and ``material``. A later
+        ``sim.set_material`` does not rescale the per-point densities of cut elements."""
         boxes = sim.elements(model)
         if boxes.shape != self.boxes.shape or not np.allclose(boxes, self.boxes, rtol=0, atol=1e-12):
             raise RuntimeError("trim: the simulation's elements differ from the model's spans")
+        densities = material_densities(material)
         for e, (points, weights, status, *_counts) in enumerate(self.rules):
-            if status <= 0:  # wholly inside: the solver's own Gauss rule is the same
+            if status > 0:  # wholly inside: the solver's own Gauss rule is the same
+                continue
+            if status < 0 or self.ghost == 0.0:
                 sim.set_quadrature(e, points, weights, model=model)
+                continue
+            ghost_points, ghost_weights = gauss_rule(self.boxes[e], self.nq)
+            sim.set_quadrature(e, np.vstack([points, ghost_points]),
+                               np.concatenate([weights, ghost_weights]), model=model)
+            sim.set_density(e, np.vstack([np.tile(densities, (len(weights), 1)),
+                                          np.tile(self.ghost * densities, (len(ghost_weights), 1))]),
+                            model=model)
 
     # -- output
     def face(self, model=None):
         """The valid trimmed ``Part.Face`` of ``model`` (default: this one's geometry)."""
         return trimmed_face((model or self.model).to_part(), self.loops)
+
+
+def material_densities(material):
+    """(7,) densities of a surface material in the solver's sample order: mass,
+    damping, tension u, v, rigidity uu, uv, vv."""
+    def expand(value, count):
+        return [value] * count if np.isscalar(value) else list(value)
+
+    return np.array([material.mass, material.damping] + expand(material.tension, 2)
+                    + expand(material.rigidity, 3), dtype=float)
+
+
+def gauss_rule(box, nq):
+    """Tensor Gauss-Legendre rule (points (k, 2), weights (k,)) of an element box (2, 2)."""
+    (a, c), (b, d) = box
+    x, wx = np.polynomial.legendre.leggauss(nq[0])
+    y, wy = np.polynomial.legendre.leggauss(nq[1])
+    u, v = a + 0.5 * (b - a) * (x + 1.0), c + 0.5 * (d - c) * (y + 1.0)
+    points = np.array([[ui, vj] for ui in u for vj in v])
+    weights = np.outer(0.5 * (b - a) * wx, 0.5 * (d - c) * wy).ravel()
+    return points, weights
 
 
 def oriented_loops(loops, deflection):

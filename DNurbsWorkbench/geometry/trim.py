@@ -15,7 +15,7 @@ existing face (``face_loops``) or a sketch mapped onto the domain
 import numpy as np
 
 from ._trim_errors import TrimError
-from ._trim_model import DEFAULT_DEPTH, TrimmedModel
+from ._trim_model import DEFAULT_DEPTH, DEFAULT_GHOST, TrimmedModel
 from ._trim_sketch import face_loops, sketch_loops
 
 __all__ = ["trimmed_patch", "trimmed_model", "TrimmedModel", "TrimError", "face_loops",
@@ -63,7 +63,7 @@ def trimmed_model(surface, loops=None, **options):
 def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, force=None,
                   material=None, weights="frozen", steps=None, dt=0.01, relax_tolerance=1e-9,
                   max_steps=100000, tolerance=None, depth=DEFAULT_DEPTH, leaf="slices",
-                  quadrature=None, threads=1, report=False):
+                  quadrature=None, ghost=DEFAULT_GHOST, threads=1, report=False):
     """The trimmed (and, with forces, deformed) D-NURBS patch as a valid ``Part.Face``.
 
     Parameters
@@ -89,7 +89,7 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
         Simulate this many time steps of ``dt`` from rest (the paper's dynamic
         deformation) instead of relaxing to static equilibrium.
     relax_tolerance, max_steps : relaxation to equilibrium.
-    tolerance, depth, leaf, quadrature, threads : trimming options (``TrimmedModel``).
+    tolerance, depth, leaf, quadrature, ghost, threads : trimming options (``TrimmedModel``).
     report : bool
         Also return a dict: the trimming statistics, the solver's report,
         ``energy`` (the simulation's energies) and the final ``model``.
@@ -101,7 +101,7 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
     from .. import solver
 
     trim = trimmed_model(surface, loops, tolerance=tolerance, depth=depth, leaf=leaf,
-                         quadrature=quadrature, threads=threads)
+                         quadrature=quadrature, ghost=ghost, threads=threads)
     info = {"trim": trim.statistics()}
     springs = list(springs)
     deform = bool(springs) or force is not None or steps is not None or constraints is not None
