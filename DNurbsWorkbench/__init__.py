@@ -21,6 +21,7 @@ _EXPORTS = {
     "trimmed_patch": (".geometry.trim", "trimmed_patch"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeTrimmedPatch": (".features.trimmed_patch", "makeTrimmedPatch"),
 }
 
 __all__ = sorted(_EXPORTS)

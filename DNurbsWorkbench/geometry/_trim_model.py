@@ -150,6 +150,17 @@ class TrimmedModel:
                 hold_weights(c, self.model, self.outside)
         return c
 
+    def hold_loops(self, constraints, loops="outer"):
+        """Add point constraints that keep the surface where it is along the
+        loops ("outer" or "all"), about three per element side they cross: the
+        trimmed edge stays, the inside deforms. Linear while weights are frozen."""
+        chosen = self.polygons[:1] if loops == "outer" else self.polygons
+        spacing = min(float(np.min(self.boxes[:, 1] - self.boxes[:, 0])), 1e300) / 3.0
+        for polygon in chosen:
+            for u, v in resampled(polygon, spacing):
+                constraints.point(u, v, self.model.evaluate(u, v))
+        return constraints
+
     def simulation(self, material=None, constraints=None, weights="frozen", **options):
         """A ``dn.solver.Simulation`` of the trimmed patch: the element rules and
         densities set, the outside control points held (``constraints`` must come
@@ -190,6 +201,16 @@ class TrimmedModel:
     def face(self, model=None):
         """The valid trimmed ``Part.Face`` of ``model`` (default: this one's geometry)."""
         return trimmed_face((model or self.model).to_part(), self.loops)
+
+
+def resampled(polygon, spacing):
+    """Points (k, 2) along a closed polygon, about ``spacing`` apart (arc length)."""
+    closed = np.vstack([polygon, polygon[:1]])
+    lengths = np.hypot(*np.diff(closed, axis=0).T)
+    arc = np.concatenate([[0.0], np.cumsum(lengths)])
+    count = max(8, int(np.ceil(arc[-1] / spacing)))
+    at = np.linspace(0.0, arc[-1], count, endpoint=False)
+    return np.column_stack([np.interp(at, arc, closed[:, 0]), np.interp(at, arc, closed[:, 1])])
 
 
 def material_densities(material):

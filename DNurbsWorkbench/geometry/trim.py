@@ -60,10 +60,10 @@ def trimmed_model(surface, loops=None, **options):
     return TrimmedModel(model, loops, **options)
 
 
-def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, force=None,
+def trimmed_patch(surface, loops=None, springs=(), fix=(), hold=None, constraints=None, force=None,
                   material=None, weights="frozen", steps=None, dt=0.01, relax_tolerance=1e-9,
                   max_steps=100000, tolerance=None, depth=DEFAULT_DEPTH, leaf="slices",
-                  quadrature=None, ghost=DEFAULT_GHOST, threads=1, report=False):
+                  quadrature=None, ghost=DEFAULT_GHOST, threads=1, relax=None, report=False):
     """The trimmed (and, with forces, deformed) D-NURBS patch as a valid ``Part.Face``.
 
     Parameters
@@ -77,6 +77,9 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
         Hookean springs from material points inside the trim to targets (eq. 19).
     fix : list of int
         Control points (flat, row-major ``i * nv + j``) to hold where they are.
+    hold : None, "outer" or "all"
+        Keep the surface where it is along the outer loop (or every loop): point
+        constraints about three per element side the loop crosses.
     constraints : callable, optional
         ``constraints(c)`` may add any constraint to the ``dn.solver.Constraints``
         ``c`` (points, normals, linear rows) before the simulation is built.
@@ -90,6 +93,9 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
         deformation) instead of relaxing to static equilibrium.
     relax_tolerance, max_steps : relaxation to equilibrium.
     tolerance, depth, leaf, quadrature, ghost, threads : trimming options (``TrimmedModel``).
+    relax : bool, optional
+        Simulate even without loads or constraints (the energy of eq. (15) is not
+        measured from the input shape); default: only when something acts.
     report : bool
         Also return a dict: the trimming statistics, the solver's report,
         ``energy`` (the simulation's energies) and the final ``model``.
@@ -104,7 +110,9 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
                          quadrature=quadrature, ghost=ghost, threads=threads)
     info = {"trim": trim.statistics()}
     springs = list(springs)
-    deform = bool(springs) or force is not None or steps is not None or constraints is not None
+    deform = relax if relax is not None else (
+        bool(springs) or force is not None or steps is not None or constraints is not None
+        or hold is not None or len(fix) > 0)
     model = trim.model
     if deform:
         if material is None:
@@ -112,6 +120,10 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
         c = trim.constraints(weights)
         if len(fix):
             c.fix(np.asarray(fix, dtype=int))
+        if hold is not None:
+            if hold not in ("outer", "all"):
+                raise TrimError(f"hold: must be None, 'outer' or 'all' (got {hold!r})")
+            trim.hold_loops(c, hold)
         if constraints is not None:
             constraints(c)
         sim = trim.simulation(material, c, weights=weights, dt=dt, threads=threads)
@@ -121,7 +133,11 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), constraints=None, for
         if force is not None:
             sim.add_force(force)
         if steps is None:
-            info["solver"] = sim.relax(tol=relax_tolerance, max_steps=max_steps)
+            try:
+                info["solver"] = sim.relax(tol=relax_tolerance, max_steps=max_steps)
+            except RuntimeError as error:
+                raise TrimError(f"the trimmed patch has no equilibrium ({error}); hold a loop or "
+                                "control points, or add springs") from None
             if not info["solver"]["converged"]:
                 raise TrimError(f"no equilibrium after {info['solver']['steps']} steps (residual "
                                 f"{info['solver']['residual']:.3g}); hold more control points or "

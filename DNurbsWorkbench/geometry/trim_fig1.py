@@ -21,6 +21,9 @@ from .trim import TrimmedModel, surface_model
 #: steps of dt after which a snapshot is taken (0: the rest shape)
 SNAPSHOTS = (0, 2, 5, 10, 20, 40, 80)
 DT = 0.05
+# A sheet that resists bending more than stretching (a thin plate), per unit
+# parameter area; the springs' stiffness is relative to these.
+MATERIAL = {"mass": 1.0, "damping": 2.0, "tension": (0.02, 0.02), "rigidity": (1.0, 1.0, 1.0)}
 
 
 def flat_patch(poles_per_side, size, knots_per_side):
@@ -101,8 +104,7 @@ def run(setup, snapshots=SNAPSHOTS, dt=DT, **trim_options):
     trim = TrimmedModel(model, loops, **trim_options)
     constraints = trim.constraints()
     constraints.fix(np.asarray(held, dtype=int))
-    material = solver.Material(mass=1.0, damping=2.0, tension=(1.0, 1.0),
-                               rigidity=(0.05, 0.05, 0.05))
+    material = solver.Material(**MATERIAL)
     sim = trim.simulation(material, constraints, dt=dt)
     trim.require_inside(u, v, "the spring")
     sim.add_spring(u, v, target, stiffness)
@@ -115,7 +117,8 @@ def run(setup, snapshots=SNAPSHOTS, dt=DT, **trim_options):
         energies.append(sim.energy())
     gap = float(np.linalg.norm(sim.model.evaluate(u, v) - np.asarray(target)))
     return {"faces": faces, "steps": list(snapshots), "energy": energies,
-            "trim": trim.statistics(), "spring_gap": gap}
+            "trim": trim.statistics(), "spring_gap": gap, "spring_point": (u, v),
+            "spring_target": tuple(target), "model": sim.model, "trimmed": trim}
 
 
 def triangle(**options):

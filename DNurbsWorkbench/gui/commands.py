@@ -13,6 +13,7 @@ import importlib
 # (command id, module, class), in toolbar and menu order.
 COMMANDS = (
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_TrimmedPatch", "DNurbsWorkbench.gui.trim_command", "CommandDNurbsTrimmedPatch"),
 )
 
 
