@@ -132,6 +132,9 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), hold=None, constraint
             sim.add_spring(u, v, target, stiffness)
         if force is not None:
             sim.add_force(force)
+        if steps is None and not (springs or len(fix) or hold is not None or constraints is not None):
+            raise TrimError("nothing holds the patch: hold a loop (hold='outer'), fix control "
+                            "points or add springs (eq. (15) has no minimum for a free patch)")
         if steps is None:
             try:
                 info["solver"] = sim.relax(tol=relax_tolerance, max_steps=max_steps)
@@ -140,8 +143,9 @@ def trimmed_patch(surface, loops=None, springs=(), fix=(), hold=None, constraint
                                 "control points, or add springs") from None
             if not info["solver"]["converged"]:
                 raise TrimError(f"no equilibrium after {info['solver']['steps']} steps (residual "
-                                f"{info['solver']['residual']:.3g}); hold more control points or "
-                                "add springs")
+                                f"{info['solver']['residual']:.3g}, tolerance {relax_tolerance:g}); "
+                                "raise the tolerance or max_steps, hold more of the patch, or "
+                                "freeze the weights")
         else:
             info["solver"] = sim.step(int(steps))
         info["energy"] = sim.energy()

@@ -144,6 +144,7 @@ struct TrimRegion::Impl {
 
     void build(const std::vector<Eigen::MatrixXd>& input, const Eigen::Matrix2d& domain, double tol);
     void read_loops(const std::vector<Eigen::MatrixXd>& input, const Eigen::Matrix2d& domain, double tol);
+    void make_segments();
     void orient();
     void check_crossings() const;
     void check_nesting() const;
@@ -200,6 +201,10 @@ void TrimRegion::Impl::orient() {
         if ((a > 0) != (i == 0)) std::reverse(loops[i].begin(), loops[i].end());
         area += i == 0 ? std::abs(a) : -std::abs(a);
     }
+    make_segments();
+}
+
+void TrimRegion::Impl::make_segments() {
     segs.clear();
     for (size_t i = 0; i < loops.size(); ++i) {
         const auto& L = loops[i];
@@ -380,8 +385,9 @@ std::vector<int> TrimRegion::Impl::candidates(const double lo[2], const double h
 
 void TrimRegion::Impl::build(const std::vector<Eigen::MatrixXd>& input, const Eigen::Matrix2d& domain, double tol) {
     read_loops(input, domain, tol);
+    make_segments();
+    check_crossings();  // before orient(): a loop crossing itself may have no net area
     orient();
-    check_crossings();
     check_nesting();
     build_grid();
 }

@@ -147,6 +147,11 @@ class TestFailures(TrimmedPatchTestCase):
         obj.SpringTarget, obj.SpringStiffness = [FreeCAD.Vector(50, 50, 10)], [10.0]
         self.assert_fails_with(obj, "spring 1 at (u=2, v=2) lies outside the trimmed patch")
 
+    def test_a_free_patch_without_springs(self):
+        obj = dn.makeTrimmedPatch(self.patch, self.annulus())
+        obj.HoldLoops = "Free"
+        self.assert_fails_with(obj, "nothing holds the patch")
+
     def test_bad_properties(self):
         obj = dn.makeTrimmedPatch(self.patch, self.annulus())
         obj.FixedControlPoints = [3, 99]

@@ -117,6 +117,18 @@ class TrimmedFaceTest(unittest.TestCase):
         # the circle becomes a circle of radius 0.2 x 4 in (u, v): the map has equal scales
         self.check_face(face, (0.8 * 0.7 - math.pi * 0.2 ** 2) * unit, holes=1)
 
+    def test_a_periodic_surface_trimmed_inside_one_period(self):
+        cylinder = Part.makeCylinder(10.0, 40.0).Faces[0]
+        window = np.array([[1.0, 5.0], [3.0, 5.0], [3.0, 30.0], [1.0, 30.0]])
+        face = dn.trimmed_patch(cylinder, [window])
+        self.assertTrue(face.isValid())
+        # u is the NURBS circle's parameter, not the angle: the window spans a bit less
+        # than 2 rad of the 10 mm radius, 25 mm high
+        self.assertLess(abs(face.Area - 2.0 * 10.0 * 25.0) / 500.0, 0.02)
+        for u, v in ((1.2, 6.0), (2.9, 29.0)):
+            point = face.Surface.value(u, v)
+            self.assertAlmostEqual(math.hypot(point.x, point.y), 10.0, places=9)
+
     def test_deformed_trimmed_patch_stays_valid(self):
         center, r_out, r_in = ANNULUS
         nv = 7
@@ -177,6 +189,9 @@ class TrimErrorTest(unittest.TestCase):
     def test_springs_outside_the_trim(self):
         self.refused([circle2d((2, 2), 1.0)], "spring 1 at (u=0.2, v=0.2) lies outside the trimmed patch",
                      springs=[(0.2, 0.2, (0, 0, 10), 1.0)])
+
+    def test_nothing_holds_the_patch(self):
+        self.refused([circle2d((2, 2), 1.0)], "nothing holds the patch", force=(0, 0, -1))
 
     def test_surface_argument(self):
         with self.assertRaises(trim.TrimError) as caught:
