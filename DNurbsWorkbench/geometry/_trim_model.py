@@ -155,7 +155,7 @@ class TrimmedModel:
         loops ("outer" or "all"), about three per element side they cross: the
         trimmed edge stays, the inside deforms. Linear while weights are frozen."""
         chosen = self.polygons[:1] if loops == "outer" else self.polygons
-        spacing = min(float(np.min(self.boxes[:, 1] - self.boxes[:, 0])), 1e300) / 3.0
+        spacing = float(np.min(self.boxes[:, 1] - self.boxes[:, 0])) / 3.0  # smallest element side
         for polygon in chosen:
             for u, v in resampled(polygon, spacing):
                 constraints.point(u, v, self.model.evaluate(u, v))

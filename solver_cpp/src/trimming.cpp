@@ -143,6 +143,11 @@ struct TrimRegion::Impl {
     std::vector<signed char> center_side;
 
     void build(const std::vector<Eigen::MatrixXd>& input, const Eigen::Matrix2d& domain, double tol);
+    std::string domain_text() const {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "[%.9g, %.9g] x [%.9g, %.9g]", dom_lo[0], dom_hi[0], dom_lo[1], dom_hi[1]);
+        return buf;
+    }
     void read_loops(const std::vector<Eigen::MatrixXd>& input, const Eigen::Matrix2d& domain, double tol);
     void make_segments();
     void orient();
@@ -184,9 +189,7 @@ void TrimRegion::Impl::read_loops(const std::vector<Eigen::MatrixXd>& input, con
         for (const Point& p : pts)
             require(p.x() >= dom_lo[0] - tol && p.x() <= dom_hi[0] + tol && p.y() >= dom_lo[1] - tol &&
                         p.y() <= dom_hi[1] + tol,
-                    "trim: " + name + " leaves the parameter domain [" + std::to_string(dom_lo[0]) + ", " +
-                        std::to_string(dom_hi[0]) + "] x [" + std::to_string(dom_lo[1]) + ", " +
-                        std::to_string(dom_hi[1]) + "] at " + at(p));
+                    "trim: " + name + " leaves the parameter domain " + domain_text() + " at " + at(p));
         loops.push_back(std::move(pts));
     }
 }

@@ -164,7 +164,7 @@ class TrimErrorTest(unittest.TestCase):
 
     def test_loops_that_leave_the_domain(self):
         message = self.refused([circle2d((2, 2), 2.3)], "the outer loop leaves the parameter domain")
-        self.assertIn("[0.000000, 4.000000]", message)
+        self.assertIn("[0, 4] x [0, 4] at (4.3, 2)", message)
         self.refused([circle2d((2, 2), 1.9), circle2d((2, 4.2), 0.4)], "hole 1")
 
     def test_loops_that_are_not_closed(self):
