@@ -23,6 +23,7 @@ _EXPORTS = {
     "sweep": (".geometry.sweep", "sweep"),
     "swing": (".geometry.swing", "swing"),
     "morph": (".geometry.morph", "morph"),
+    "trimmed_patch": (".geometry.trim", "trimmed_patch"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
     "makeRound": (".features.round", "makeRound"),
@@ -30,6 +31,7 @@ _EXPORTS = {
     "makeSwing": (".features.swing", "makeSwing"),
     "makeFit": (".features.fit", "makeFit"),
     "makeMorph": (".features.morph", "makeMorph"),
+    "makeTrimmedPatch": (".features.trimmed_patch", "makeTrimmedPatch"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -19,6 +19,7 @@ COMMANDS = (
     ("DNurbs_Fit", "DNurbsWorkbench.gui.fit_command", "CommandDNurbsFit"),
     ("DNurbs_Morph", "DNurbsWorkbench.gui.morph_command", "CommandDNurbsMorph"),
     ("DNurbs_MorphAnimate", "DNurbsWorkbench.gui.morph_animate", "CommandDNurbsMorphAnimate"),
+    ("DNurbs_TrimmedPatch", "DNurbsWorkbench.gui.trim_command", "CommandDNurbsTrimmedPatch"),
 )
 
 

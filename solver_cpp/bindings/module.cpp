@@ -19,6 +19,7 @@ namespace py = pybind11;
 using namespace dnurbs;
 
 void register_spatial(py::module_& m);  // bindings/spatial.cpp
+void register_trimming(py::module_& m);  // bindings/trimming.cpp
 
 namespace {
 
@@ -94,6 +95,7 @@ PYBIND11_MODULE(_dnurbs, m) {
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     m.attr("ABI_VERSION") = 1;
     register_spatial(m);
+    register_trimming(m);
     py::register_exception_translator([](std::exception_ptr ep) {
         try {
             if (ep) std::rethrow_exception(ep);
