@@ -933,6 +933,17 @@ class Simulation:
         wts = np.array(weights, dtype=float).ravel()
         self._sim.set_element_rule(model, element, pts, wts)
 
+    def set_quadratures(self, rules, model=0):
+        """Replace several elements' rules at once: rules is a list of
+        (element, points (k, dim), weights (k,)); the matrices are re-formed once."""
+        m = self._models_in[model]
+        elements, pts, wts = [], [], []
+        for e, points, weights in rules:
+            elements.append(int(e))
+            pts.append(np.array(points, dtype=float).reshape(-1, m.dim))
+            wts.append(np.array(weights, dtype=float).ravel())
+        self._sim.set_element_rules(model, elements, pts, wts)
+
     def set_density(self, element, samples, model=0):
         """Densities at one element's quadrature points: (k, kinds) with kinds
         mass, damping, tension per parameter, rigidity per second derivative."""

@@ -319,6 +319,7 @@ PYBIND11_MODULE(_dnurbs, m) {
         .def("element_rule", &Simulation::element_rule, "(points (k, dim), weights (k,)) of the element's quadrature")
         .def("set_element_rule", &Simulation::set_element_rule)
         .def("set_element_density", &Simulation::set_element_density)
+        .def("set_element_rules", &Simulation::set_element_rules)
         .def("set_force", &Simulation::set_force)
         .def("set_pressure", &Simulation::set_pressure)
         .def("step", [](Simulation& s, int n) {

@@ -255,6 +255,17 @@ void Simulation::set_element_rule(int k, int e, const Eigen::MatrixXd& points, c
     rebuild_physics();
 }
 
+void Simulation::set_element_rules(int k, const std::vector<int>& elements, const std::vector<Eigen::MatrixXd>& points,
+                                   const std::vector<Eigen::VectorXd>& weights) {
+    require(elements.size() == points.size() && points.size() == weights.size(),
+            "quadrature: elements, points and weights lists differ in length");
+    for (size_t i = 0; i < elements.size(); ++i) {
+        require(elements[i] >= 0 && elements[i] < element_count(k), "element: index out of range");
+        patches_[size_t(k)].elements.set_rule(patches_[size_t(k)].model, elements[i], points[i], weights[i]);
+    }
+    rebuild_physics();
+}
+
 void Simulation::set_element_density(int k, int e, const Eigen::MatrixXd& samples) {
     require(e >= 0 && e < element_count(k), "element: index out of range");
     patches_[size_t(k)].elements.set_density(e, samples, patches_[size_t(k)].model.dim());
@@ -803,6 +814,7 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         return m;
     };
     double Pi = merit();
+    std::vector<double> history;
     for (int it = 0; it < max_steps; ++it) {
         refresh_physics();
         const Eigen::VectorXd F = loads();
@@ -900,6 +912,10 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
             p_ = p_save;
             break;
         }
+        // Weights can slide for ever along a valley where Π barely changes:
+        // stop when fifty iterations together gained nothing measurable.
+        history.push_back(Pi);
+        if (history.size() > 50 && history[history.size() - 51] - Pi <= 1e-13 * (std::abs(Pi) + 1.0)) break;
         tau = taken >= 0.99 ? std::min(tau * 4.0, 1e12 * set_.dt) : std::max(tau * 0.5, 1e-6 * set_.dt);
     }
     return rep;

@@ -104,6 +104,9 @@ public:
     std::pair<Eigen::MatrixXd, Eigen::VectorXd> element_rule(int patch, int e) const;
     void set_element_rule(int patch, int e, const Eigen::MatrixXd& points, const Eigen::VectorXd& weights);
     void set_element_density(int patch, int e, const Eigen::MatrixXd& samples);
+    // Many rules at once (the physics is rebuilt once).
+    void set_element_rules(int patch, const std::vector<int>& elements, const std::vector<Eigen::MatrixXd>& points,
+                           const std::vector<Eigen::VectorXd>& weights);
     void set_pressure(double P);
 
     StepReport step(int n);
