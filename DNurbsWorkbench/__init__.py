@@ -19,6 +19,7 @@ _EXPORTS = {
     "solver": (".solver", None),
     # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
     "round_edges": (".geometry.round_edges", "round_edges"),
+    "ffd": (".geometry.ffd", "ffd"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
     "makeRound": (".features.round", "makeRound"),

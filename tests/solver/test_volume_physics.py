@@ -16,7 +16,7 @@ import scipy.linalg
 
 import DNurbsWorkbench.solver as S
 from tests.solver.models import open_knots
-from tests.solver.test_volume_geometry import DERIVATIVE_ORDERS, wavy_volume
+from tests.solver.test_volume_geometry import wavy_volume
 
 TENSION_NAMES = ("u", "v", "w")
 RIGIDITY_NAMES = ("uu", "uv", "uw", "vv", "vw", "ww")
