@@ -23,6 +23,7 @@ _EXPORTS = {
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
     "makeRound": (".features.round", "makeRound"),
+    "makeFFD": (".features.ffd", "makeFFD"),
 }
 
 __all__ = sorted(_EXPORTS)

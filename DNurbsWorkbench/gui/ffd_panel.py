@@ -1,0 +1,248 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Task panel of the free-form deformation feature: lattice, held faces, springs,
+material; Preview recomputes.
+
+While the panel is open the base is shown: clicking a point of it in the 3D view
+adds a spring there (its target starts a fifth of the base's height above; edit
+it in the table). The panel works inside one document transaction (the creating
+command's, or its own): Preview and OK write the changed properties through
+FreeCADGui.doCommand (recorded in macros) and recompute; OK commits, Cancel
+aborts, which restores the feature as it was (or removes a feature the command
+has just created).
+"""
+
+import FreeCAD
+import FreeCADGui
+from PySide2 import QtWidgets
+
+from ..features.ffd import AXES, FACES, RIGIDITIES, TENSIONS
+from .feature_command import object_source
+from .messages import show_error
+from .sculpt_panel import python_literal
+
+TITLE = "Free-form deformation"
+SPRING_COLUMNS = ("point x", "point y", "point z", "target x", "target y", "target z", "stiffness")
+DEFAULT_STIFFNESS = 100.0
+MATERIAL = (("Mass", "Mass density (mu)"), ("Damping", "Damping (gamma)")) + tuple(
+    (name, "Tension along %s" % axis) for name, axis in zip(TENSIONS, "xyz")) + tuple(
+    (name, "Rigidity %s" % pair) for name, pair in zip(RIGIDITIES, ("xx", "xy", "xz", "yy", "yz", "zz")))
+
+
+class _PointPicker:
+    """Selection observer: a click on the base adds a spring at the picked point."""
+
+    def __init__(self, panel):
+        self.panel = panel
+
+    def addSelection(self, doc_name, obj_name, sub_name, point):
+        try:
+            base = self.panel.obj.Base
+        except ReferenceError:              # the feature is gone (undo, closed document)
+            self.panel.cleanup()
+            return
+        if base is None or obj_name != base.Name or not sub_name:
+            return
+        self.panel.add_spring_at(FreeCAD.Vector(*point))
+
+
+class FFDTaskPanel:
+    """Edits one DNurbsFFD feature; FreeCAD shows ``self.form`` in the task view."""
+
+    def __init__(self, obj):
+        self.obj = obj
+        self.doc = obj.Document
+        if not self.doc.HasPendingTransaction:
+            self.doc.openTransaction("Edit " + TITLE)
+        self.form = QtWidgets.QWidget()
+        self.form.setWindowTitle(TITLE)
+        layout = QtWidgets.QVBoxLayout(self.form)
+        layout.addWidget(self._lattice_box())
+        layout.addWidget(self._held_box())
+        layout.addWidget(self._springs_box())
+        layout.addWidget(self._material_box())
+        layout.addWidget(self._solver_box())
+        self.status = QtWidgets.QLabel(obj.Status)
+        self.status.setWordWrap(True)
+        layout.addWidget(self.status)
+        preview = QtWidgets.QPushButton("Preview")
+        preview.clicked.connect(self.apply)
+        layout.addWidget(preview)
+        self._show_base(True)
+        self.picker = _PointPicker(self)
+        FreeCADGui.Selection.addObserver(self.picker)
+
+    # --- widgets ----------------------------------------------------------------
+    def _spin(self, name, integer=False, low=-1e9, high=1e9):
+        spin = QtWidgets.QSpinBox() if integer else QtWidgets.QDoubleSpinBox()
+        if not integer:
+            spin.setDecimals(6)
+        spin.setRange(int(low) if integer else low, int(high) if integer else high)
+        spin.setValue(getattr(self.obj, name))
+        spin.setToolTip(self.obj.getDocumentationOfProperty(name))
+        # a spin box rounds to its decimals: only a value the user changed is written
+        self.values[name] = (spin, spin.value())
+        return spin
+
+    def _lattice_box(self):
+        self.values = {}
+        box = QtWidgets.QGroupBox("Lattice (control points and degree per direction)")
+        grid = QtWidgets.QGridLayout(box)
+        for column, axis in enumerate(AXES):
+            grid.addWidget(QtWidgets.QLabel(axis.lower()), 0, column + 1)
+            grid.addWidget(self._spin("Lattice" + axis, True, 0, 99), 1, column + 1)
+            grid.addWidget(self._spin("Degree" + axis, True, 1, 3), 2, column + 1)
+        grid.addWidget(QtWidgets.QLabel("Points"), 1, 0)
+        grid.addWidget(QtWidgets.QLabel("Degree"), 2, 0)
+        return box
+
+    def _held_box(self):
+        box = QtWidgets.QGroupBox("Held lattice faces")
+        grid = QtWidgets.QGridLayout(box)
+        self.held = {}
+        for k, face in enumerate(FACES):
+            check = QtWidgets.QCheckBox(face)
+            check.setChecked(face in self.obj.HeldFaces)
+            grid.addWidget(check, k % 2, k // 2)
+            self.held[face] = check
+        return box
+
+    def _springs_box(self):
+        box = QtWidgets.QGroupBox("Springs (click the shape to add one there)")
+        layout = QtWidgets.QVBoxLayout(box)
+        self.springs = QtWidgets.QTableWidget(0, len(SPRING_COLUMNS))
+        self.springs.setHorizontalHeaderLabels(SPRING_COLUMNS)
+        for p, t, k in zip(self.obj.SpringPoint, self.obj.SpringTarget, self.obj.SpringStiffness):
+            self.add_spring_row(p, t, k)
+        buttons = QtWidgets.QHBoxLayout()
+        add, remove = QtWidgets.QPushButton("Add spring"), QtWidgets.QPushButton("Remove")
+        add.clicked.connect(self.add_default_spring)
+        remove.clicked.connect(self.remove_selected_springs)
+        buttons.addWidget(add)
+        buttons.addWidget(remove)
+        layout.addWidget(self.springs)
+        layout.addLayout(buttons)
+        return box
+
+    def _material_box(self):
+        box = QtWidgets.QGroupBox("Material")
+        form = QtWidgets.QFormLayout(box)
+        for name, label in MATERIAL:
+            form.addRow(label, self._spin(name))
+        return box
+
+    def _solver_box(self):
+        box = QtWidgets.QGroupBox("Solver")
+        form = QtWidgets.QFormLayout(box)
+        form.addRow("Tolerance (mm, 0: automatic)", self._spin("Tolerance"))
+        form.addRow("Steps (0: equilibrium)", self._spin("Steps", True, 0, 1000000))
+        form.addRow("Time step", self._spin("TimeStep"))
+        return box
+
+    # --- springs ------------------------------------------------------------------
+    def add_spring_row(self, point, target, stiffness):
+        row = self.springs.rowCount()
+        self.springs.insertRow(row)
+        values = (point.x, point.y, point.z, target.x, target.y, target.z, stiffness)
+        for column, value in enumerate(values):
+            self.springs.setItem(row, column, QtWidgets.QTableWidgetItem(repr(float(value))))
+
+    def add_spring_at(self, point):
+        """A spring at ``point`` pulling it up by a fifth of the base's height."""
+        base = self.obj.Base
+        height = base.Shape.BoundBox.ZLength if base is not None else 0.0
+        lift = 0.2 * (height if height > 0 else max(base.Shape.BoundBox.DiagonalLength, 1.0))
+        self.add_spring_row(point, point + FreeCAD.Vector(0, 0, lift), DEFAULT_STIFFNESS)
+
+    def add_default_spring(self):
+        """A spring at the middle of the top of the base's bounding box."""
+        if self.obj.Base is None or self.obj.Base.Shape.isNull():
+            return
+        bb = self.obj.Base.Shape.BoundBox
+        self.add_spring_at(FreeCAD.Vector(bb.Center.x, bb.Center.y, bb.ZMax))
+
+    def remove_selected_springs(self):
+        for row in sorted({index.row() for index in self.springs.selectedIndexes()}, reverse=True):
+            self.springs.removeRow(row)
+
+    def spring_values(self):
+        """The table as rows of 7 floats; ValueError names a bad cell."""
+        rows = []
+        for row in range(self.springs.rowCount()):
+            values = []
+            for column, title in enumerate(SPRING_COLUMNS):
+                item = self.springs.item(row, column)
+                text = item.text() if item is not None else ""
+                try:
+                    values.append(float(text))
+                except ValueError:
+                    raise ValueError(f"spring {row + 1}: {title} {text!r} is not a number") from None
+            rows.append(values)
+        return rows
+
+    def _show_base(self, visible):
+        base = self.obj.Base
+        if base is not None and getattr(base, "ViewObject", None) is not None:
+            base.ViewObject.Visibility = visible
+
+    # --- writing back ---------------------------------------------------------------
+    def changed_assignments(self):
+        """Python assignments (source text) for every property the form changed."""
+        values = {name: spin.value() for name, (spin, shown) in self.values.items() if spin.value() != shown}
+        values["HeldFaces"] = [face for face in FACES if self.held[face].isChecked()]
+        rows = self.spring_values()
+        values["SpringPoint"] = [FreeCAD.Vector(*r[0:3]) for r in rows]
+        values["SpringTarget"] = [FreeCAD.Vector(*r[3:6]) for r in rows]
+        values["SpringStiffness"] = [r[6] for r in rows]
+        out = []
+        for name, value in values.items():
+            current = getattr(self.obj, name)
+            if isinstance(current, (list, tuple)):
+                current = list(current)
+            if value != current:
+                out.append(f"obj.{name} = {python_literal(value)}")
+        return out
+
+    def apply(self):
+        """Write the changes and recompute; True when the feature recomputed cleanly."""
+        try:
+            assignments = self.changed_assignments()
+        except ValueError as error:
+            show_error(TITLE, str(error))
+            return False
+        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
+        for line in assignments:
+            FreeCADGui.doCommand(line)
+        FreeCADGui.doCommand("obj.Document.recompute()")
+        self.status.setText(self.obj.Status)
+        return self.obj.isValid()
+
+    def cleanup(self):
+        """Stop listening to the selection (idempotent; also when FreeCAD closes the panel)."""
+        if self.picker is not None:
+            FreeCADGui.Selection.removeObserver(self.picker)
+            self.picker = None
+
+    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
+    def accept(self):
+        if not self.apply():
+            show_error(TITLE, self.obj.Status or self.obj.getStatusString())
+            return False
+        self.doc.commitTransaction()
+        self.cleanup()
+        self._show_base(False)
+        FreeCADGui.ActiveDocument.resetEdit()
+        return True
+
+    def reject(self):
+        self.cleanup()
+        base = self.obj.Base
+        self.doc.abortTransaction()  # also removes a feature the command has just made
+        if base is not None and getattr(base, "ViewObject", None) is not None:
+            base.ViewObject.Visibility = not any(
+                getattr(o, "Base", None) is base for o in self.doc.Objects
+                if type(getattr(o, "Proxy", None)).__name__ == "DNurbsFFD")
+        FreeCADGui.ActiveDocument.resetEdit()
+        return True
+
+    def getStandardButtons(self):
+        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel
