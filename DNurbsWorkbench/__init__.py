@@ -32,6 +32,11 @@ _EXPORTS = {
     "makeFit": (".features.fit", "makeFit"),
     "makeMorph": (".features.morph", "makeMorph"),
     "makeTrimmedPatch": (".features.trimmed_patch", "makeTrimmedPatch"),
+    "ffd": (".geometry.ffd", "ffd"),
+    # document level: parametric features (shared/API.md §3)
+    "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeRound": (".features.round", "makeRound"),
+    "makeFFD": (".features.ffd", "makeFFD"),
 }
 
 __all__ = sorted(_EXPORTS)

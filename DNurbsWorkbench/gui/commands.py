@@ -20,6 +20,7 @@ COMMANDS = (
     ("DNurbs_Morph", "DNurbsWorkbench.gui.morph_command", "CommandDNurbsMorph"),
     ("DNurbs_MorphAnimate", "DNurbsWorkbench.gui.morph_animate", "CommandDNurbsMorphAnimate"),
     ("DNurbs_TrimmedPatch", "DNurbsWorkbench.gui.trim_command", "CommandDNurbsTrimmedPatch"),
+    ("DNurbs_FFD", "DNurbsWorkbench.gui.ffd_command", "CommandDNurbsFFD"),
 )
 
 
