@@ -14,6 +14,7 @@ import importlib
 COMMANDS = (
     ("DNurbs_Round", "DNurbsWorkbench.gui.round_command", "CommandDNurbsRound"),
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_Sculpt", "DNurbsWorkbench.gui.sculpt_mode_command", "CommandDNurbsSculpt"),
 )
 
 
