@@ -123,20 +123,23 @@ def median(values):
 def display_alone(mode, seconds=3.0):
     """Frames per second of the mode's drawing path alone: the mesh alternates between
     two states of the surface, each drawn before the next, with no time steps."""
+    from PySide2 import QtCore
+
     states = [mode.session.model.p, mode.session.surface.p]
-    count = {"shown": 0, "drawn_at": -1}
+    shown = [0]
 
     def frame():
-        if mode.scene.frames_drawn == count["drawn_at"]:
-            return
-        count["drawn_at"] = mode.scene.frames_drawn
-        mode.session.model.p = states[count["shown"] % 2]
+        mode.session.model.p = states[shown[0] % 2]
         mode.show_state()
-        count["shown"] += 1
+        shown[0] += 1
 
+    mode.scene.on_drawn = lambda: QtCore.QTimer.singleShot(0, frame)
+    frame()
     started = time.perf_counter()
-    run_events(seconds, frame, 1)
-    return count["shown"] / (time.perf_counter() - started)
+    run_events(seconds)
+    rate = shown[0] / (time.perf_counter() - started)
+    mode.scene.on_drawn = mode.wake.start
+    return rate
 
 
 def solver_alone(session, steps=30):

@@ -33,8 +33,8 @@ from .sculpt_session import SculptSession
 from .sculpt_slider import LogSlider
 
 TITLE = "Sculpt"
-#: Timer interval: the loop polls the worker and Coin's drawing this often.
-TIMER_INTERVAL_MS = 1
+#: The loop runs when a step ends or Coin has drawn; the timer is a safety net.
+TIMER_INTERVAL_MS = 15
 PAUSED_INTERVAL_MS = 100
 FPS_REFRESH_S = 0.5
 WEIGHT_CHOICES = ("Frozen", "Dynamic")
@@ -88,15 +88,27 @@ class SculptMode:
         self.form = self._build_form()
         self.interaction = SculptInteraction(self.view, self.scene, self.session,
                                              pin_on_release=self.pin_box.isChecked,
-                                             on_escape=self.escape, on_change=self.show_springs)
+                                             on_escape=self.escape, on_change=self.springs_changed)
         self.show_state()
         self.timer = QtCore.QTimer()
         self.timer.setInterval(TIMER_INTERVAL_MS)
         self.timer.timeout.connect(self.tick)
         self.timer.start()
+        # Run the loop as soon as there is something to do, without polling: when
+        # Coin has drawn, and when the worker's step ends (a queued signal, since it
+        # comes from the worker thread).
+        self.wake = QtCore.QTimer()
+        self.wake.setSingleShot(True)
+        self.wake.setInterval(0)
+        self.wake.timeout.connect(self.tick)
+        self.wakeup = _Wakeup()
+        self.wakeup.ring.connect(self.wake.start, QtCore.Qt.QueuedConnection)
+        self.scene.on_drawn = self.wake.start
         # However the panel goes (OK, Cancel, another dialog, the document closed),
         # the timer stops and the view is restored.
         self.form.destroyed.connect(lambda *_: self.finish())
+        self.observer = _DocumentWatch(self)
+        FreeCAD.addDocumentObserver(self.observer)
 
     # --- the panel ------------------------------------------------------------------
     def _build_form(self):
@@ -205,7 +217,7 @@ class SculptMode:
             self.clock.tick()
         if not self.paused:
             self._step_started = time.perf_counter()
-            self.session.start_step(self.executor)
+            self.session.start_step(self.executor, self.wakeup.ring.emit)
         now = time.perf_counter()
         if now - self._last_fps_text >= FPS_REFRESH_S and not self.paused:
             self._last_fps_text = now
@@ -215,6 +227,12 @@ class SculptMode:
         points, normals = self.session.points_and_normals()
         self.scene.show_surface(points, normals)
         self.show_springs()
+
+    def springs_changed(self):
+        """A press, drag or release: the next frame shows it. (Redrawing at once, for
+        every mouse move, would cost a frame each; paused, there is no next frame.)"""
+        if self.paused or self.finished:
+            self.show_springs()
 
     def show_springs(self):
         model = self.session.model
@@ -251,18 +269,17 @@ class SculptMode:
             return
         self.finished = True
         self.timer.stop()
+        self.wake.stop()
+        self.scene.on_drawn = None
         self.session.wait()
         self.executor.shutdown(wait=True)
+        FreeCAD.removeDocumentObserver(self.observer)
+        if self.observer.document_gone:
+            return  # the view and the feature are gone with it
         self.interaction.close()
-        try:
-            self.view.getSceneGraph().removeChild(self.scene.root)
-        except (RuntimeError, AttributeError):  # the view has already been closed
-            pass
-        try:
-            self.view.getViewer().setEnabledNaviCube(self.cube_was_on)
-        except (RuntimeError, AttributeError):
-            pass
-        if self.obj in self.doc.Objects:
+        self.view.getSceneGraph().removeChild(self.scene.root)
+        self.view.getViewer().setEnabledNaviCube(self.cube_was_on)
+        if not self.observer.feature_gone:
             self.obj.ViewObject.Visibility = self.was_visible
 
     def changed_properties(self):
@@ -322,6 +339,38 @@ class SculptMode:
 
     def getStandardButtons(self):
         return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel
+
+
+class _DocumentWatch:
+    """Ends the mode (as Cancel) when its feature or its document is deleted."""
+
+    def __init__(self, mode):
+        self.mode = mode
+        self.document = mode.doc.Name
+        self.feature = mode.obj.Name
+        self.document_gone = False
+        self.feature_gone = False
+
+    def slotDeletedObject(self, obj):
+        if obj.Name == self.feature and obj.Document.Name == self.document:
+            self.feature_gone = True
+            self._end()
+
+    def slotDeletedDocument(self, doc):
+        if doc.Name == self.document:
+            self.document_gone = self.feature_gone = True
+            self._end()
+
+    def _end(self):
+        if not self.mode.finished:
+            self.mode.finish()
+            QtCore.QTimer.singleShot(0, self.mode.reject)  # closes the task dialog
+
+
+class _Wakeup(QtCore.QObject):
+    """A signal the worker thread emits when its step ends."""
+
+    ring = QtCore.Signal()
 
 
 def _shape_of(components):

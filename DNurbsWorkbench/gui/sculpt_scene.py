@@ -24,6 +24,7 @@ class SculptScene:
         self.root = coin.SoSeparator()
         self.root.setName("DNurbsSculptScene")
         self.frames_drawn = 0
+        self.on_drawn = None  # called (cheap, must not raise) each time Coin draws the scene
         self._counter = coin.SoCallback()
         self._counter.setCallback(self._on_render)
         self.root.addChild(self._counter)
@@ -58,6 +59,8 @@ class SculptScene:
     def _on_render(self, _user_data, action):
         if action.isOfType(coin.SoGLRenderAction.getClassTypeId()):
             self.frames_drawn += 1
+            if self.on_drawn is not None:
+                self.on_drawn()
 
     def show_surface(self, points, normals):
         """points, normals: (su sv, 3) in grid order."""

@@ -157,12 +157,15 @@ class SculptSession:
         self._apply_pending()
         return self._took(self.simulation.step(1))
 
-    def start_step(self, executor):
-        """Start one time step in ``executor`` (one worker thread); False if one runs."""
+    def start_step(self, executor, on_done=None):
+        """Start one time step in ``executor`` (one worker thread); False if one runs.
+        ``on_done()`` is called when it ends, in the worker thread."""
         if self._future is not None:
             return False
         self._apply_pending()
         self._future = executor.submit(self.simulation.step, 1)
+        if on_done is not None:
+            self._future.add_done_callback(lambda _future: on_done())
         return True
 
     @property

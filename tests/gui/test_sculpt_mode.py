@@ -376,6 +376,26 @@ class TestLeaving(SculptModeTestCase):
         run_events(0.3)
         self.assertEqual(mode.frames_shown, frames)
 
+    def test_closing_the_document_while_sculpting_ends_the_mode(self):
+        mode = self.enter()
+        self.drag(self.screen_of(*MIDDLE), [(0, -30)])
+        self.assertTrue(wait_steps(mode, 3))
+        FreeCAD.closeDocument(self.doc.Name)
+        process_events()
+        self.assertTrue(wait_until(lambda: mode.finished, 5.0))
+        self.assertFalse(mode.timer.isActive())
+        self.assertFalse(FreeCADGui.Control.activeDialog())
+        self.mode = None
+
+    def test_deleting_the_feature_while_sculpting_ends_the_mode(self):
+        mode = self.enter()
+        self.assertTrue(wait_steps(mode, 3))
+        self.doc.removeObject(self.obj.Name)
+        self.assertTrue(wait_until(lambda: mode.finished and not
+                                   FreeCADGui.Control.activeDialog(), 5.0))
+        self.assertFalse(mode.timer.isActive())
+        self.assertEqual(self.view.getSceneGraph().findChild(mode.scene.root), -1)
+
     def test_ok_without_changes_adds_no_undo_step(self):
         undo_before = self.doc.UndoCount
         mode = self.enter()
