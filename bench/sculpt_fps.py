@@ -30,6 +30,8 @@ RESULT = os.path.join(ROOT, "bench", "results", "sculpt_fps.json")
 POLES = 20
 DEFAULT_SECONDS = 10.0
 MOUSE_HZ = 60
+DRAG_RADIUS_PX = 40  # the cursor circles up to 80 px above the press: about 12 mm here
+SMALL_WINDOW = (800, 600)
 TIMEOUT_S = 600
 
 
@@ -68,11 +70,12 @@ def run_events(seconds, on_timer=None, interval_ms=None):
         timer.stop()
 
 
-def drag_circle(mode, seconds, radius_px=80):
+def drag_circle(mode, seconds, radius_px=DRAG_RADIUS_PX):
     """Press on the middle of the surface, drag around a circle, release; return the
     frames shown per second and the mode's timings while dragging."""
     import math
 
+    import numpy as np
     from PySide2 import QtCore
 
     from DNurbsWorkbench.gui import sculpt_gestures as gestures
@@ -86,33 +89,74 @@ def drag_circle(mode, seconds, radius_px=80):
     if mode.session.active is None:
         raise RuntimeError("the synthetic press did not grab the surface")
     started = time.perf_counter()
+    grabbed = mode.session.active.target.copy()
+    pulls = []
     solver_ms, mesh_ms = [], []
-    reports = {"last": None, "cg": [], "substeps": 0}
+    reports = {"last": None, "cg": [], "substeps": 0, "cpu_ms": []}
 
     def move():
         t = time.perf_counter() - started
         angle = 2 * math.pi * t / 4.0  # one turn in 4 s
         offset = QtCore.QPointF(radius_px * math.sin(angle), -radius_px * (1 - math.cos(angle)))
         gestures.move(view, centre + offset)
+        pulls.append(float(np.linalg.norm(mode.session.active.target - grabbed)))
         solver_ms.append(1e3 * mode.timings["solver"])
         mesh_ms.append(1e3 * mode.timings["draw"])
         report = mode.session.last_step
         if report and id(report) != reports["last"]:
             reports["last"] = id(report)
             reports["cg"].append(report.get("cg_iterations", 0))
+            reports["cpu_ms"].append(1e3 * report.get("cpu_seconds", 0.0))
             reports["substeps"] += report.get("substeps", 0)
 
     frames0, steps0 = mode.frames_shown, mode.scene.frames_drawn
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), process_cpu()
     run_events(seconds, move, int(1000 / MOUSE_HZ))
     elapsed = time.perf_counter() - t0
+    cores_used = (process_cpu() - cpu0) / elapsed
     frames = mode.frames_shown - frames0
     drawn = mode.scene.frames_drawn - steps0
     gestures.release(view, centre)
     return {"fps": frames / elapsed, "frames": frames, "draws": drawn, "seconds": elapsed,
             "solver_ms_median": median(solver_ms), "mesh_ms_median": median(mesh_ms),
             "cg_iterations_median": median(reports["cg"]), "substeps": reports["substeps"],
+            "largest_pull_mm": max(pulls),
+            "solver_cpu_ms_median": median(reports["cpu_ms"]),
+            "cores_used_by_freecad": cores_used,
+            "cpu_ms_per_frame": 1e3 * cores_used * elapsed / max(frames, 1),
             "weights_range": [float(mode.session.p[3::4].min()), float(mode.session.p[3::4].max())]}
+
+
+def small_window(mode, seconds):
+    """The same drag with the main window at SMALL_WINDOW (software OpenGL's cost grows
+    with the pixels drawn and composed); the window is restored afterwards."""
+    import FreeCADGui
+
+    window = FreeCADGui.getMainWindow()
+    maximized, size = window.isMaximized(), window.size()
+    window.showNormal()
+    window.resize(*SMALL_WINDOW)
+    run_events(0.5)
+    mode.view.fitAll()
+    run_events(0.5)
+    from DNurbsWorkbench.gui import sculpt_gestures as gestures
+
+    widget = gestures.viewport(mode.view)
+    ratio = widget.devicePixelRatioF()
+    region = (widget.width() * ratio, widget.height() * ratio)
+    small = drag_circle(mode, seconds, radius_px=DRAG_RADIUS_PX // 2)
+    window.resize(size)
+    if maximized:
+        window.showMaximized()
+    run_events(0.5)
+    return {"fps_small_window": small["fps"],
+            "small_window_viewport_px": [int(region[0]), int(region[1])]}
+
+
+def process_cpu():
+    """CPU seconds used by this process, all its threads (llvmpipe's too)."""
+    times = os.times()
+    return times.user + times.system
 
 
 def median(values):
@@ -135,11 +179,12 @@ def display_alone(mode, seconds=3.0):
 
     mode.scene.on_drawn = lambda: QtCore.QTimer.singleShot(0, frame)
     frame()
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), process_cpu()
     run_events(seconds)
-    rate = shown[0] / (time.perf_counter() - started)
+    elapsed = time.perf_counter() - started
     mode.scene.on_drawn = mode.wake.start
-    return rate
+    return {"fps_display_alone": shown[0] / elapsed,
+            "display_cpu_ms_per_frame": 1e3 * (process_cpu() - cpu) / max(shown[0], 1)}
 
 
 def solver_alone(session, steps=30):
@@ -180,11 +225,13 @@ def measure(seconds):
     run_events(0.5)
     with_cube = drag_circle(mode, min(seconds, 4.0))
     result["fps_with_navigation_cube"] = with_cube["fps"]
+    mode.cube_box.setChecked(False)
+    result.update(small_window(mode, min(seconds, 5.0)))
     mode.set_paused(True)
     mode.session.wait()
     result["solver_alone_ms_median"] = solver_alone(mode.session)
     mode.cube_box.setChecked(False)
-    result["fps_display_alone"] = display_alone(mode)
+    result.update(display_alone(mode))
     result["load_average_1min"] = os.getloadavg()[0]
     result["cpus"] = os.cpu_count()
     mode.reject()

@@ -72,7 +72,6 @@ class SculptMode:
         self._drawn_at_show = -1
         self._new_state = False
         self.frames_shown = 0  # states shown (each drawn before the next), for benches
-        self._step_started = 0.0
         self._last_fps_text = 0.0
         self.executor = concurrent.futures.ThreadPoolExecutor(
             max_workers=1, thread_name_prefix="DNurbsSculpt")
@@ -203,7 +202,7 @@ class SculptMode:
                 self.pause_button.setChecked(True)
                 self.status.setText(f"Paused: {error}")
                 return
-            self.timings["solver"] = time.perf_counter() - self._step_started
+            self.timings["solver"] = self.session.last_step["seconds"]
             self._new_state = True
         if self.scene.frames_drawn == self._drawn_at_show:
             return  # the last state shown has not been drawn yet
@@ -216,7 +215,6 @@ class SculptMode:
             self.frames_shown += 1
             self.clock.tick()
         if not self.paused:
-            self._step_started = time.perf_counter()
             self.session.start_step(self.executor, self.wakeup.ring.emit)
         now = time.perf_counter()
         if now - self._last_fps_text >= FPS_REFRESH_S and not self.paused:

@@ -19,6 +19,8 @@ Nothing here touches the document: the mode (sculpt_mode.py) writes the
 assignments in one transaction.
 """
 
+import time
+
 import numpy as np
 
 from ..features._sculpt_relax import held_control_points
@@ -155,7 +157,7 @@ class SculptSession:
         """One time step in this thread; returns the solver's report (dict)."""
         self.wait()
         self._apply_pending()
-        return self._took(self.simulation.step(1))
+        return self._took(self._timed_step())
 
     def start_step(self, executor, on_done=None):
         """Start one time step in ``executor`` (one worker thread); False if one runs.
@@ -163,7 +165,7 @@ class SculptSession:
         if self._future is not None:
             return False
         self._apply_pending()
-        self._future = executor.submit(self.simulation.step, 1)
+        self._future = executor.submit(self._timed_step)
         if on_done is not None:
             self._future.add_done_callback(lambda _future: on_done())
         return True
@@ -189,6 +191,13 @@ class SculptSession:
                 self.finish_step()
             except (RuntimeError, ValueError):
                 pass
+
+    def _timed_step(self):
+        started, cpu = time.perf_counter(), time.thread_time()
+        report = self.simulation.step(1)
+        report["seconds"] = time.perf_counter() - started  # the step's own time,
+        report["cpu_seconds"] = time.thread_time() - cpu  # and the CPU it got in it
+        return report
 
     def _took(self, report):
         self.last_step = report
