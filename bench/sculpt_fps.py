@@ -2,14 +2,16 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Frame rate of the sculpt mode (DNurbs_Sculpt) on a 20 x 20 bicubic surface, dynamic weights.
 
-    /usr/bin/python3 bench/sculpt_fps.py [--seconds S]
+    /usr/bin/python3 bench/sculpt_fps.py [--seconds S] [--repeat N]
 
 Starts the real FreeCAD window under Xvfb (a fresh user folder with this
 checkout as its only add-on), makes a D-NURBS surface feature on a 20 x 20
 bicubic B-spline face, enters the sculpt mode with dynamic weights and drives
 it with synthetic mouse events sent to the 3D view's viewport, as a user's
 would be: a press on the middle of the surface, then a drag around a circle
-(60 moves per second) for S seconds, then a release.
+(60 moves per second) for S seconds, then a release; N such drags (default 3),
+the median one reported (``fps_runs`` lists all: other processes share the cores
+and the rate follows the CPU they leave, ``cores_used_by_freecad``).
 
 ``fps`` counts the frames shown per second of wall-clock time while dragging,
 each a new time step of the simulation that Coin has drawn before the next
@@ -29,6 +31,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULT = os.path.join(ROOT, "bench", "results", "sculpt_fps.json")
 POLES = 20
 DEFAULT_SECONDS = 10.0
+DEFAULT_REPEAT = 3
 MOUSE_HZ = 60
 DRAG_RADIUS_PX = 40  # the cursor circles up to 80 px above the press: about 12 mm here
 SMALL_WINDOW = (800, 600)
@@ -197,7 +200,7 @@ def solver_alone(session, steps=30):
     return median(times)
 
 
-def measure(seconds):
+def measure(seconds, repeats):
     import FreeCAD
     import FreeCADGui
 
@@ -220,7 +223,14 @@ def measure(seconds):
               "scheme": "implicit", "dt": mode.session.dt,
               "viewport_px": [int(size[0]), int(size[1])],
               "grid_samples": list(mode.session.grid.shape)}
-    result.update(drag_circle(mode, seconds))
+    runs = []
+    for _ in range(repeats):
+        runs.append(drag_circle(mode, seconds))
+        run_events(0.5)
+    runs.sort(key=lambda run: run["fps"])
+    result.update(runs[len(runs) // 2])  # the median run, all its numbers
+    result["fps_runs"] = [run["fps"] for run in runs]
+    result["cores_used_runs"] = [run["cores_used_by_freecad"] for run in runs]
     mode.cube_box.setChecked(True)
     run_events(0.5)
     with_cube = drag_circle(mode, min(seconds, 4.0))
@@ -242,7 +252,8 @@ def measure(seconds):
 def gui_main():
     out = os.environ["DNURBS_BENCH_OUT"]
     try:
-        result = measure(float(os.environ.get("DNURBS_BENCH_SECONDS", DEFAULT_SECONDS)))
+        result = measure(float(os.environ.get("DNURBS_BENCH_SECONDS", DEFAULT_SECONDS)),
+                         int(os.environ.get("DNURBS_BENCH_REPEAT", DEFAULT_REPEAT)))
     except Exception as error:  # report it to the outer process, never hang the window
         import traceback
 
@@ -257,9 +268,11 @@ def gui_main():
 # --- outside: start FreeCAD under Xvfb -------------------------------------------------
 
 def main(argv):
-    seconds = DEFAULT_SECONDS
+    seconds, repeats = DEFAULT_SECONDS, DEFAULT_REPEAT
     if "--seconds" in argv:
         seconds = float(argv[argv.index("--seconds") + 1])
+    if "--repeat" in argv:
+        repeats = int(argv[argv.index("--repeat") + 1])
     sys.path.insert(0, ROOT)
     from tests.run_all import make_sandbox
 
@@ -267,7 +280,8 @@ def main(argv):
 
     top, env = make_sandbox()
     out = os.path.join(top, "sculpt_fps.json")
-    env.update({"DNURBS_BENCH_OUT": out, "DNURBS_BENCH_SECONDS": str(seconds)})
+    env.update({"DNURBS_BENCH_OUT": out, "DNURBS_BENCH_SECONDS": str(seconds),
+                "DNURBS_BENCH_REPEAT": str(repeats)})
     log = os.path.join(top, "freecad.log")
     cmd = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad",
            os.path.abspath(__file__)]

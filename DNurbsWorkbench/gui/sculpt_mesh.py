@@ -6,7 +6,7 @@ basis functions at the grid's parameters are therefore computed once, per
 direction (the surface is a tensor product, eq. 6), and every frame the grid
 points and normals follow from small dense products with the homogeneous
 control net (A = sum w p B, W = sum w B, s = A / W; derivatives by the quotient
-rule), a few hundred microseconds for a 20 x 20 net sampled 69 x 69.
+rule), a few hundred microseconds for a 20 x 20 net sampled 52 x 52.
 
 The basis values come from the solver itself (the Jacobian of a unit-weight
 curve with the surface's knots along one direction is the B-spline basis), so
@@ -15,9 +15,12 @@ periodic directions follow the solver's own knot convention.
 
 import numpy as np
 
-#: Samples per knot span and the most samples per direction (the mesh stays a few
-#: thousand vertices for any net, which keeps drawing and picking cheap).
-SAMPLES_PER_SPAN = 4
+#: Samples per direction the grid aims at, at least MIN_PER_SPAN per knot span and
+#: at most MAX_SAMPLES: a few thousand vertices for any net, smooth enough with
+#: exact normals, and cheap to update (52 x 52 for a 20 x 20 net: a third less time
+#: per frame than 69 x 69; drawing time is set by the pixels, not these vertices).
+TARGET_SAMPLES = 48
+MIN_PER_SPAN = 3
 MAX_SAMPLES = 120
 
 
@@ -30,11 +33,10 @@ class SurfaceGrid:
       Bv (sv, nv), dBv (sv, nv) the same along v
     """
 
-    def __init__(self, surface, solver, samples_per_span=SAMPLES_PER_SPAN,
-                 max_samples=MAX_SAMPLES):
+    def __init__(self, surface, solver, target=TARGET_SAMPLES, max_samples=MAX_SAMPLES):
         self.counts = surface.counts
-        self.u, self.Bu, self.dBu = _direction(surface, solver, 0, samples_per_span, max_samples)
-        self.v, self.Bv, self.dBv = _direction(surface, solver, 1, samples_per_span, max_samples)
+        self.u, self.Bu, self.dBu = _direction(surface, solver, 0, target, max_samples)
+        self.v, self.Bv, self.dBv = _direction(surface, solver, 1, target, max_samples)
 
     @property
     def shape(self):
@@ -70,10 +72,11 @@ class SurfaceGrid:
         return float(self.u[i]), float(self.v[j])
 
 
-def _direction(surface, solver, d, samples_per_span, max_samples):
+def _direction(surface, solver, d, target, max_samples):
     """(params, B, dB) along direction d: the spans' ends and interior samples."""
     spans = surface.spans(d)
-    per_span = max(1, min(samples_per_span, (max_samples - 1) // max(1, len(spans))))
+    per_span = max(MIN_PER_SPAN, -(-target // len(spans)))
+    per_span = max(1, min(per_span, (max_samples - 1) // len(spans)))
     params = [spans[0][0]]
     for a, b in spans:
         params.extend(a + (b - a) * k / per_span for k in range(1, per_span + 1))

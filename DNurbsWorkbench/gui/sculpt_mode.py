@@ -36,7 +36,7 @@ TITLE = "Sculpt"
 #: The loop runs when a step ends or Coin has drawn; the timer is a safety net.
 TIMER_INTERVAL_MS = 15
 PAUSED_INTERVAL_MS = 100
-FPS_REFRESH_S = 0.5
+FPS_REFRESH_S = 1.0  # each label change redraws the window: not too often
 WEIGHT_CHOICES = ("Frozen", "Dynamic")
 
 # (key, label, low, high, leftmost is zero)
@@ -206,16 +206,16 @@ class SculptMode:
             self._new_state = True
         if self.scene.frames_drawn == self._drawn_at_show:
             return  # the last state shown has not been drawn yet
+        if not self.paused:  # first, so that the mesh below is built while it runs
+            self.session.start_step(self.executor, self.wakeup.ring.emit)
         if self._new_state:
             started = time.perf_counter()
-            self.show_state()
+            self.show_state()  # from the snapshot of the step just finished
             self.timings["draw"] = time.perf_counter() - started
             self._new_state = False
             self._drawn_at_show = self.scene.frames_drawn
             self.frames_shown += 1
             self.clock.tick()
-        if not self.paused:
-            self.session.start_step(self.executor, self.wakeup.ring.emit)
         now = time.perf_counter()
         if now - self._last_fps_text >= FPS_REFRESH_S and not self.paused:
             self._last_fps_text = now
