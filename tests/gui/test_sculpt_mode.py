@@ -342,6 +342,37 @@ class TestLeaving(SculptModeTestCase):
         self.assertEqual(self.obj.TensionU, 1.0)
         np.testing.assert_allclose(poles_of(self.obj), self.poles_before, atol=1e-9)
 
+    def click_task_button(self, which):
+        """Click the task panel's own OK or Cancel button, as a user does."""
+        from PySide2 import QtWidgets
+
+        for box in FreeCADGui.getMainWindow().findChildren(QtWidgets.QDialogButtonBox):
+            button = box.button(which)
+            if button is not None and button.isVisible():
+                button.click()
+                process_events()
+                return
+        self.fail(f"no visible task panel button {which}")
+
+    def test_the_panels_ok_and_cancel_buttons(self):
+        from PySide2 import QtWidgets
+
+        mode = self.enter()
+        spring = self.pin_a_spring(mode)
+        self.click_task_button(QtWidgets.QDialogButtonBox.Ok)
+        self.assertTrue(wait_until(lambda: mode.finished, 5.0))
+        self.assert_left(mode)
+        self.assertEqual(list(self.obj.SpringU), [spring.u])
+        kept_target = self.obj.SpringTarget[0]
+        second = self.enter()
+        moved = self.pin_a_spring(second)  # presses on the kept spring: moves it
+        self.assertGreater((FreeCAD.Vector(*moved.target) - kept_target).Length, 1.0)
+        self.click_task_button(QtWidgets.QDialogButtonBox.Cancel)
+        self.assertTrue(wait_until(lambda: second.finished, 5.0))
+        self.assert_left(second)
+        self.assertEqual(list(self.obj.SpringU), [spring.u])
+        self.assertEqual(self.obj.SpringTarget[0], kept_target)
+
     def test_cancel_leaves_the_document_as_it_was(self):
         undo_before = self.doc.UndoCount
         mode = self.enter()
