@@ -215,36 +215,44 @@ def measure(seconds, repeats):
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
     view.fitAll()
-    mode = SculptMode(obj, weights="dynamic")
-    mode.show()
-    run_events(1.0)  # warm up: first frames, caches
+    def fresh_mode():
+        """A new session: at rest at the feature's equilibrium, as a user starts."""
+        mode = SculptMode(obj, weights="dynamic")
+        mode.show()
+        run_events(1.0)  # first frames, caches
+        return mode
+
+    mode = fresh_mode()
     size = mode.interaction._region().getViewportSizePixels()
     result = {"poles": [POLES, POLES], "degree": [3, 3], "weights": "dynamic",
               "scheme": "implicit", "dt": mode.session.dt,
               "viewport_px": [int(size[0]), int(size[1])],
               "grid_samples": list(mode.session.grid.shape)}
     runs = []
-    for _ in range(repeats):
+    for k in range(repeats):
+        if k:
+            mode.reject()
+            mode = fresh_mode()
         runs.append(drag_circle(mode, seconds))
-        run_events(0.5)
     runs.sort(key=lambda run: run["fps"])
     result.update(runs[len(runs) // 2])  # the median run, all its numbers
     result["fps_runs"] = [run["fps"] for run in runs]
     result["cores_used_runs"] = [run["cores_used_by_freecad"] for run in runs]
-    mode.cube_box.setChecked(True)
-    run_events(0.5)
-    with_cube = drag_circle(mode, min(seconds, 4.0))
-    result["fps_with_navigation_cube"] = with_cube["fps"]
-    mode.cube_box.setChecked(False)
-    result.update(small_window(mode, min(seconds, 5.0)))
     mode.set_paused(True)
     mode.session.wait()
     result["solver_alone_ms_median"] = solver_alone(mode.session)
-    mode.cube_box.setChecked(False)
     result.update(display_alone(mode))
+    mode.reject()
+    mode = fresh_mode()
+    mode.cube_box.setChecked(True)
+    run_events(0.5)
+    result["fps_with_navigation_cube"] = drag_circle(mode, min(seconds, 4.0))["fps"]
+    mode.reject()
+    mode = fresh_mode()
+    result.update(small_window(mode, min(seconds, 5.0)))
+    mode.reject()
     result["load_average_1min"] = os.getloadavg()[0]
     result["cpus"] = os.cpu_count()
-    mode.reject()
     FreeCAD.closeDocument(doc.Name)
     return result
 
