@@ -21,6 +21,7 @@ COMMANDS = (
     ("DNurbs_MorphAnimate", "DNurbsWorkbench.gui.morph_animate", "CommandDNurbsMorphAnimate"),
     ("DNurbs_TrimmedPatch", "DNurbsWorkbench.gui.trim_command", "CommandDNurbsTrimmedPatch"),
     ("DNurbs_FFD", "DNurbsWorkbench.gui.ffd_command", "CommandDNurbsFFD"),
+    ("DNurbs_Sculpt", "DNurbsWorkbench.gui.sculpt_mode_command", "CommandDNurbsSculpt"),
 )
 
 
