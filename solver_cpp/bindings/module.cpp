@@ -341,6 +341,8 @@ PYBIND11_MODULE(_dnurbs, m) {
             d["converged"] = r.converged;
             d["residual"] = r.residual;
             d["drift"] = r.drift;
+            d["weights_stalled"] = r.weights_stalled;
+            d["positions_residual"] = r.positions_residual;
             return d;
         }, py::arg("tol") = 1e-9, py::arg("max_steps") = 100000)
         .def("energy", [](const Simulation& s) {

@@ -347,13 +347,18 @@ void Simulation::project_weights(Eigen::VectorXd& q) const {
     for (size_t k = 0; k < patches_.size(); ++k) {
         if (!gauge_free_[k]) continue;
         const Patch& patch = patches_[k];
-        double sum = 0, sum0 = 0;
+        double sum = 0, sum0 = 0, low = 1e300;
         for (int i = 0; i < patch.model.ncp(); ++i) {
-            sum += q[weight_slot_[size_t(patch.offset / 4 + i)]];
+            const double w = q[weight_slot_[size_t(patch.offset / 4 + i)]];
+            sum += w;
+            low = std::min(low, w);
             sum0 += w0_[patch.offset / 4 + i];
         }
-        if (sum > 0)
-            for (int i = 0; i < patch.model.ncp(); ++i) q[weight_slot_[size_t(patch.offset / 4 + i)]] *= sum0 / sum;
+        // A pure scaling, and only if it keeps every weight off the bound:
+        // scaling weights that rest on it would change the shape.
+        const double f = sum > 0 ? sum0 / sum : 1.0;
+        if (sum > 0 && low * f >= weight_min_ * (1.0 + 1e-12) && low > weight_min_ * (1.0 + 1e-12))
+            for (int i = 0; i < patch.model.ncp(); ++i) q[weight_slot_[size_t(patch.offset / 4 + i)]] *= f;
     }
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) {
         const int dof = red_.free_dofs[j];
@@ -795,6 +800,29 @@ RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
         red_ = base_red_;
         index_reduction();
     }
+    if (!rep.converged && nonlinear_.empty()) {
+        // The weights stalled in a flat valley: finish with the positions'
+        // exact equilibrium for the weights reached (one direct solve), and
+        // say the weights stalled rather than converged.
+        std::vector<Patch> copy = patches_;
+        for (Patch& patch : copy) patch.model.set_p(p_.segment(patch.offset, patch.model.ndof()));
+        Settings fs = set_;
+        fs.frozen = true;
+        Simulation frozen(copy, constraints_, fs);
+        for (const Spring& sp : springs_)
+            if (sp.alive) frozen.add_spring(sp);
+        for (const SpringSet& set : spring_sets_)
+            if (set.alive) frozen.add_spring_set(set);
+        frozen.set_force(force_);
+        frozen.set_pressure(pressure_);
+        if (generalized_force_.size()) frozen.set_generalized_force(generalized_force_);
+        RelaxReport fr = frozen.relax(tol, 50);
+        if (fr.converged) {
+            p_ = frozen.p();
+            rep.positions_residual = fr.residual;
+            rep.converged = rep.weights_stalled;
+        }
+    }
     return rep;
 }
 
@@ -825,6 +853,11 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         // Nonlinear constraints are satisfied by multipliers: measure the
         // gradient in the directions they leave free.
         Eigen::VectorXd g = red_.G.transpose() * (F - Kp);
+        // KKT at the positivity bound: a weight resting on it may be pushed down.
+        for (size_t i = 0; i < weight_slot_.size(); ++i) {
+            const int j = weight_slot_[i];
+            if (j >= 0 && p_[4 * Eigen::Index(i) + 3] <= weight_min_ * (1.0 + 1e-9) && g[j] < 0) g[j] = 0.0;
+        }
         Eigen::VectorXd own(ndof_);
         physics_->combine(0, 0, 1, false);
         own = physics_->combined_diagonal().cwiseAbs().cwiseProduct(p_.cwiseAbs());
@@ -889,7 +922,22 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         Eigen::VectorXd q0v = q_of(p_save), q = q0v;
         int its = 0;
         double res = 0;
-        solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, false, nullptr, false);
+        // Weights resting on the positivity bound that the step would push
+        // further down are held (active set), so that the direction stays
+        // one of descent for the bounded problem.
+        held_.assign(size_t(q0v.size()), 0);
+        for (int round = 0; round < 4; ++round) {
+            q = q0v;
+            solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, false, nullptr, false);
+            bool more = false;
+            for (size_t i = 0; i < weight_slot_.size(); ++i) {
+                const int j = weight_slot_[i];
+                if (j < 0 || held_[size_t(j)]) continue;
+                if (q0v[j] <= weight_min_ * (1.0 + 1e-9) && q[j] < q0v[j]) held_[size_t(j)] = 1, more = true;
+            }
+            if (!more) break;
+        }
+        held_.clear();
         const Eigen::VectorXd dq = q - q0v;
         bool accepted = false;
         double alpha = 1.0, taken = 0.0;
@@ -915,7 +963,10 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         // Weights can slide for ever along a valley where Π barely changes:
         // stop when fifty iterations together gained nothing measurable.
         history.push_back(Pi);
-        if (history.size() > 50 && history[history.size() - 51] - Pi <= 1e-13 * (std::abs(Pi) + 1.0)) break;
+        if (history.size() > 50 && history[history.size() - 51] - Pi <= 1e-13 * (std::abs(Pi) + 1.0)) {
+            rep.weights_stalled = true;
+            break;
+        }
         tau = taken >= 0.99 ? std::min(tau * 4.0, 1e12 * set_.dt) : std::max(tau * 0.5, 1e-6 * set_.dt);
     }
     return rep;

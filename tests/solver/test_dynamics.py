@@ -234,5 +234,27 @@ class ConvergenceOfExtrapolationTest(unittest.TestCase):
                                            err_msg="extrapolate=%s" % extrapolate)
 
 
+class DynamicRelaxEndStateTest(unittest.TestCase):
+    def test_positions_are_the_exact_equilibrium_for_the_weights_reached(self):
+        # Whether the weights converged or stalled in a flat valley, the
+        # positions returned must be the frozen-weight equilibrium for them:
+        # an independent frozen solve from the result must not move it.
+        s = wavy_surface(nu=6, nv=6, pu=3, pv=3)
+        held = [i * 6 + j for i in (0, 5) for j in range(6)]
+        sim = S.Simulation(s, S.Material(), S.Constraints(s).fix(held), weights="dynamic")
+        sim.add_spring(0.3, 0.5, [1.5, 2.5, 2.0], 20.0)
+        sim.add_spring(0.7, 0.4, [3.5, 2.0, -1.0], 10.0)
+        r = sim.relax(tol=1e-9, max_steps=100000)
+        self.assertTrue(r["converged"], r)
+        self.assertIn("weights_stalled", r)
+        result = sim.model
+        self.assertGreater(np.ptp(result.weights), 1e-6, "the weights should have moved")
+        frozen = S.Simulation(result, S.Material(), S.Constraints(result).fix(held), weights="frozen")
+        frozen.add_spring(0.3, 0.5, [1.5, 2.5, 2.0], 20.0)
+        frozen.add_spring(0.7, 0.4, [3.5, 2.0, -1.0], 10.0)
+        self.assertTrue(frozen.relax(tol=1e-12)["converged"])
+        np.testing.assert_allclose(frozen.model.poles, result.poles, atol=1e-6)
+
+
 if __name__ == "__main__":
     unittest.main()

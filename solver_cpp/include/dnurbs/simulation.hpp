@@ -37,6 +37,10 @@ struct RelaxReport {
     bool converged = false;
     double residual = 0.0;   // relative equilibrium residual |Gᵀ(f - K p)| / reference
     double drift = 0.0;
+    // Dynamic weights: the weights stopped lowering the energy measurably
+    // (a flat valley) and the positions were solved exactly for them.
+    bool weights_stalled = false;
+    double positions_residual = 0.0;
 };
 
 struct EnergyReport {
