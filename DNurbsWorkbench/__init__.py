@@ -18,10 +18,25 @@ _EXPORTS = {
     # the solver facade over the compiled core (shared/API.md §1)
     "solver": (".solver", None),
     # geometry level: Part shapes in, Part shapes out (shared/API.md §2)
+    "fit_surface": (".geometry.fit", "fit_surface"),
     "round_edges": (".geometry.round_edges", "round_edges"),
+    "sweep": (".geometry.sweep", "sweep"),
+    "swing": (".geometry.swing", "swing"),
+    "morph": (".geometry.morph", "morph"),
+    "trimmed_patch": (".geometry.trim", "trimmed_patch"),
     # document level: parametric features (shared/API.md §3)
     "makeSculpt": (".features.sculpt", "makeSculpt"),
     "makeRound": (".features.round", "makeRound"),
+    "makeSweep": (".features.sweep", "makeSweep"),
+    "makeSwing": (".features.swing", "makeSwing"),
+    "makeFit": (".features.fit", "makeFit"),
+    "makeMorph": (".features.morph", "makeMorph"),
+    "makeTrimmedPatch": (".features.trimmed_patch", "makeTrimmedPatch"),
+    "ffd": (".geometry.ffd", "ffd"),
+    # document level: parametric features (shared/API.md §3)
+    "makeSculpt": (".features.sculpt", "makeSculpt"),
+    "makeRound": (".features.round", "makeRound"),
+    "makeFFD": (".features.ffd", "makeFFD"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -14,6 +14,14 @@ import importlib
 COMMANDS = (
     ("DNurbs_Round", "DNurbsWorkbench.gui.round_command", "CommandDNurbsRound"),
     ("DNurbs_SculptFeature", "DNurbsWorkbench.gui.sculpt_command", "CommandDNurbsSculptFeature"),
+    ("DNurbs_Sweep", "DNurbsWorkbench.gui.sweep_command", "CommandDNurbsSweep"),
+    ("DNurbs_Swing", "DNurbsWorkbench.gui.swing_command", "CommandDNurbsSwing"),
+    ("DNurbs_Fit", "DNurbsWorkbench.gui.fit_command", "CommandDNurbsFit"),
+    ("DNurbs_Morph", "DNurbsWorkbench.gui.morph_command", "CommandDNurbsMorph"),
+    ("DNurbs_MorphAnimate", "DNurbsWorkbench.gui.morph_animate", "CommandDNurbsMorphAnimate"),
+    ("DNurbs_TrimmedPatch", "DNurbsWorkbench.gui.trim_command", "CommandDNurbsTrimmedPatch"),
+    ("DNurbs_FFD", "DNurbsWorkbench.gui.ffd_command", "CommandDNurbsFFD"),
+    ("DNurbs_Sculpt", "DNurbsWorkbench.gui.sculpt_mode_command", "CommandDNurbsSculpt"),
 )
 
 

@@ -28,6 +28,9 @@ Simulation::Simulation(std::vector<Patch> patches, const Constraints& constraint
     physics_ = std::make_unique<Physics>(patches_, set_.frozen);
     ndof_ = physics_->ndof();
     set_threads(settings.threads);
+    require(std::isfinite(settings.matrix_tolerance) && settings.matrix_tolerance >= 0 &&
+                settings.matrix_tolerance < 1, "matrix_tolerance: must lie in [0, 1)");
+    physics_->set_lazy_tolerance(settings.matrix_tolerance);
     p_.resize(ndof_);
     for (const Patch& patch : patches_) p_.segment(patch.offset, patch.model.ndof()) = patch.model.p();
     scale_ = 1.0;
@@ -240,6 +243,7 @@ std::pair<Eigen::MatrixXd, Eigen::VectorXd> Simulation::element_rule(int k, int 
 void Simulation::rebuild_physics() {
     physics_ = std::make_unique<Physics>(patches_, set_.frozen);
     physics_->set_threads(set_.threads);
+    physics_->set_lazy_tolerance(set_.matrix_tolerance);
     weight_terms_ready_ = false;
     fresh_ = true;
     p_prev_ = p_;
@@ -248,6 +252,17 @@ void Simulation::rebuild_physics() {
 void Simulation::set_element_rule(int k, int e, const Eigen::MatrixXd& points, const Eigen::VectorXd& weights) {
     require(e >= 0 && e < element_count(k), "element: index out of range");
     patches_[size_t(k)].elements.set_rule(patches_[size_t(k)].model, e, points, weights);
+    rebuild_physics();
+}
+
+void Simulation::set_element_rules(int k, const std::vector<int>& elements, const std::vector<Eigen::MatrixXd>& points,
+                                   const std::vector<Eigen::VectorXd>& weights) {
+    require(elements.size() == points.size() && points.size() == weights.size(),
+            "quadrature: elements, points and weights lists differ in length");
+    for (size_t i = 0; i < elements.size(); ++i) {
+        require(elements[i] >= 0 && elements[i] < element_count(k), "element: index out of range");
+        patches_[size_t(k)].elements.set_rule(patches_[size_t(k)].model, elements[i], points[i], weights[i]);
+    }
     rebuild_physics();
 }
 
@@ -332,13 +347,18 @@ void Simulation::project_weights(Eigen::VectorXd& q) const {
     for (size_t k = 0; k < patches_.size(); ++k) {
         if (!gauge_free_[k]) continue;
         const Patch& patch = patches_[k];
-        double sum = 0, sum0 = 0;
+        double sum = 0, sum0 = 0, low = 1e300;
         for (int i = 0; i < patch.model.ncp(); ++i) {
-            sum += q[weight_slot_[size_t(patch.offset / 4 + i)]];
+            const double w = q[weight_slot_[size_t(patch.offset / 4 + i)]];
+            sum += w;
+            low = std::min(low, w);
             sum0 += w0_[patch.offset / 4 + i];
         }
-        if (sum > 0)
-            for (int i = 0; i < patch.model.ncp(); ++i) q[weight_slot_[size_t(patch.offset / 4 + i)]] *= sum0 / sum;
+        // A pure scaling, and only if it keeps every weight off the bound:
+        // scaling weights that rest on it would change the shape.
+        const double f = sum > 0 ? sum0 / sum : 1.0;
+        if (sum > 0 && low * f >= weight_min_ * (1.0 + 1e-12) && low > weight_min_ * (1.0 + 1e-12))
+            for (int i = 0; i < patch.model.ncp(); ++i) q[weight_slot_[size_t(patch.offset / 4 + i)]] *= f;
     }
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) {
         const int dof = red_.free_dofs[j];
@@ -444,21 +464,6 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     const double floor = 1e-15 * (G.transpose() * r).norm();
     CGReport rep = preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
     iterations = rep.iterations;
-    // Far from converged (stiff steps): keep iterating rather than take a
-    // step that is not implicit any more.
-    for (int extra = 0; extra < 19 && !rep.indefinite && rep.residual > 0.1; ++extra) {
-        const double before = rep.residual;
-        Eigen::VectorXd rhs2 = rhs;
-        Eigen::VectorXd Ad(q.size());
-        A_q(delta, Ad);
-        rhs2 -= Ad;
-        mask(rhs2);
-        Eigen::VectorXd dd = Eigen::VectorXd::Zero(q.size());
-        rep = preconditioned_cg(A_q, rhs2, precond, dd, max_iter, tol, floor);
-        delta += dd;
-        iterations += rep.iterations;
-        rep.residual *= before;
-    }
     q += delta;
     residual = rep.residual;
     if (rep.indefinite) return false;
@@ -766,7 +771,11 @@ RelaxReport Simulation::relax_frozen(double tol, int max_steps) {
         const Eigen::VectorXd F = loads();
         const Eigen::VectorXd Ap = A * p_;
         const Eigen::VectorXd g = red_.G.transpose() * (F - Ap);
-        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Ap).norm(), 1e-300});
+        // The size of the individual elastic forces (diag(A) |p|) keeps the
+        // measure meaningful at an unloaded equilibrium, where f and A p vanish.
+        const Eigen::VectorXd own = A.diagonal().cwiseAbs().cwiseProduct(p_.cwiseAbs());
+        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Ap).norm(),
+                        1e-8 * (red_.G.transpose() * own).norm(), 1e-300});
         rep.residual = g.norm() / ref;
         rep.steps = it;
         if (rep.residual <= tol || g.norm() == 0.0) {
@@ -791,6 +800,29 @@ RelaxReport Simulation::relax_dynamic(double tol, int max_steps) {
         red_ = base_red_;
         index_reduction();
     }
+    if (!rep.converged && nonlinear_.empty()) {
+        // The weights stalled in a flat valley: finish with the positions'
+        // exact equilibrium for the weights reached (one direct solve), and
+        // say the weights stalled rather than converged.
+        std::vector<Patch> copy = patches_;
+        for (Patch& patch : copy) patch.model.set_p(p_.segment(patch.offset, patch.model.ndof()));
+        Settings fs = set_;
+        fs.frozen = true;
+        Simulation frozen(copy, constraints_, fs);
+        for (const Spring& sp : springs_)
+            if (sp.alive) frozen.add_spring(sp);
+        for (const SpringSet& set : spring_sets_)
+            if (set.alive) frozen.add_spring_set(set);
+        frozen.set_force(force_);
+        frozen.set_pressure(pressure_);
+        if (generalized_force_.size()) frozen.set_generalized_force(generalized_force_);
+        RelaxReport fr = frozen.relax(tol, 50);
+        if (fr.converged) {
+            p_ = frozen.p();
+            rep.positions_residual = fr.residual;
+            rep.converged = rep.weights_stalled;
+        }
+    }
     return rep;
 }
 
@@ -810,6 +842,7 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         return m;
     };
     double Pi = merit();
+    std::vector<double> history;
     for (int it = 0; it < max_steps; ++it) {
         refresh_physics();
         const Eigen::VectorXd F = loads();
@@ -820,7 +853,16 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         // Nonlinear constraints are satisfied by multipliers: measure the
         // gradient in the directions they leave free.
         Eigen::VectorXd g = red_.G.transpose() * (F - Kp);
-        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Kp).norm(), 1e-300});
+        // KKT at the positivity bound: a weight resting on it may be pushed down.
+        for (size_t i = 0; i < weight_slot_.size(); ++i) {
+            const int j = weight_slot_[i];
+            if (j >= 0 && p_[4 * Eigen::Index(i) + 3] <= weight_min_ * (1.0 + 1e-9) && g[j] < 0) g[j] = 0.0;
+        }
+        Eigen::VectorXd own(ndof_);
+        physics_->combine(0, 0, 1, false);
+        own = physics_->combined_diagonal().cwiseAbs().cwiseProduct(p_.cwiseAbs());
+        ref = std::max({ref, (red_.G.transpose() * F).norm(), (red_.G.transpose() * Kp).norm(),
+                        1e-8 * (red_.G.transpose() * own).norm(), 1e-300});
         Eigen::VectorXd C = constraint_values();
         rep.drift = C.size() ? C.cwiseAbs().maxCoeff() : 0.0;
         double gn = g.norm();
@@ -880,7 +922,22 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         Eigen::VectorXd q0v = q_of(p_save), q = q0v;
         int its = 0;
         double res = 0;
-        solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, false, nullptr, false);
+        // Weights resting on the positivity bound that the step would push
+        // further down are held (active set), so that the direction stays
+        // one of descent for the bounded problem.
+        held_.assign(size_t(q0v.size()), 0);
+        for (int round = 0; round < 4; ++round) {
+            q = q0v;
+            solve_reduced(0, 1.0 / tau, 1.0, r, q, 4000, 1e-12, its, res, false, nullptr, false);
+            bool more = false;
+            for (size_t i = 0; i < weight_slot_.size(); ++i) {
+                const int j = weight_slot_[i];
+                if (j < 0 || held_[size_t(j)]) continue;
+                if (q0v[j] <= weight_min_ * (1.0 + 1e-9) && q[j] < q0v[j]) held_[size_t(j)] = 1, more = true;
+            }
+            if (!more) break;
+        }
+        held_.clear();
         const Eigen::VectorXd dq = q - q0v;
         bool accepted = false;
         double alpha = 1.0, taken = 0.0;
@@ -901,6 +958,13 @@ RelaxReport Simulation::relax_dynamic_steps(double tol, int max_steps) {
         }
         if (!accepted) {
             p_ = p_save;
+            break;
+        }
+        // Weights can slide for ever along a valley where Π barely changes:
+        // stop when fifty iterations together gained nothing measurable.
+        history.push_back(Pi);
+        if (history.size() > 50 && history[history.size() - 51] - Pi <= 1e-13 * (std::abs(Pi) + 1.0)) {
+            rep.weights_stalled = true;
             break;
         }
         tau = taken >= 0.99 ? std::min(tau * 4.0, 1e12 * set_.dt) : std::max(tau * 0.5, 1e-6 * set_.dt);

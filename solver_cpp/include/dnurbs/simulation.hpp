@@ -37,6 +37,10 @@ struct RelaxReport {
     bool converged = false;
     double residual = 0.0;   // relative equilibrium residual |Gᵀ(f - K p)| / reference
     double drift = 0.0;
+    // Dynamic weights: the weights stopped lowering the energy measurably
+    // (a flat valley) and the positions were solved exactly for them.
+    bool weights_stalled = false;
+    double positions_residual = 0.0;
 };
 
 struct EnergyReport {
@@ -58,6 +62,7 @@ struct Settings {
     double baumgarte_b = -1.0;    // < 0: b = a
     bool least_squares = false;   // inconsistent linear constraints met in least squares
     int threads = 1;
+    double matrix_tolerance = 0.0;  // dynamic weights: keep element matrices while motion is below this
 };
 
 class Simulation {
@@ -103,6 +108,9 @@ public:
     std::pair<Eigen::MatrixXd, Eigen::VectorXd> element_rule(int patch, int e) const;
     void set_element_rule(int patch, int e, const Eigen::MatrixXd& points, const Eigen::VectorXd& weights);
     void set_element_density(int patch, int e, const Eigen::MatrixXd& samples);
+    // Many rules at once (the physics is rebuilt once).
+    void set_element_rules(int patch, const std::vector<int>& elements, const std::vector<Eigen::MatrixXd>& points,
+                           const std::vector<Eigen::VectorXd>& weights);
     void set_pressure(double P);
 
     StepReport step(int n);
