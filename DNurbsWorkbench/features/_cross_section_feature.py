@@ -12,9 +12,9 @@ fixed control points, material points and tangents held where they are drawn.
 import FreeCAD
 
 from ._errors import feature_errors
+from ._properties import PropertyTable
 from ._solver import require_solver
 
-EDITOR_READ_ONLY = 0b1
 REST_MODES = ["Drawn", "None"]
 GENERATORS = ("Profile", "Trajectory")
 
@@ -69,40 +69,20 @@ COMMON_PROPERTIES = (
     ("App::PropertyInteger", "MaxIterations", "Solver", "Most equilibrium iterations", 200),
     ("App::PropertyString", "Status", "Status", "What the last recompute did (read-only)", ""),
 )
+COMMON_ENUMERATIONS = {"Rest": REST_MODES}
 
 
-class CrossSectionFeature:
+class CrossSectionFeature(PropertyTable):
     """Mixin of the DNurbsSweep and DNurbsSwing proxies (with StateMixin).
 
-    Subclasses set ``kind_properties`` (extra property rows) and implement
+    Subclasses set ``properties`` (COMMON_PROPERTIES and their own rows), extend
+    ``enumerations`` (COMMON_ENUMERATIONS) and implement
     ``build(obj, profile, trajectory, options)`` -> geometry CrossSectionResult
     (options: springs, solid, rest, tolerance, max_iterations).
     """
 
-    kind_properties = ()
-
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in COMMON_PROPERTIES + self.kind_properties:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            choices = self.enumerations().get(name)
-            if choices:
-                setattr(obj, name, choices)
-            if default is not None:
-                setattr(obj, name, default)
-        obj.setEditorMode("Status", EDITOR_READ_ONLY)
-
-    def enumerations(self):
-        return {"Rest": REST_MODES}
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = COMMON_PROPERTIES
+    enumerations = COMMON_ENUMERATIONS
 
     def execute(self, obj):
         with feature_errors(obj, status_property="Status"):

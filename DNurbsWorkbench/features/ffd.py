@@ -11,10 +11,10 @@ keeps the last good shape.
 import FreeCAD
 
 from ._errors import FeatureFailure, feature_errors
+from ._properties import PropertyTable
 from ._solver import require_solver
 from ._state import StateMixin
 
-EDITOR_READ_ONLY = 1
 FACES = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
 AXES = "XYZ"
 TENSIONS = ("TensionU", "TensionV", "TensionW")
@@ -62,25 +62,10 @@ PROPERTIES = (
 )
 
 
-class DNurbsFFD(StateMixin):
+class DNurbsFFD(PropertyTable, StateMixin):
     """Proxy of the free-form deformation feature; the work is in ``geometry.ffd``."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in PROPERTIES:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            if default is not None:
-                setattr(obj, name, default)
-        obj.setEditorMode("Status", EDITOR_READ_ONLY)
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = PROPERTIES
 
     def execute(self, obj):
         from ..geometry.ffd import FFDFailure, ffd

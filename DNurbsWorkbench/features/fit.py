@@ -12,11 +12,11 @@ Editing the source or any property recomputes it.
 import FreeCAD
 
 from ._errors import feature_errors
+from ._properties import PropertyTable
 from ._solver import require_solver
 from ._state import StateMixin
 
 MODES = ["Approximate", "Interpolate"]
-EDITOR_NORMAL, EDITOR_READ_ONLY = 0, 1
 RESULTS = ("Rms", "MaxDeviation", "Energy", "ChosenC", "EffectiveParameters", "PointCount",
            "Iterations", "Status")
 
@@ -58,28 +58,12 @@ PROPERTIES = (
 )
 
 
-class DNurbsFit(StateMixin):
+class DNurbsFit(PropertyTable, StateMixin):
     """Proxy of the surface-fit feature; the work is in ``geometry.fit``."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in PROPERTIES:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            if type_name == "App::PropertyEnumeration":
-                setattr(obj, name, MODES)
-            if default is not None:
-                setattr(obj, name, default)
-        for name in RESULTS:
-            obj.setEditorMode(name, EDITOR_READ_ONLY)
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = PROPERTIES
+    enumerations = {"Mode": MODES}
+    read_only = RESULTS
 
     def execute(self, obj):
         with feature_errors(obj, status_property="Status"):

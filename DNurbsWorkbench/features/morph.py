@@ -13,13 +13,13 @@ import FreeCAD
 from ..geometry._morph_errors import MorphError
 from ..geometry.morph import morph
 from ._errors import feature_errors
+from ._properties import PropertyTable
 from ._solver import require_solver
 from ._state import StateMixin
 
 OUTPUTS = ["Surface", "Section"]
 ROTATION_CONSTRAINTS = ["Arc", "Radial"]
 PARAMETRIZATIONS = ["Edges", "Length"]
-EDITOR_READ_ONLY = 1
 ENUMERATIONS = {"Output": OUTPUTS, "RotationConstraint": ROTATION_CONSTRAINTS,
                 "Parametrization": PARAMETRIZATIONS}
 
@@ -69,28 +69,12 @@ PROPERTIES = (
 )
 
 
-class DNurbsMorph(StateMixin):
+class DNurbsMorph(PropertyTable, StateMixin):
     """Proxy of the morph feature; the work is in ``geometry/morph.py``."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in PROPERTIES:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            if name in ENUMERATIONS:
-                setattr(obj, name, ENUMERATIONS[name])
-            if default is not None:
-                setattr(obj, name, default)
-        for name in ("EstimatedRotation", "Status"):
-            obj.setEditorMode(name, EDITOR_READ_ONLY)
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = PROPERTIES
+    enumerations = ENUMERATIONS
+    read_only = ("EstimatedRotation", "Status")
 
     def onChanged(self, obj, prop):
         # Setting T asks for the section; not while the object is built or read from a file.

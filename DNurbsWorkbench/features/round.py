@@ -13,12 +13,12 @@ import time
 import FreeCAD
 
 from ._errors import feature_errors
+from ._properties import PropertyTable
 from ._solver import require_solver
 from ._state import StateMixin
 
 CONTINUITIES = ["G2", "G1"]
 METHODS = ["D-NURBS", "Closed form"]
-EDITOR_NORMAL, EDITOR_READ_ONLY = 0, 1
 
 # (type, name, group, tooltip, default) of every property
 PROPERTIES = (
@@ -46,29 +46,11 @@ PROPERTIES = (
 )
 
 
-class DNurbsRound(StateMixin):
+class DNurbsRound(PropertyTable, StateMixin):
     """Proxy of the rounding feature; the work is in ``geometry.round_edges``."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in PROPERTIES:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            if name == "Continuity":
-                obj.Continuity = CONTINUITIES
-            elif name == "Method":
-                obj.Method = METHODS
-            if default is not None:
-                setattr(obj, name, default)
-        obj.setEditorMode("Status", EDITOR_READ_ONLY)
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = PROPERTIES
+    enumerations = {"Continuity": CONTINUITIES, "Method": METHODS}
 
     def execute(self, obj):
         from ..geometry import round_edges

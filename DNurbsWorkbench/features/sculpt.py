@@ -11,6 +11,7 @@ Editing the source or any property recomputes it.
 import FreeCAD
 
 from ._errors import FeatureFailure, feature_errors
+from ._properties import EDITOR_HIDDEN, EDITOR_NORMAL, PropertyTable
 from ._sculpt_relax import CURVE_SIDES, ROWS_HELD, SURFACE_SIDES, SculptSetup, relax
 from ._solver import require_solver
 from ._state import StateMixin
@@ -19,7 +20,6 @@ BOUNDARY_CHOICES = list(ROWS_HELD)  # "Free", "Fixed", "Fixed with tangent"
 WEIGHT_MODES = ["Frozen", "Dynamic"]
 SURFACE_ONLY = ("TensionV", "RigidityUV", "RigidityVV", "BoundaryVMin", "BoundaryVMax",
                 "SpringV")
-EDITOR_NORMAL, EDITOR_READ_ONLY, EDITOR_HIDDEN = 0, 1, 2
 
 # (type, name, group, tooltip, default) of every property; defaults are plain values.
 PROPERTIES = (
@@ -70,28 +70,15 @@ PROPERTIES = (
 )
 
 
-class DNurbsSculpt(StateMixin):
+ENUMERATIONS = dict({row[1]: BOUNDARY_CHOICES for row in PROPERTIES
+                     if row[1].startswith("Boundary")}, Weights=WEIGHT_MODES)
+
+
+class DNurbsSculpt(PropertyTable, StateMixin):
     """Proxy of the D-NURBS surface/curve feature; the work is in ``_sculpt_relax``."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in PROPERTIES:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            if type_name == "App::PropertyEnumeration":
-                setattr(obj, name, BOUNDARY_CHOICES if name.startswith("Boundary")
-                        else WEIGHT_MODES)
-            if default is not None:
-                setattr(obj, name, default)
-        obj.setEditorMode("Status", EDITOR_READ_ONLY)
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = PROPERTIES
+    enumerations = ENUMERATIONS
 
     def execute(self, obj):
         with feature_errors(obj, status_property="Status"):

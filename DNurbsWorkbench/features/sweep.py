@@ -8,7 +8,8 @@ and springs on the surface are properties (``_cross_section_feature``). It
 recomputes whenever a linked edge changes.
 """
 
-from ._cross_section_feature import CrossSectionFeature, make_feature
+from ._cross_section_feature import (COMMON_ENUMERATIONS, COMMON_PROPERTIES,
+                                     CrossSectionFeature, make_feature)
 from ._state import StateMixin
 
 FRAMES = {"Rotation-minimizing": "rotation-minimizing", "Translate": "translate"}
@@ -23,10 +24,8 @@ SWEEP_PROPERTIES = (
 class DNurbsSweep(CrossSectionFeature, StateMixin):
     """Proxy of the sweep feature; the work is in ``geometry.sweep``."""
 
-    kind_properties = SWEEP_PROPERTIES
-
-    def enumerations(self):
-        return dict(super().enumerations(), Frame=list(FRAMES))
+    properties = COMMON_PROPERTIES + SWEEP_PROPERTIES
+    enumerations = dict(COMMON_ENUMERATIONS, Frame=list(FRAMES))
 
     def build(self, obj, profile, trajectory, options):
         from ..geometry.sweep import sweep_result

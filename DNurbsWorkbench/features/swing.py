@@ -8,7 +8,7 @@ made from linked edges, with springs and constraints as properties
 (``_cross_section_feature``). It recomputes whenever a linked edge changes.
 """
 
-from ._cross_section_feature import CrossSectionFeature, make_feature
+from ._cross_section_feature import COMMON_PROPERTIES, CrossSectionFeature, make_feature
 from ._state import StateMixin
 
 SWING_PROPERTIES = (
@@ -23,7 +23,7 @@ SWING_PROPERTIES = (
 class DNurbsSwing(CrossSectionFeature, StateMixin):
     """Proxy of the swing feature; the work is in ``geometry.swing``."""
 
-    kind_properties = SWING_PROPERTIES
+    properties = COMMON_PROPERTIES + SWING_PROPERTIES
 
     def build(self, obj, profile, trajectory, options):
         from ..geometry.swing import swing_result

@@ -16,6 +16,7 @@ import json
 import FreeCAD
 
 from ._errors import feature_errors
+from ._properties import PropertyTable
 from ._solver import require_solver
 from ._state import StateMixin
 from .sculpt import PROPERTIES as SCULPT_PROPERTIES
@@ -24,7 +25,6 @@ from .sculpt import WEIGHT_MODES, check_material, read_springs
 MAPPINGS = ["Parameters", "Unit square"]
 LEAF_RULES = ["Slices", "Points", "Triangles"]
 HOLDS = ["Free", "Outer loop", "All loops"]
-EDITOR_NORMAL, EDITOR_READ_ONLY, EDITOR_HIDDEN = 0, 1, 2
 _SHARED = ("Mass", "Damping", "TensionU", "TensionV", "RigidityUU", "RigidityUV", "RigidityVV",
            "SpringU", "SpringV", "SpringTarget", "SpringStiffness", "SpringSpread", "Weights",
            "Tolerance", "MaxSteps")
@@ -67,28 +67,12 @@ _ENUMERATIONS = {"LoopMapping": MAPPINGS, "LeafRule": LEAF_RULES, "HoldLoops": H
                  "Weights": WEIGHT_MODES}
 
 
-class DNurbsTrimmedPatch(StateMixin):
+class DNurbsTrimmedPatch(PropertyTable, StateMixin):
     """Proxy of the trimmed patch feature; the work is in ``geometry.trim``."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_missing_properties(obj)
-
-    def add_missing_properties(self, obj):
-        """Add the properties this version knows and ``obj`` lacks (new objects, old files)."""
-        for type_name, name, group, tooltip, default in PROPERTIES:
-            if name in obj.PropertiesList:
-                continue
-            obj.addProperty(type_name, name, group, tooltip)
-            if name in _ENUMERATIONS:
-                setattr(obj, name, _ENUMERATIONS[name])
-            if default is not None:
-                setattr(obj, name, default)
-        obj.setEditorMode("Status", EDITOR_READ_ONLY)
-        obj.setEditorMode("LoopData", EDITOR_HIDDEN)
-
-    def onDocumentRestored(self, obj):
-        self.add_missing_properties(obj)
+    properties = PROPERTIES
+    enumerations = _ENUMERATIONS
+    hidden = ("LoopData",)
 
     def execute(self, obj):
         with feature_errors(obj, status_property="Status"):

@@ -4,21 +4,18 @@ material; Preview recomputes.
 
 While the panel is open the base is shown: clicking a point of it in the 3D view
 adds a spring there (its target starts a fifth of the base's height above; edit
-it in the table). The panel works inside one document transaction (the creating
-command's, or its own): Preview and OK write the changed properties through
-FreeCADGui.doCommand (recorded in macros) and recompute; OK commits, Cancel
-aborts, which restores the feature as it was (or removes a feature the command
-has just created).
+it in the table). One document transaction from open to close
+(transaction_panel.py): Preview and OK write the changed properties through
+FreeCADGui.doCommand and recompute; OK commits, Cancel restores the feature as
+it was (or removes a new one).
 """
 
 import FreeCAD
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.ffd import AXES, FACES, RIGIDITIES, TENSIONS
-from .feature_command import object_source
-from .messages import show_error
 from .sculpt_panel import python_literal
+from .transaction_panel import BasePanel
 
 TITLE = "Free-form deformation"
 SPRING_COLUMNS = ("point x", "point y", "point z", "target x", "target y", "target z", "stiffness")
@@ -45,31 +42,22 @@ class _PointPicker:
         self.panel.add_spring_at(FreeCAD.Vector(*point))
 
 
-class FFDTaskPanel:
+class FFDTaskPanel(BasePanel):
     """Edits one DNurbsFFD feature; FreeCAD shows ``self.form`` in the task view."""
 
+    title = TITLE
+    proxy_class_name = "DNurbsFFD"
+
     def __init__(self, obj):
-        self.obj = obj
-        self.doc = obj.Document
-        if not self.doc.HasPendingTransaction:
-            self.doc.openTransaction("Edit " + TITLE)
-        self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle(TITLE)
+        super().__init__(obj)
         layout = QtWidgets.QVBoxLayout(self.form)
         layout.addWidget(self._lattice_box())
         layout.addWidget(self._held_box())
         layout.addWidget(self._springs_box())
         layout.addWidget(self._material_box())
         layout.addWidget(self._solver_box())
-        self.status = QtWidgets.QLabel(obj.Status)
-        self.status.setWordWrap(True)
-        layout.addWidget(self.status)
-        preview = QtWidgets.QPushButton("Preview")
-        preview.clicked.connect(self.apply)
-        layout.addWidget(preview)
-        self._show_base(True)
-        self.picker = _PointPicker(self)
-        FreeCADGui.Selection.addObserver(self.picker)
+        self.add_status_and_apply(layout, "Preview")
+        self.listen(_PointPicker(self))
 
     # --- widgets ----------------------------------------------------------------
     def _spin(self, name, integer=False, low=-1e9, high=1e9):
@@ -179,11 +167,6 @@ class FFDTaskPanel:
             rows.append(values)
         return rows
 
-    def _show_base(self, visible):
-        base = self.obj.Base
-        if base is not None and getattr(base, "ViewObject", None) is not None:
-            base.ViewObject.Visibility = visible
-
     # --- writing back ---------------------------------------------------------------
     def changed_assignments(self):
         """Python assignments (source text) for every property the form changed."""
@@ -201,48 +184,3 @@ class FFDTaskPanel:
             if value != current:
                 out.append(f"obj.{name} = {python_literal(value)}")
         return out
-
-    def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly."""
-        try:
-            assignments = self.changed_assignments()
-        except ValueError as error:
-            show_error(TITLE, str(error))
-            return False
-        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
-        for line in assignments:
-            FreeCADGui.doCommand(line)
-        FreeCADGui.doCommand("obj.Document.recompute()")
-        self.status.setText(self.obj.Status)
-        return self.obj.isValid()
-
-    def cleanup(self):
-        """Stop listening to the selection (idempotent; also when FreeCAD closes the panel)."""
-        if self.picker is not None:
-            FreeCADGui.Selection.removeObserver(self.picker)
-            self.picker = None
-
-    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
-    def accept(self):
-        if not self.apply():
-            show_error(TITLE, self.obj.Status or self.obj.getStatusString())
-            return False
-        self.doc.commitTransaction()
-        self.cleanup()
-        self._show_base(False)
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def reject(self):
-        self.cleanup()
-        base = self.obj.Base
-        self.doc.abortTransaction()  # also removes a feature the command has just made
-        if base is not None and getattr(base, "ViewObject", None) is not None:
-            base.ViewObject.Visibility = not any(
-                getattr(o, "Base", None) is base for o in self.doc.Objects
-                if type(getattr(o, "Proxy", None)).__name__ == "DNurbsFFD")
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def getStandardButtons(self):
-        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel

@@ -2,34 +2,31 @@
 """Task panel of the surface-fit feature: net, mode, spring constant, and what the fit
 achieved.
 
-Like the other panels it works inside one document transaction (the creating
-command's, or its own when editing): Apply and OK write the changed properties
-through FreeCADGui.doCommand (recorded in macros) and recompute; OK commits,
-Cancel aborts (which also removes a feature the command has just made).
+One document transaction from open to close (transaction_panel.py): Apply and OK
+write the changed properties through FreeCADGui.doCommand and recompute; OK
+commits, Cancel aborts (which also removes a feature the command has just made).
+Apply itself says why a recompute failed.
 """
 
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.fit import MODES
-from .feature_command import object_source
-from .messages import show_error
+from .transaction_panel import TransactionPanel
 
 TITLE = "Fit surface to points"
 INTEGER_FIELDS = (("PolesU", "Poles along u", 2, 200), ("PolesV", "Poles along v", 2, 200),
                   ("DegreeU", "Degree along u", 1, 5), ("DegreeV", "Degree along v", 1, 5))
 
 
-class FitPanel:
+class FitPanel(TransactionPanel):
     """Edits one DNurbsFit feature; FreeCAD shows ``self.form`` in the task view."""
 
+    title = TITLE
+    transaction = "Edit surface fit"
+    report_failed_apply = True
+
     def __init__(self, obj):
-        self.obj = obj
-        self.doc = obj.Document
-        if not self.doc.HasPendingTransaction:
-            self.doc.openTransaction("Edit surface fit")
-        self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle(TITLE)
+        super().__init__(obj)
         layout = QtWidgets.QVBoxLayout(self.form)
         layout.addWidget(self._net_box())
         layout.addWidget(self._fit_box())
@@ -39,7 +36,7 @@ class FitPanel:
         apply_button = QtWidgets.QPushButton("Apply")
         apply_button.clicked.connect(self.apply)
         layout.addWidget(apply_button)
-        self.show_result()
+        self.show_state()
 
     # --- building the form ---------------------------------------------------------
     def _net_box(self):
@@ -81,7 +78,7 @@ class FitPanel:
         self.gcv.setEnabled(approximate)
         self.c.setEnabled(approximate and not self.gcv.isChecked())
 
-    def show_result(self):
+    def show_state(self):
         o = self.obj
         if o.PointCount:
             text = (f"rms {o.Rms.Value:.4g} mm, max {o.MaxDeviation.Value:.4g} mm, energy {o.Energy:.4g}, "
@@ -104,37 +101,3 @@ class FitPanel:
             except ValueError:
                 raise ValueError(f"{name}: {field.text()!r} is not a number") from None
         return [f"obj.{name} = {value!r}" for name, value in values.items() if value != getattr(self.obj, name)]
-
-    def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly,
-        else one message box says why."""
-        try:
-            assignments = self.changed_assignments()
-        except ValueError as error:
-            show_error(TITLE, str(error))
-            return False
-        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
-        for line in assignments:
-            FreeCADGui.doCommand(line)
-        FreeCADGui.doCommand("obj.Document.recompute()")
-        self.show_result()
-        if not self.obj.isValid():
-            show_error(TITLE, self.obj.Status or self.obj.getStatusString())
-            return False
-        return True
-
-    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
-    def accept(self):
-        if not self.apply():
-            return False
-        self.doc.commitTransaction()
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def reject(self):
-        self.doc.abortTransaction()
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def getStandardButtons(self):
-        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel

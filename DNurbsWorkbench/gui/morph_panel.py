@@ -1,19 +1,16 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Task panel of the morph feature: energy, rotation, correspondence and output.
 
-Works inside one document transaction (the creating command's, or its own when it
-edits an existing feature): Apply and OK write the changed properties through
-FreeCADGui.doCommand (recorded in macros) and recompute; OK commits, Cancel aborts,
-which restores the feature (or removes the one the command has just made).
+One document transaction from open to close (transaction_panel.py): Apply and OK
+write the changed properties through FreeCADGui.doCommand and recompute; OK
+commits, Cancel restores the feature (or removes the one the command has just made).
 """
 
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.morph import ENUMERATIONS
-from .feature_command import object_source
-from .messages import show_error
 from .sculpt_panel import python_literal
+from .transaction_panel import TransactionPanel
 
 TITLE = "Morph"
 # (property, label, kind, (minimum, maximum, decimals)) per group; kind: number, flag, choice
@@ -38,26 +35,19 @@ GROUPS = (
 )
 
 
-class MorphPanel:
+class MorphPanel(TransactionPanel):
     """Edits one DNurbsMorph feature; FreeCAD shows ``self.form`` in the task view."""
 
+    title = TITLE
+    transaction = "Edit morph"
+
     def __init__(self, obj):
-        self.obj = obj
-        self.doc = obj.Document
-        if not self.doc.HasPendingTransaction:
-            self.doc.openTransaction("Edit morph")
-        self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle(TITLE)
+        super().__init__(obj)
         layout = QtWidgets.QVBoxLayout(self.form)
         self.fields = {}
         for title, fields in GROUPS:
             layout.addWidget(self._group(title, fields))
-        self.status = QtWidgets.QLabel(obj.Status)
-        self.status.setWordWrap(True)
-        layout.addWidget(self.status)
-        apply_button = QtWidgets.QPushButton("Apply")
-        apply_button.clicked.connect(self.apply)
-        layout.addWidget(apply_button)
+        self.add_status_and_apply(layout)
 
     def _group(self, title, fields):
         box = QtWidgets.QGroupBox(title)
@@ -111,29 +101,6 @@ class MorphPanel:
                 lines.append(f"obj.{name} = {python_literal(value)}")
         return lines
 
-    def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly."""
-        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
-        for line in self.changed_assignments():
-            FreeCADGui.doCommand(line)
-        FreeCADGui.doCommand("obj.Document.recompute()")
+    def show_state(self):
         self.refresh()
         self.status.setText(self.obj.Status)
-        return self.obj.isValid()
-
-    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
-    def accept(self):
-        if not self.apply():
-            show_error(TITLE, self.obj.getStatusString() or self.obj.Status)
-            return False
-        self.doc.commitTransaction()
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def reject(self):
-        self.doc.abortTransaction()  # also removes a feature the command has just made
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def getStandardButtons(self):
-        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel

@@ -4,18 +4,15 @@ shape; Preview recomputes.
 
 While the panel is open the base solid is shown so that its edges can be picked:
 clicking an edge of the base adds it to the list (clicking it again removes it).
-The panel works inside one document transaction (the creating command's, or its
-own): Preview and OK write the changed properties through FreeCADGui.doCommand
-(recorded in macros) and recompute; OK commits, Cancel aborts, which restores the
-feature as it was (or removes a feature the command has just created).
+One document transaction from open to close (transaction_panel.py): Preview and
+OK write the changed properties through FreeCADGui.doCommand and recompute; OK
+commits, Cancel restores the feature as it was (or removes a new one).
 """
 
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.round import CONTINUITIES
-from .feature_command import object_source
-from .messages import show_error
+from .transaction_panel import BasePanel
 
 TITLE = "Round"
 
@@ -37,28 +34,19 @@ class _EdgePicker:
         self.panel.toggle_edge(sub_name)
 
 
-class RoundTaskPanel:
+class RoundTaskPanel(BasePanel):
     """Edits one DNurbsRound feature; FreeCAD shows ``self.form`` in the task view."""
 
+    title = TITLE
+    proxy_class_name = "DNurbsRound"
+
     def __init__(self, obj):
-        self.obj = obj
-        self.doc = obj.Document
-        if not self.doc.HasPendingTransaction:
-            self.doc.openTransaction("Edit Round")
-        self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle(TITLE)
+        super().__init__(obj)
         layout = QtWidgets.QVBoxLayout(self.form)
         layout.addWidget(self._edges_box())
         layout.addWidget(self._round_box())
-        self.status = QtWidgets.QLabel(obj.Status)
-        self.status.setWordWrap(True)
-        layout.addWidget(self.status)
-        preview = QtWidgets.QPushButton("Preview")
-        preview.clicked.connect(self.apply)
-        layout.addWidget(preview)
-        self._show_base(True)
-        self.picker = _EdgePicker(self)
-        FreeCADGui.Selection.addObserver(self.picker)
+        self.add_status_and_apply(layout, "Preview")
+        self.listen(_EdgePicker(self))
 
     # --- widgets ----------------------------------------------------------------
     def _edges_box(self):
@@ -110,11 +98,6 @@ class RoundTaskPanel:
         for item in self.edges.selectedItems():
             self.edges.takeItem(self.edges.row(item))
 
-    def _show_base(self, visible):
-        base = self.obj.Base
-        if base is not None and getattr(base, "ViewObject", None) is not None:
-            base.ViewObject.Visibility = visible
-
     # --- writing back ---------------------------------------------------------------
     def changed_assignments(self):
         """Python assignments (source text) for every property the form changed."""
@@ -130,46 +113,3 @@ class RoundTaskPanel:
             if value != current:
                 out.append(f"obj.{name} = {value!r}")
         return out
-
-    def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly."""
-        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
-        for line in self.changed_assignments():
-            FreeCADGui.doCommand(line)
-        FreeCADGui.doCommand("obj.Document.recompute()")
-        self.status.setText(self.obj.Status)
-        return self.obj.isValid()
-
-    def cleanup(self):
-        """Stop listening to the selection (idempotent; also when FreeCAD closes the panel)."""
-        if self.picker is not None:
-            FreeCADGui.Selection.removeObserver(self.picker)
-            self.picker = None
-
-    def _close(self):
-        self.cleanup()
-        self._show_base(False)
-        FreeCADGui.ActiveDocument.resetEdit()
-
-    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
-    def accept(self):
-        if not self.apply():
-            show_error(TITLE, self.obj.Status or self.obj.getStatusString())
-            return False
-        self.doc.commitTransaction()
-        self._close()
-        return True
-
-    def reject(self):
-        self.cleanup()
-        base = self.obj.Base
-        self.doc.abortTransaction()  # also removes a feature the command has just made
-        if base is not None and getattr(base, "ViewObject", None) is not None:
-            base.ViewObject.Visibility = not any(
-                getattr(o, "Base", None) is base for o in self.doc.Objects
-                if type(getattr(o, "Proxy", None)).__name__ == "DNurbsRound")
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def getStandardButtons(self):
-        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel

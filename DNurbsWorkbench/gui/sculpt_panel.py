@@ -1,20 +1,16 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Task panel of the D-NURBS surface feature: material, boundary and springs.
 
-The panel works inside one document transaction (the creating command's, or its
-own when it edits an existing feature): Apply and OK write the changed
-properties through FreeCADGui.doCommand (recorded in macros) and recompute;
-OK commits, Cancel aborts, which restores the feature as it was (or removes a
-feature the command has just created).
+One document transaction from open to close (transaction_panel.py): Apply and OK
+write the changed properties through FreeCADGui.doCommand and recompute; OK
+commits, Cancel restores the feature as it was (or removes a new one).
 """
 
 import FreeCAD
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.sculpt import BOUNDARY_CHOICES, linked_geometry
-from .feature_command import object_source
-from .messages import show_error
+from .transaction_panel import TransactionPanel
 
 MATERIAL_FIELDS = (
     ("Mass", "Mass density (mu)", True),
@@ -31,28 +27,20 @@ SPRING_COLUMNS = ("u", "v", "target x", "target y", "target z", "stiffness")
 DEFAULT_STIFFNESS = 100.0
 
 
-class SculptPanel:
+class SculptPanel(TransactionPanel):
     """Edits one DNurbsSculpt feature; FreeCAD shows ``self.form`` in the task view."""
 
+    title = "D-NURBS surface"
+
     def __init__(self, obj):
-        self.obj = obj
-        self.doc = obj.Document
+        super().__init__(obj)
         geometry, _ = linked_geometry(obj)
         self.is_surface = geometry is None or hasattr(geometry, "NbUPoles")
-        if not self.doc.HasPendingTransaction:
-            self.doc.openTransaction("Edit D-NURBS surface")
-        self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle("D-NURBS surface")
         layout = QtWidgets.QVBoxLayout(self.form)
         layout.addWidget(self._material_box())
         layout.addWidget(self._boundary_box())
         layout.addWidget(self._springs_box())
-        self.status = QtWidgets.QLabel(obj.Status)
-        self.status.setWordWrap(True)
-        layout.addWidget(self.status)
-        apply_button = QtWidgets.QPushButton("Apply")
-        apply_button.clicked.connect(self.apply)
-        layout.addWidget(apply_button)
+        self.add_status_and_apply(layout)
 
     # --- building the form ---------------------------------------------------------
     def _material_box(self):
@@ -168,37 +156,6 @@ class SculptPanel:
             if value != getattr(self.obj, name):
                 assignments.append(f"obj.{name} = {python_literal(value)}")
         return assignments
-
-    def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly."""
-        try:
-            assignments = self.changed_assignments()
-        except ValueError as error:
-            show_error("D-NURBS surface", str(error))
-            return False
-        FreeCADGui.doCommand(f"obj = {object_source(self.obj)}")
-        for line in assignments:
-            FreeCADGui.doCommand(line)
-        FreeCADGui.doCommand("obj.Document.recompute()")
-        self.status.setText(self.obj.Status)
-        return self.obj.isValid()
-
-    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
-    def accept(self):
-        if not self.apply():
-            show_error("D-NURBS surface", self.obj.getStatusString() or self.obj.Status)
-            return False
-        self.doc.commitTransaction()
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def reject(self):
-        self.doc.abortTransaction()  # also removes a feature the command has just made
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def getStandardButtons(self):
-        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel
 
 
 def python_literal(value):

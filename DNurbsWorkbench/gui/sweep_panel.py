@@ -2,21 +2,17 @@
 """Task panel of the sweep feature (and, subclassed in swing_panel, of the swing):
 output, material, constraints on the generators, springs.
 
-The panel works inside one document transaction (the creating command's, or its
-own when it edits an existing feature): Apply and OK write the changed
-properties through FreeCADGui.doCommand (recorded in macros) and recompute; OK
-commits, Cancel aborts, which restores the feature as it was (or removes a
-feature the command has just created).
+One document transaction from open to close (transaction_panel.py): Apply and OK
+write the changed properties through FreeCADGui.doCommand and recompute; OK
+commits, Cancel restores the feature as it was (or removes a new one).
 """
 
 import FreeCAD
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.sweep import FRAMES
-from .feature_command import object_source
-from .messages import show_error
 from .sculpt_panel import python_literal
+from .transaction_panel import TransactionPanel
 
 ROLES = ("Profile", "Trajectory")
 SPRING_COLUMNS = ("on", "u", "v", "target x", "target y", "target z", "stiffness")
@@ -24,29 +20,19 @@ SPRING_OWNERS = ("surface", "profile", "trajectory")
 DEFAULT_STIFFNESS = 10.0
 
 
-class CrossSectionPanel:
+class CrossSectionPanel(TransactionPanel):
     """Edits a DNurbsSweep or DNurbsSwing; FreeCAD shows ``self.form`` in the task view."""
 
     title = "Sweep"
 
     def __init__(self, obj):
-        self.obj = obj
-        self.doc = obj.Document
-        if not self.doc.HasPendingTransaction:
-            self.doc.openTransaction("Edit " + self.title)
-        self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle(self.title)
+        super().__init__(obj)
         layout = QtWidgets.QVBoxLayout(self.form)
         layout.addWidget(self._generators_box())
         layout.addWidget(self._material_box())
         layout.addWidget(self._constraints_box())
         layout.addWidget(self._springs_box())
-        self.status = QtWidgets.QLabel(obj.Status)
-        self.status.setWordWrap(True)
-        layout.addWidget(self.status)
-        apply_button = QtWidgets.QPushButton("Apply")
-        apply_button.clicked.connect(self.apply)
-        layout.addWidget(apply_button)
+        self.add_status_and_apply(layout)
 
     # --- building the form ---------------------------------------------------------
     def _generators_box(self):
@@ -196,40 +182,6 @@ class CrossSectionPanel:
                            role + "SpringStiffness": [r[4] for r in own]})
         return ["obj.%s = %s" % (name, python_literal(value)) for name, value in values.items()
                 if value != getattr(self.obj, name)]
-
-    def apply(self):
-        """Write the changes and recompute; True when the feature recomputed cleanly,
-        None when the form itself holds a bad value (already reported)."""
-        try:
-            assignments = self.changed_assignments()
-        except ValueError as error:
-            show_error(self.title, str(error))
-            return None
-        FreeCADGui.doCommand("obj = %s" % object_source(self.obj))
-        for line in assignments:
-            FreeCADGui.doCommand(line)
-        FreeCADGui.doCommand("obj.Document.recompute()")
-        self.status.setText(self.obj.Status)
-        return self.obj.isValid()
-
-    # Closing the edit mode commits a pending transaction, so Cancel aborts first.
-    def accept(self):
-        applied = self.apply()
-        if not applied:
-            if applied is False:
-                show_error(self.title, self.obj.getStatusString() or self.obj.Status)
-            return False
-        self.doc.commitTransaction()
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def reject(self):
-        self.doc.abortTransaction()  # also removes a feature the command has just made
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
-
-    def getStandardButtons(self):
-        return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel
 
 
 class SweepTaskPanel(CrossSectionPanel):

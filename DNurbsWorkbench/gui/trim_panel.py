@@ -7,22 +7,16 @@ Apply/OK write the changed properties through FreeCADGui.doCommand, Cancel
 restores) with the boundary box replaced by the trim box.
 """
 
-import FreeCADGui
 from PySide2 import QtWidgets
 
 from ..features.trimmed_patch import HOLDS, LEAF_RULES, MAPPINGS
-from .messages import show_error
 from .sculpt_panel import SculptPanel
-
-TITLE = "Trimmed D-NURBS patch"
 
 
 class TrimmedPatchPanel(SculptPanel):
     """Edits one DNurbsTrimmedPatch feature; FreeCAD shows ``self.form``."""
 
-    def __init__(self, obj):
-        super().__init__(obj)
-        self.form.setWindowTitle(TITLE)
+    title = "Trimmed D-NURBS patch"
 
     # --- the trim box (in place of the sculpt panel's boundary box) ------------------
     def _boundary_box(self):
@@ -88,21 +82,6 @@ class TrimmedPatchPanel(SculptPanel):
         u, v = min(inside, key=lambda q: (q[0] - mu) ** 2 + (q[1] - mv) ** 2)
         point = face.valueAt(u, v) + face.normalAt(u, v) * (0.1 * shape.BoundBox.DiagonalLength)
         self.add_spring_row(u, v, (point.x, point.y, point.z), 100.0)
-
-    # --- closing, with this panel's title ----------------------------------------------
-    # (Apply is the sculpt panel's: its message boxes say "D-NURBS surface".)
-    def accept(self):
-        try:
-            self.changed_assignments()
-        except ValueError as error:  # one message: what cannot be read
-            show_error(TITLE, str(error))
-            return False
-        if not self.apply():
-            show_error(TITLE, self.obj.getStatusString() or self.obj.Status)
-            return False
-        self.doc.commitTransaction()
-        FreeCADGui.ActiveDocument.resetEdit()
-        return True
 
 
 def loops_description(obj):

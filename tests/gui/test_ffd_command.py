@@ -10,37 +10,26 @@ from unittest import mock
 import FreeCAD
 import FreeCADGui
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, ink_fraction, process_events
+from tests.support.gui import CommandTestMixin, ink_fraction, process_events
 from tests.support.paths import scratch_dir
 
 COMMAND = "DNurbs_FFD"
 
 
-class FFDCommandTestCase(DocumentTestMixin, unittest.TestCase):
+class FFDCommandTestCase(CommandTestMixin, unittest.TestCase):
 
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.box = self.doc.addObject("Part::Box", "Box")
         self.box.Length, self.box.Width, self.box.Height = 10, 8, 6
         self.doc.recompute()
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command(self):
-        FreeCADGui.Selection.addSelection(self.doc.Name, "Box")
-        FreeCADGui.runCommand(COMMAND)
-        process_events()
+        self.select_and_run(COMMAND, "Box")
         return self.doc.getObject("FFD")
 
     def ffds(self):
-        return [o for o in self.doc.Objects if o.Name.startswith("FFD")]
+        return self.objects_named("FFD")
 
 
 class TestCreate(FFDCommandTestCase):
@@ -118,7 +107,7 @@ class TestRefusals(FFDCommandTestCase):
         obj = self.run_command()
         panel = obj.ViewObject.Proxy.panel
         panel.values["LatticeX"][0].setValue(0)
-        with mock.patch("DNurbsWorkbench.gui.ffd_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("lattice", shown.call_args[0][1])
         self.assertTrue(FreeCADGui.Control.activeDialog())
@@ -129,7 +118,7 @@ class TestRefusals(FFDCommandTestCase):
         panel = obj.ViewObject.Proxy.panel
         panel.add_default_spring()
         panel.springs.item(0, 6).setText("stiff")
-        with mock.patch("DNurbsWorkbench.gui.ffd_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.apply())
         self.assertIn("spring 1: stiffness 'stiff' is not a number", shown.call_args[0][1])
         panel.reject()

@@ -11,37 +11,26 @@ import Points
 
 from DNurbsWorkbench.geometry import _fit_samples as samples
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, process_events
+from tests.support.gui import CommandTestMixin, process_events
 
 COMMAND = "DNurbs_Fit"
 
 
-class FitCommandTest(DocumentTestMixin, unittest.TestCase):
+class FitCommandTest(CommandTestMixin, unittest.TestCase):
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.cloud = self.doc.addObject("Points::Feature", "Cloud")
         kernel = Points.Points()
         kernel.addPoints([FreeCAD.Vector(*map(float, p)) for p in samples.convex_concave_19()])
         self.cloud.Points = kernel
         self.doc.recompute()
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command(self):
-        FreeCADGui.Selection.addSelection(self.doc.Name, "Cloud")
-        FreeCADGui.runCommand(COMMAND)
-        process_events()
+        self.select_and_run(COMMAND, "Cloud")
         return self.doc.getObject("Fit")
 
     def fits(self):
-        return [o for o in self.doc.Objects if o.Name.startswith("Fit")]
+        return self.objects_named("Fit")
 
     def test_command_creates_the_fit_and_the_panel_edits_it_in_one_undo_step(self):
         undo_before = self.doc.UndoCount
@@ -84,7 +73,7 @@ class FitCommandTest(DocumentTestMixin, unittest.TestCase):
         panel.apply()
         self.assertIn("rms", panel.result.text())
         panel.c.setText("stiff")
-        with mock.patch("DNurbsWorkbench.gui.fit_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         shown.assert_called_once()
         self.assertIn("not a number", shown.call_args[0][1])
@@ -92,7 +81,7 @@ class FitCommandTest(DocumentTestMixin, unittest.TestCase):
         panel.c.setText("1e5")
         panel.integers["DegreeU"].setValue(5)
         panel.integers["PolesU"].setValue(5)  # too few poles for degree 5: the feature says so
-        with mock.patch("DNurbsWorkbench.gui.fit_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("too few for degree 5", shown.call_args[0][1])
         panel.reject()

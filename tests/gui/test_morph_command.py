@@ -9,16 +9,14 @@ from unittest import mock
 import FreeCAD
 import FreeCADGui
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, process_events
+from tests.support.gui import CommandTestMixin, close_panel, process_events
 
 V = FreeCAD.Vector
 
 
-class MorphCommandTestCase(DocumentTestMixin, unittest.TestCase):
+class MorphCommandTestCase(CommandTestMixin, unittest.TestCase):
 
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.a = self.doc.addObject("Part::Ellipse", "EllipseA")
         self.b = self.doc.addObject("Part::Ellipse", "EllipseB")
@@ -26,23 +24,13 @@ class MorphCommandTestCase(DocumentTestMixin, unittest.TestCase):
             e.MajorRadius, e.MinorRadius = 3.0, 1.0
         self.b.Placement = FreeCAD.Placement(V(0, 0, 0), FreeCAD.Rotation(V(0, 0, 1), 90))
         self.doc.recompute()
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command(self, *names):
-        for name in names:
-            FreeCADGui.Selection.addSelection(self.doc.Name, name)
-        FreeCADGui.runCommand("DNurbs_Morph")
-        process_events()
+        self.select_and_run("DNurbs_Morph", *names)
         return self.doc.getObject("Morph")
 
     def morphs(self):
-        return [o for o in self.doc.Objects if o.Name.startswith("Morph")]
+        return self.objects_named("Morph")
 
 
 class TestMorphCommand(MorphCommandTestCase):
@@ -134,7 +122,7 @@ class TestMorphAnimation(MorphCommandTestCase):
         self.assertFalse(FreeCADGui.Control.activeDialog())
 
     def test_needs_a_selected_morph(self):
-        self.close_panel()
+        close_panel()
         FreeCADGui.Selection.clearSelection()
         with mock.patch("DNurbsWorkbench.gui.morph_animate.show_error") as shown:
             FreeCADGui.runCommand("DNurbs_MorphAnimate")

@@ -9,8 +9,7 @@ from unittest import mock
 import FreeCAD
 import FreeCADGui
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, ink_fraction, process_events
+from tests.support.gui import CommandTestMixin, ink_fraction, process_events
 from tests.support.paths import scratch_dir
 
 COMMAND = "DNurbs_Round"
@@ -23,32 +22,22 @@ def edge_at(shape, x, y, z):
     raise LookupError("no edge there")
 
 
-class RoundCommandTestCase(DocumentTestMixin, unittest.TestCase):
+class RoundCommandTestCase(CommandTestMixin, unittest.TestCase):
 
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.box = self.doc.addObject("Part::Box", "Box")
         self.box.Length = self.box.Width = self.box.Height = 20
         self.doc.recompute()
         self.front = edge_at(self.box.Shape, 10, 0, 20)
         self.back = edge_at(self.box.Shape, 10, 20, 20)
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command(self):
-        FreeCADGui.Selection.addSelection(self.doc.Name, "Box", self.front)
-        FreeCADGui.runCommand(COMMAND)
-        process_events()
+        self.select_and_run(COMMAND, ("Box", self.front))
         return self.doc.getObject("Round")
 
     def rounds(self):
-        return [o for o in self.doc.Objects if o.Name.startswith("Round")]
+        return self.objects_named("Round")
 
 
 class TestRoundCommand(RoundCommandTestCase):
@@ -93,7 +82,7 @@ class TestRoundCommand(RoundCommandTestCase):
         obj = self.run_command()
         panel = obj.ViewObject.Proxy.panel
         panel.radius.setValue(30.0)
-        with mock.patch("DNurbsWorkbench.gui.round_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("radius 30 mm exceeds", shown.call_args[0][1])
         self.assertTrue(FreeCADGui.Control.activeDialog())

@@ -6,42 +6,30 @@ import os
 import unittest
 from unittest import mock
 
-import FreeCAD
 import FreeCADGui
 
 from DNurbsWorkbench import samples
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, ink_fraction, process_events
+from tests.support.gui import CommandTestMixin, ink_fraction, process_events
 from tests.support.paths import scratch_dir
 
 COMMAND = "DNurbs_SculptFeature"
 
 
-class SculptCommandTestCase(DocumentTestMixin, unittest.TestCase):
+class SculptCommandTestCase(CommandTestMixin, unittest.TestCase):
 
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.patch = self.doc.addObject("Part::Feature", "Patch")
         self.patch.Shape = samples.sample_shape("wavy_patch.brep")
         self.doc.recompute()
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command_on(self, sub_element="Face1"):
-        FreeCADGui.Selection.addSelection(self.doc.Name, "Patch", sub_element)
-        FreeCADGui.runCommand(COMMAND)
-        process_events()
+        self.select_and_run(COMMAND, ("Patch", sub_element))
         return self.doc.getObject("Sculpt")
 
     def sculpts(self):
-        return [o for o in self.doc.Objects if o.Name.startswith("Sculpt")]
+        return self.objects_named("Sculpt")
 
 
 class TestCreate(SculptCommandTestCase):
@@ -117,7 +105,7 @@ class TestRefusals(SculptCommandTestCase):
         obj = self.run_command_on()
         panel = obj.ViewObject.Proxy.panel
         panel.material["Mass"][0].setValue(-2.0)
-        with mock.patch("DNurbsWorkbench.gui.sculpt_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("Mass must be > 0", shown.call_args[0][1])
         self.assertTrue(FreeCADGui.Control.activeDialog())

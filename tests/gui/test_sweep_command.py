@@ -12,39 +12,27 @@ import Part
 
 from DNurbsWorkbench.gui import commands
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, ink_fraction, process_events
+from tests.support.gui import CommandTestMixin, ink_fraction, process_events
 from tests.support.paths import scratch_dir
 
 V = FreeCAD.Vector
 
 
-class CrossSectionCommandTestCase(DocumentTestMixin, unittest.TestCase):
+class CrossSectionCommandTestCase(CommandTestMixin, unittest.TestCase):
 
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.profile = self.doc.addObject("Part::Feature", "Profile")
         self.profile.Shape = Part.makeCircle(1.0, V(3, 0, 0), V(0, 1, 0))
         self.trajectory = self.doc.addObject("Part::Feature", "Trajectory")
         self.trajectory.Shape = Part.makeCircle(1.0)
         self.doc.recompute()
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command(self, command, *selection):
-        for name, sub in selection:
-            FreeCADGui.Selection.addSelection(self.doc.Name, name, sub)
-        FreeCADGui.runCommand(command)
-        process_events()
+        self.select_and_run(command, *selection)
 
     def features(self, prefix):
-        return [o for o in self.doc.Objects if o.Name.startswith(prefix)]
+        return self.objects_named(prefix)
 
 
 class TestSwingCommand(CrossSectionCommandTestCase):
@@ -104,7 +92,7 @@ class TestSwingCommand(CrossSectionCommandTestCase):
         self.run_command("DNurbs_Swing", ("Profile", ""), ("Trajectory", ""))
         panel = self.doc.getObject("Swing").ViewObject.Proxy.panel
         panel.constraints["ProfileFixed"].setText("zero")
-        with mock.patch("DNurbsWorkbench.gui.sweep_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("ProfileFixed", shown.call_args[0][1])
         self.assertTrue(FreeCADGui.Control.activeDialog())

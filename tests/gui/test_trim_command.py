@@ -13,17 +13,15 @@ import Part
 
 from DNurbsWorkbench.geometry.trim_fig1 import flat_patch
 
-from tests.support.documents import DocumentTestMixin
-from tests.support.gui import activate_workbench, ink_fraction, process_events
+from tests.support.gui import CommandTestMixin, ink_fraction, process_events
 from tests.support.paths import scratch_dir
 
 COMMAND = "DNurbs_TrimmedPatch"
 
 
-class TrimCommandTestCase(DocumentTestMixin, unittest.TestCase):
+class TrimCommandTestCase(CommandTestMixin, unittest.TestCase):
 
     def setUp(self):
-        activate_workbench()
         super().setUp()
         self.patch = self.doc.addObject("Part::Feature", "Patch")
         self.patch.Shape = Part.Face(flat_patch(7, 100.0, 4.0))
@@ -31,24 +29,13 @@ class TrimCommandTestCase(DocumentTestMixin, unittest.TestCase):
         for radius in (1.7, 0.6):  # an annulus in (u, v) in [0, 4]^2
             self.sketch.addGeometry(Part.Circle(FreeCAD.Vector(2, 2, 0), FreeCAD.Vector(0, 0, 1), radius))
         self.doc.recompute()
-        FreeCADGui.Selection.clearSelection()
-        self.addCleanup(self.close_panel)
-
-    def close_panel(self):
-        if FreeCADGui.Control.activeDialog():
-            FreeCADGui.Control.closeDialog()
-        process_events()
 
     def run_command(self, with_sketch=True):
-        FreeCADGui.Selection.addSelection(self.doc.Name, "Patch", "Face1")
-        if with_sketch:
-            FreeCADGui.Selection.addSelection(self.doc.Name, "Loops")
-        FreeCADGui.runCommand(COMMAND)
-        process_events()
+        self.select_and_run(COMMAND, ("Patch", "Face1"), *(["Loops"] if with_sketch else []))
         return self.doc.getObject("TrimmedPatch")
 
     def patches(self):
-        return [o for o in self.doc.Objects if o.Name.startswith("TrimmedPatch")]
+        return self.objects_named("TrimmedPatch")
 
 
 class TestCreate(TrimCommandTestCase):
@@ -115,11 +102,11 @@ class TestRefusals(TrimCommandTestCase):
         obj = self.run_command()
         panel = obj.ViewObject.Proxy.panel
         panel.fixed.setText("1, 2, x")
-        with mock.patch("DNurbsWorkbench.gui.trim_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("not a list of integers", shown.call_args[0][1])
         panel.fixed.setText("1000")
-        with mock.patch("DNurbsWorkbench.gui.trim_panel.show_error") as shown:
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
         self.assertIn("FixedControlPoints [1000] out of range", shown.call_args[0][1])
         self.assertTrue(FreeCADGui.Control.activeDialog())

@@ -3,6 +3,8 @@
 
 import FreeCADGui
 
+from .documents import DocumentTestMixin
+
 WORKBENCH = "DNurbsWB"
 
 
@@ -31,3 +33,34 @@ def ink_fraction(png_path):
             if min(color.red(), color.green(), color.blue()) < 235:
                 inked += 1
     return inked / float(image.width() * image.height())
+
+
+def close_panel():
+    """Close the open task panel, if any, and let Qt finish closing it."""
+    if FreeCADGui.Control.activeDialog():
+        FreeCADGui.Control.closeDialog()
+    process_events()
+
+
+class CommandTestMixin(DocumentTestMixin):
+    """unittest.TestCase mixin for the tests of a command and its task panel: the
+    workbench is active, ``self.doc`` is a fresh document, nothing is selected, and a
+    task panel a test leaves open is closed before the document is."""
+
+    def setUp(self):
+        activate_workbench()
+        super().setUp()
+        FreeCADGui.Selection.clearSelection()
+        self.addCleanup(close_panel)
+
+    def select_and_run(self, command, *selection):
+        """Select each item ("Name" or ("Name", "Face1")) of self.doc, run ``command``."""
+        for item in selection:
+            name, sub = (item, "") if isinstance(item, str) else item
+            FreeCADGui.Selection.addSelection(self.doc.Name, name, sub)
+        FreeCADGui.runCommand(command)
+        process_events()
+
+    def objects_named(self, prefix):
+        """The document's objects whose names start with ``prefix`` ("Round", "Round001")."""
+        return [o for o in self.doc.Objects if o.Name.startswith(prefix)]
