@@ -11,6 +11,7 @@ fixed control points, material points and tangents held where they are drawn.
 
 import FreeCAD
 
+from ._checks import require_number
 from ._errors import feature_errors
 from ._properties import PropertyTable
 from ._solver import require_solver
@@ -105,13 +106,11 @@ class CrossSectionFeature(PropertyTable):
 def check_numbers(obj):
     for role in GENERATORS:
         for name in (role + "Tension", role + "Rigidity"):
-            if not getattr(obj, name) >= 0:
-                raise ValueError("%s: %s must be >= 0 (it is %g)" % (obj.Label, name, getattr(obj, name)))
+            require_number(obj, name, ">= 0")
         if getattr(obj, role + "Tension") == 0 and getattr(obj, role + "Rigidity") == 0:
             raise ValueError("%s: %sTension and %sRigidity are both 0: the %s would have no "
                              "stiffness" % (obj.Label, role, role, role.lower()))
-    if not obj.Tolerance > 0:
-        raise ValueError("%s: Tolerance must be > 0 (it is %g)" % (obj.Label, obj.Tolerance))
+    require_number(obj, "Tolerance", "> 0")
     if obj.MaxIterations < 1:
         raise ValueError("%s: MaxIterations must be >= 1 (it is %d)" % (obj.Label, obj.MaxIterations))
 

@@ -10,6 +10,7 @@ keeps the last good shape.
 
 import FreeCAD
 
+from ._checks import require_numbers
 from ._errors import FeatureFailure, feature_errors
 from ._properties import PropertyTable
 from ._solver import require_solver
@@ -52,8 +53,8 @@ PROPERTIES = (
     ("App::PropertyFloat", "RigidityVV", "Material", "Resistance to bending along y (s_vv)", 0.1),
     ("App::PropertyFloat", "RigidityVW", "Material", "Resistance to twisting in y-z (s_vw)", 0.1),
     ("App::PropertyFloat", "RigidityWW", "Material", "Resistance to bending along z (s_ww)", 0.1),
-    ("App::PropertyFloat", "Tolerance", "Solver",
-     "Largest deviation (mm) of the output's faces and edges from the exact deformation; "
+    ("App::PropertyLength", "Tolerance", "Solver",
+     "Largest deviation of the output's faces and edges from the exact deformation; "
      "0: 1e-4 of the lattice size", 0.0),
     ("App::PropertyInteger", "Steps", "Solver",
      "0: static equilibrium; otherwise the motion from rest after this many implicit steps", 0),
@@ -72,6 +73,7 @@ class DNurbsFFD(PropertyTable, StateMixin):
 
         with feature_errors(obj, status_property="Status"):
             base = check_base(obj)
+            check_numbers(obj)
             require_solver()
             report = {}
             try:
@@ -94,6 +96,25 @@ def check_base(obj):
     return obj.Base
 
 
+def check_numbers(obj):
+    """ValueError naming the first lattice, material or solver property out of range."""
+    from ..geometry.ffd import MAX_DEGREE
+
+    for axis in AXES:
+        degree, count = getattr(obj, "Degree" + axis), getattr(obj, "Lattice" + axis)
+        if not 1 <= degree <= MAX_DEGREE:
+            raise ValueError(f"{obj.Label}: Degree{axis} must be 1..{MAX_DEGREE} (it is {degree})")
+        if count < degree + 1:
+            raise ValueError(f"{obj.Label}: Lattice{axis} must be at least Degree{axis} + 1 = "
+                             f"{degree + 1} control points (it is {count})")
+    rules = {"Mass": "> 0", "Damping": ">= 0"}
+    rules.update({name: ">= 0" for name in TENSIONS + RIGIDITIES})
+    rules.update({"Tolerance": ">= 0", "TimeStep": "> 0"})
+    require_numbers(obj, rules)
+    if obj.Steps < 0:
+        raise ValueError(f"{obj.Label}: Steps must be >= 0 (it is {obj.Steps})")
+
+
 def arguments(obj):
     """The keyword arguments of ``geometry.ffd`` from the properties; the spring
     lists must agree in length (ValueError naming them otherwise)."""
@@ -106,7 +127,7 @@ def arguments(obj):
             "fix": list(obj.HeldFaces) + [tuple(p) for p in obj.HeldPoints],
             "lattice": tuple(getattr(obj, "Lattice" + a) for a in AXES),
             "degree": tuple(getattr(obj, "Degree" + a) for a in AXES),
-            "tolerance": obj.Tolerance if obj.Tolerance != 0 else None,
+            "tolerance": float(obj.Tolerance) if float(obj.Tolerance) != 0 else None,
             "steps": obj.Steps, "dt": obj.TimeStep,
             "mass": obj.Mass, "damping": obj.Damping,
             "tension": tuple(getattr(obj, n) for n in TENSIONS),

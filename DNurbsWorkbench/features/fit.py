@@ -11,6 +11,7 @@ Editing the source or any property recomputes it.
 
 import FreeCAD
 
+from ._checks import require_numbers
 from ._errors import feature_errors
 from ._properties import PropertyTable
 from ._solver import require_solver
@@ -85,6 +86,7 @@ def fit_from_properties(obj):
     from ..geometry.fit import fit_surface
     if obj.Source is None:
         raise ValueError(f"{obj.Label}: no Source object is set (a Points, Mesh or shape object)")
+    check_numbers(obj)
     options = {"tension": obj.Tension, "margin": obj.Margin, "tolerance": obj.Tolerance,
                "max_iterations": obj.MaxIterations}
     if obj.Mode == "Approximate":
@@ -97,6 +99,16 @@ def fit_from_properties(obj):
                            mode=obj.Mode.lower(), **options)
     except ValueError as error:
         raise type(error)(f"{obj.Label}: {error}") from None
+
+
+def check_numbers(obj):
+    """ValueError naming the first number property out of range."""
+    rules = {"Tension": ">= 0", "Margin": ">= 0", "Tolerance": "> 0"}
+    if obj.Mode == "Approximate" and not obj.ChooseByGCV:
+        rules["SpringConstant"] = "> 0"
+    require_numbers(obj, rules)
+    if obj.MaxIterations < 1:
+        raise ValueError(f"{obj.Label}: MaxIterations must be >= 1 (it is {obj.MaxIterations})")
 
 
 def initial_face(obj):

@@ -12,6 +12,7 @@ import FreeCAD
 
 from ..geometry._morph_errors import MorphError
 from ..geometry.morph import morph
+from ._checks import require_numbers
 from ._errors import feature_errors
 from ._properties import PropertyTable
 from ._solver import require_solver
@@ -143,14 +144,13 @@ def _linked(obj, name):
 
 def morph_options(obj):
     """Keyword arguments of ``geometry.morph.morph`` from the properties (checked)."""
-    if not 0.0 <= obj.Offset < 1.0:
-        raise ValueError(f"{obj.Label}: Offset must be in [0, 1) (it is {obj.Offset:g})")
+    require_numbers(obj, {"Offset": "in [0, 1)"})
     if obj.Rows < 0:
         raise ValueError(f"{obj.Label}: Rows must be 0 (automatic) or at least 3 "
                          f"(it is {obj.Rows})")
-    for name in ("TensionU", "TensionV", "RigidityUU", "RigidityUV", "RigidityVV"):
-        if getattr(obj, name) < 0:
-            raise ValueError(f"{obj.Label}: {name} must be >= 0 (it is {getattr(obj, name):g})")
+    require_numbers(obj, {name: ">= 0" for name in ("TensionU", "TensionV", "RigidityUU",
+                                                    "RigidityUV", "RigidityVV", "Height")})
+    require_numbers(obj, {"Rotation": "finite"})
     height = float(obj.Height)
     options = {"tension": (obj.TensionU, obj.TensionV),
                "rigidity": (obj.RigidityUU, obj.RigidityUV, obj.RigidityVV),

@@ -10,6 +10,7 @@ Editing the source or any property recomputes it.
 
 import FreeCAD
 
+from ._checks import require_number
 from ._errors import FeatureFailure, feature_errors
 from ._properties import EDITOR_HIDDEN, EDITOR_NORMAL, PropertyTable
 from ._sculpt_relax import CURVE_SIDES, ROWS_HELD, SURFACE_SIDES, SculptSetup, relax
@@ -167,23 +168,18 @@ def read_setup(obj):
 
 
 def check_material(obj, is_surface):
-    def require(name, ok, rule):
-        value = getattr(obj, name)
-        if not ok(value):
-            raise ValueError(f"{obj.Label}: {name} must be {rule} (it is {value:g})")
-
-    require("Mass", lambda x: x > 0, "> 0")
-    require("Damping", lambda x: x >= 0, ">= 0")
+    require_number(obj, "Mass", "> 0")
+    require_number(obj, "Damping", ">= 0")
     densities = ["TensionU", "RigidityUU"]
     if is_surface:
         densities += ["TensionV", "RigidityUV", "RigidityVV"]
     for name in densities:
-        require(name, lambda x: x >= 0, ">= 0")
+        require_number(obj, name, ">= 0")
     if not any(getattr(obj, name) > 0 for name in densities):
         raise ValueError(f"{obj.Label}: at least one of {', '.join(densities)} must be > 0 "
                          "(with no tension and no rigidity the shape has no equilibrium)")
-    require("SpringSpread", lambda x: x >= 0, ">= 0")
-    require("Tolerance", lambda x: x > 0, "> 0")
+    require_number(obj, "SpringSpread", ">= 0")
+    require_number(obj, "Tolerance", "> 0")
     if obj.MaxSteps < 1:
         raise ValueError(f"{obj.Label}: MaxSteps must be >= 1 (it is {obj.MaxSteps})")
 

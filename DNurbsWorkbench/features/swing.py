@@ -8,6 +8,7 @@ made from linked edges, with springs and constraints as properties
 (``_cross_section_feature``). It recomputes whenever a linked edge changes.
 """
 
+from ._checks import require_number
 from ._cross_section_feature import COMMON_PROPERTIES, CrossSectionFeature, make_feature
 from ._state import StateMixin
 
@@ -27,8 +28,9 @@ class DNurbsSwing(CrossSectionFeature, StateMixin):
 
     def build(self, obj, profile, trajectory, options):
         from ..geometry.swing import swing_result
+        alpha = require_number(obj, "Alpha", "finite and not 0")
         frame = None if obj.Axes.isIdentity() else obj.Axes
-        return swing_result(profile, trajectory, alpha=obj.Alpha, frame=frame, **options)
+        return swing_result(profile, trajectory, alpha=alpha, frame=frame, **options)
 
 
 def makeSwing(profile_obj, trajectory_obj, name="Swing", **properties):

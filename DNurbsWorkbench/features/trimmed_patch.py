@@ -15,6 +15,7 @@ import json
 
 import FreeCAD
 
+from ._checks import require_numbers
 from ._errors import feature_errors
 from ._properties import PropertyTable
 from ._solver import require_solver
@@ -150,9 +151,7 @@ def compute(obj):
     if obj.SpringSpread != 0.0:
         raise ValueError(f"{obj.Label}: SpringSpread must be 0 for a trimmed patch (Gaussian "
                          "springs would reach outside the trim)")
-    if obj.LoopTolerance < 0 or obj.Ghost < 0 or obj.Ghost >= 1:
-        raise ValueError(f"{obj.Label}: LoopTolerance must be >= 0 and Ghost in [0, 1) "
-                         f"(they are {obj.LoopTolerance:g}, {obj.Ghost:g})")
+    require_numbers(obj, {"LoopTolerance": ">= 0", "Ghost": "in [0, 1)"})
     bad = [i for i in obj.FixedControlPoints if not 0 <= i < model.ncp]
     if bad:
         raise ValueError(f"{obj.Label}: FixedControlPoints {bad} out of range (the net has "

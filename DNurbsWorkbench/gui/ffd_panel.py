@@ -65,7 +65,7 @@ class FFDTaskPanel(BasePanel):
         if not integer:
             spin.setDecimals(6)
         spin.setRange(int(low) if integer else low, int(high) if integer else high)
-        spin.setValue(getattr(self.obj, name))
+        spin.setValue(plain_number(getattr(self.obj, name)))
         spin.setToolTip(self.obj.getDocumentationOfProperty(name))
         # a spin box rounds to its decimals: only a value the user changed is written
         self.values[name] = (spin, spin.value())
@@ -178,9 +178,14 @@ class FFDTaskPanel(BasePanel):
         values["SpringStiffness"] = [r[6] for r in rows]
         out = []
         for name, value in values.items():
-            current = getattr(self.obj, name)
+            current = plain_number(getattr(self.obj, name))
             if isinstance(current, (list, tuple)):
                 current = list(current)
             if value != current:
                 out.append(f"obj.{name} = {python_literal(value)}")
         return out
+
+
+def plain_number(value):
+    """A length (Tolerance) as its number of mm; anything else unchanged."""
+    return getattr(value, "Value", value)

@@ -119,14 +119,14 @@ class TestFFDErrors(FFDTestCase):
         obj = self.make_pull()
         good = shape_data(obj.Shape)
         cases = [
-            (("LatticeX", 0), ("FFD: lattice", "positive")),
-            (("DegreeZ", 4), ("FFD: degree", "1..3")),
-            (("LatticeY", 2), ("FFD: lattice", "degree 2")),
+            (("LatticeX", 0), ("FFD: LatticeX must be at least DegreeX + 1", "it is 0")),
+            (("DegreeZ", 4), ("FFD: DegreeZ must be 1..3",)),
+            (("LatticeY", 2), ("FFD: LatticeY must be at least DegreeY + 1 = 3",)),
             (("HeldFaces", ["top"]), ("FFD: fix: unknown face 'top'",)),
             (("SpringTarget", [V(5, 4, math.nan)]), ("FFD: spring 1 target", "NaN")),
             (("SpringPoint", [V(50, 4, 6)]), ("FFD: spring 1: point (50, 4, 6) lies outside",)),
             (("SpringStiffness", [1.0, 2.0]), ("FFD: the spring lists", "SpringStiffness has 2")),
-            (("Mass", 0.0), ("FFD: mass",)),
+            (("Mass", 0.0), ("FFD: Mass must be > 0",)),
             (("Tolerance", 1e-12), ("FFD: tolerance",)),
         ]
         for (prop, bad), fragments in cases:

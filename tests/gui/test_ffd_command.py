@@ -109,7 +109,7 @@ class TestRefusals(FFDCommandTestCase):
         panel.values["LatticeX"][0].setValue(0)
         with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
             self.assertFalse(panel.accept())
-        self.assertIn("lattice", shown.call_args[0][1])
+        self.assertIn("LatticeX must be at least", shown.call_args[0][1])
         self.assertTrue(FreeCADGui.Control.activeDialog())
         panel.reject()
 
