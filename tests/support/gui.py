@@ -64,3 +64,57 @@ class CommandTestMixin(DocumentTestMixin):
     def objects_named(self, prefix):
         """The document's objects whose names start with ``prefix`` ("Round", "Round001")."""
         return [o for o in self.doc.Objects if o.Name.startswith(prefix)]
+
+
+class PanelContractMixin(CommandTestMixin):
+    """What every feature's task panel and view provider must do, for a feature made by
+    ``make()`` (a script, as in tests/features/test_feature_contracts.py) with the
+    shape-changing ``edit`` = (property, value):
+
+    - double-click opens the panel in its own transaction; a change made while it is
+      open (as the panel's Apply makes it) is undone by Cancel, shape and all;
+    - the view provider reopens from a saved file with its class and icon, and the
+      reopened feature can be edited again.
+    """
+
+    edit = None
+
+    def make(self):
+        raise NotImplementedError
+
+    def open_panel(self, obj):
+        self.assertTrue(obj.ViewObject.Proxy.doubleClicked(obj.ViewObject))
+        process_events()
+        self.assertTrue(FreeCADGui.Control.activeDialog())
+        return obj.ViewObject.Proxy.panel
+
+    def test_panel_cancel_undoes_the_changes_made_while_it_was_open(self):
+        from .feature_contract import plain_value, shape_fingerprint
+
+        obj = self.make()
+        before, name = shape_fingerprint(obj.Shape), self.edit[0]
+        old = plain_value(getattr(obj, name))
+        undo_count = self.doc.UndoCount
+        panel = self.open_panel(obj)
+        setattr(obj, name, self.edit[1])
+        self.doc.recompute()
+        self.assertNotEqual(shape_fingerprint(obj.Shape), before)
+        self.assertTrue(panel.reject())
+        process_events()
+        self.assertFalse(FreeCADGui.Control.activeDialog())
+        self.assertEqual(plain_value(getattr(obj, name)), old)
+        self.assertEqual(shape_fingerprint(obj.Shape), before)
+        self.assertEqual(self.doc.UndoCount, undo_count)
+
+    def test_view_provider_reopens_with_its_class_and_icon(self):
+        import os
+
+        obj = self.make()
+        name, proxy_class = obj.Name, type(obj.ViewObject.Proxy)
+        self.save_and_reopen(f"{type(self).__name__}.FCStd")
+        obj = self.doc.getObject(name)
+        self.assertIs(type(obj.ViewObject.Proxy), proxy_class)
+        self.assertTrue(os.path.isfile(obj.ViewObject.Proxy.getIcon()))
+        self.open_panel(obj).reject()
+        process_events()
+        self.assertTrue(obj.isValid(), obj.getStatusString())
