@@ -33,9 +33,6 @@ _EXPORTS = {
     "makeMorph": (".features.morph", "makeMorph"),
     "makeTrimmedPatch": (".features.trimmed_patch", "makeTrimmedPatch"),
     "ffd": (".geometry.ffd", "ffd"),
-    # document level: parametric features (shared/API.md §3)
-    "makeSculpt": (".features.sculpt", "makeSculpt"),
-    "makeRound": (".features.round", "makeRound"),
     "makeFFD": (".features.ffd", "makeFFD"),
 }
 

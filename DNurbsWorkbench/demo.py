@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""`make demo`: a D-NURBS surface sculpted with springs from a sample B-spline face.
+"""The sculpt demo: a D-NURBS surface sculpted with springs from a sample B-spline face
+(`make demo` runs the rounding demo, gui/round_demo.py; the README shows this one).
 
-Run as a FreeCAD script, in two passes (the Makefile does both):
+Run as a FreeCAD script, in two passes:
 
     freecadcmd DNurbsWorkbench/demo.py      builds out/demo.FCStd and out/demo.step
     freecad DNurbsWorkbench/demo.py         (under Xvfb) renders out/demo.FCStd to out/demo.png

@@ -1,13 +1,16 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """DNurbsWorkbench/__init__.py: a cheap import with lazily loaded public names."""
 
+import glob
 import json
+import os
+import re
 import subprocess
 import unittest
 
 import DNurbsWorkbench as dn
 
-from tests.support.paths import ROOT_DIR, SYSTEM_PYTHON
+from tests.support.paths import FREECAD_LIB_DIR, ROOT_DIR, SYSTEM_PYTHON
 
 HEAVY_MODULES = ("FreeCADGui", "PySide2", "numpy", "scipy", "DNurbsWorkbench._dnurbs",
                  "DNurbsWorkbench.solver", "DNurbsWorkbench.gui")
@@ -27,6 +30,34 @@ class TestCheapImport(unittest.TestCase):
         loaded = modules_after_import()
         self.assertIn("DNurbsWorkbench", loaded)
         self.assertEqual([m for m in HEAVY_MODULES if m in loaded], [])
+
+
+def modules_importing_part_first(folder="geometry"):
+    """Dotted names of the modules of DNurbsWorkbench/<folder> whose first import of a
+    FreeCAD module is Part (or Mesh, Points) rather than FreeCAD itself."""
+    first_import = re.compile(r"^(?:import|from) (FreeCAD|Part|Mesh|Points)\b", re.M)
+    names = []
+    for path in sorted(glob.glob(os.path.join(ROOT_DIR, "DNurbsWorkbench", folder, "*.py"))):
+        with open(path, encoding="utf-8") as source:
+            found = first_import.search(source.read())
+        if found and found.group(1) != "FreeCAD":
+            names.append("DNurbsWorkbench.%s.%s" % (folder, os.path.basename(path)[:-3]))
+    return names
+
+
+class TestImportOrder(unittest.TestCase):
+    """From plain /usr/bin/python3, importing Part before FreeCAD segfaults; the
+    geometry package imports FreeCAD first, so each of its modules imports alone."""
+
+    def test_geometry_modules_import_from_plain_python(self):
+        names = modules_importing_part_first()
+        self.assertTrue(names, "no module imports Part first: the check has nothing to test")
+        for name in names:
+            with self.subTest(module=name):
+                code = ("import sys; sys.path.append(%r); sys.path.insert(0, %r); import %s"
+                        % (FREECAD_LIB_DIR, ROOT_DIR, name))
+                done = subprocess.run([SYSTEM_PYTHON, "-c", code], capture_output=True, text=True)
+                self.assertEqual(done.returncode, 0, done.stderr[-2000:])
 
 
 class TestLazyExports(unittest.TestCase):
