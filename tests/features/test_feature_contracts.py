@@ -145,6 +145,19 @@ class TestFFDContract(FeatureContractMixin, unittest.TestCase):
         self.doc.recompute()
         return dn.makeFFD(box, springs=[((5, 4, 6), (5, 4, 8), 100.0)], fix=["zmin"])
 
+    def test_a_file_with_a_bare_float_tolerance_reopens_with_a_length(self):
+        obj = self.made()
+        obj.removeProperty("Tolerance")
+        obj.addProperty("App::PropertyFloat", "Tolerance", "Solver", "as saved before 0.1")
+        obj.Tolerance = 0.02
+        obj = self.reopened(obj)
+        self.assertEqual(obj.getTypeIdOfProperty("Tolerance"), "App::PropertyLength")
+        self.assertEqual(obj.Tolerance.Value, 0.02)
+        obj.touch()
+        self.doc.recompute()
+        self.assertTrue(obj.isValid(), obj.getStatusString())
+        self.assertIn("tolerance 0.02 mm", obj.Status)
+
 
 class TestSweepContract(FeatureContractMixin, unittest.TestCase):
     edit = ("ProfileSpringStiffness", [20.0])
