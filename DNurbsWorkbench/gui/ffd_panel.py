@@ -15,7 +15,8 @@ from PySide2 import QtWidgets
 
 from ..features.ffd import AXES, FACES, RIGIDITIES, TENSIONS
 from .sculpt_panel import python_literal
-from .transaction_panel import BasePanel
+from .number_table import append_row, read_rows, remove_selected_rows
+from .transaction_panel import BasePanel, BasePicker
 
 TITLE = "Free-form deformation"
 SPRING_COLUMNS = ("point x", "point y", "point z", "target x", "target y", "target z", "stiffness")
@@ -25,21 +26,12 @@ MATERIAL = (("Mass", "Mass density (mu)"), ("Damping", "Damping (gamma)")) + tup
     (name, "Rigidity %s" % pair) for name, pair in zip(RIGIDITIES, ("xx", "xy", "xz", "yy", "yz", "zz")))
 
 
-class _PointPicker:
-    """Selection observer: a click on the base adds a spring at the picked point."""
+class _PointPicker(BasePicker):
+    """A click on the base adds a spring at the picked point."""
 
-    def __init__(self, panel):
-        self.panel = panel
-
-    def addSelection(self, doc_name, obj_name, sub_name, point):
-        try:
-            base = self.panel.obj.Base
-        except ReferenceError:              # the feature is gone (undo, closed document)
-            self.panel.cleanup()
-            return
-        if base is None or obj_name != base.Name or not sub_name:
-            return
-        self.panel.add_spring_at(FreeCAD.Vector(*point))
+    def picked(self, sub_name, point):
+        if sub_name:
+            self.panel.add_spring_at(FreeCAD.Vector(*point))
 
 
 class FFDTaskPanel(BasePanel):
@@ -128,11 +120,8 @@ class FFDTaskPanel(BasePanel):
 
     # --- springs ------------------------------------------------------------------
     def add_spring_row(self, point, target, stiffness):
-        row = self.springs.rowCount()
-        self.springs.insertRow(row)
-        values = (point.x, point.y, point.z, target.x, target.y, target.z, stiffness)
-        for column, value in enumerate(values):
-            self.springs.setItem(row, column, QtWidgets.QTableWidgetItem(repr(float(value))))
+        append_row(self.springs, (point.x, point.y, point.z, target.x, target.y, target.z,
+                                  stiffness))
 
     def add_spring_at(self, point):
         """A spring at ``point`` pulling it up by a fifth of the base's height."""
@@ -149,23 +138,11 @@ class FFDTaskPanel(BasePanel):
         self.add_spring_at(FreeCAD.Vector(bb.Center.x, bb.Center.y, bb.ZMax))
 
     def remove_selected_springs(self):
-        for row in sorted({index.row() for index in self.springs.selectedIndexes()}, reverse=True):
-            self.springs.removeRow(row)
+        remove_selected_rows(self.springs)
 
     def spring_values(self):
         """The table as rows of 7 floats; ValueError names a bad cell."""
-        rows = []
-        for row in range(self.springs.rowCount()):
-            values = []
-            for column, title in enumerate(SPRING_COLUMNS):
-                item = self.springs.item(row, column)
-                text = item.text() if item is not None else ""
-                try:
-                    values.append(float(text))
-                except ValueError:
-                    raise ValueError(f"spring {row + 1}: {title} {text!r} is not a number") from None
-            rows.append(values)
-        return rows
+        return read_rows(self.springs, SPRING_COLUMNS)
 
     # --- writing back ---------------------------------------------------------------
     def changed_assignments(self):

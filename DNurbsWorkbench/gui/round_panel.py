@@ -12,26 +12,17 @@ commits, Cancel restores the feature as it was (or removes a new one).
 from PySide2 import QtWidgets
 
 from ..features.round import CONTINUITIES
-from .transaction_panel import BasePanel
+from .transaction_panel import BasePanel, BasePicker
 
 TITLE = "Round"
 
 
-class _EdgePicker:
-    """Selection observer: a click on an edge of the base toggles it in the panel."""
+class _EdgePicker(BasePicker):
+    """A click on an edge of the base toggles it in the panel."""
 
-    def __init__(self, panel):
-        self.panel = panel
-
-    def addSelection(self, doc_name, obj_name, sub_name, point):
-        try:
-            base = self.panel.obj.Base
-        except ReferenceError:              # the feature is gone (undo, closed document)
-            self.panel.cleanup()
-            return
-        if base is None or obj_name != base.Name or not sub_name.startswith("Edge"):
-            return
-        self.panel.toggle_edge(sub_name)
+    def picked(self, sub_name, point):
+        if sub_name.startswith("Edge"):
+            self.panel.toggle_edge(sub_name)
 
 
 class RoundTaskPanel(BasePanel):

@@ -10,6 +10,7 @@ import FreeCAD
 from PySide2 import QtWidgets
 
 from ..features.sculpt import BOUNDARY_CHOICES, linked_geometry
+from .number_table import append_row, read_rows, remove_selected_rows
 from .transaction_panel import TransactionPanel
 
 MATERIAL_FIELDS = (
@@ -97,10 +98,7 @@ class SculptPanel(TransactionPanel):
 
     # --- springs ---------------------------------------------------------------------
     def add_spring_row(self, u, v, target, stiffness):
-        row = self.springs.rowCount()
-        self.springs.insertRow(row)
-        for column, value in enumerate((u, v) + tuple(target) + (stiffness,)):
-            self.springs.setItem(row, column, QtWidgets.QTableWidgetItem(repr(float(value))))
+        append_row(self.springs, (u, v) + tuple(target) + (stiffness,))
 
     def add_default_spring(self):
         """A spring at the middle of the parameter domain pulling 10 % of the size outwards."""
@@ -120,24 +118,11 @@ class SculptPanel(TransactionPanel):
         self.add_spring_row(u, v, (point.x, point.y, point.z), DEFAULT_STIFFNESS)
 
     def remove_selected_springs(self):
-        for row in sorted({index.row() for index in self.springs.selectedIndexes()},
-                          reverse=True):
-            self.springs.removeRow(row)
+        remove_selected_rows(self.springs)
 
     def spring_values(self):
         """The table as (u, v, target, stiffness) lists; ValueError names a bad cell."""
-        rows = []
-        for row in range(self.springs.rowCount()):
-            values = []
-            for column, title in enumerate(SPRING_COLUMNS):
-                item = self.springs.item(row, column)
-                text = item.text() if item is not None else ""
-                try:
-                    values.append(float(text))
-                except ValueError:
-                    raise ValueError(f"spring {row + 1}: {title} {text!r} is not a number")
-            rows.append(values)
-        return rows
+        return read_rows(self.springs, SPRING_COLUMNS)
 
     # --- writing back --------------------------------------------------------------
     def changed_assignments(self):

@@ -12,6 +12,7 @@ from PySide2 import QtWidgets
 
 from ..features.sweep import FRAMES
 from .sculpt_panel import python_literal
+from .number_table import append_row, read_rows, remove_selected_rows
 from .transaction_panel import TransactionPanel
 
 ROLES = ("Profile", "Trajectory")
@@ -119,15 +120,11 @@ class CrossSectionPanel(TransactionPanel):
 
     # --- springs ---------------------------------------------------------------------
     def add_spring_row(self, owner, u, v, target, stiffness):
-        row = self.springs.rowCount()
-        self.springs.insertRow(row)
+        row = append_row(self.springs, (u, v, target[0], target[1], target[2], stiffness), start=1)
         combo = QtWidgets.QComboBox()
         combo.addItems(SPRING_OWNERS)
         combo.setCurrentText(owner)
         self.springs.setCellWidget(row, 0, combo)
-        values = (u, v, target[0], target[1], target[2], stiffness)
-        for column, value in enumerate(values, start=1):
-            self.springs.setItem(row, column, QtWidgets.QTableWidgetItem(repr(float(value))))
 
     def add_default_spring(self):
         """A surface spring at (0.5, 0.5) pulling 10 % of the size out along the normal."""
@@ -141,22 +138,12 @@ class CrossSectionPanel(TransactionPanel):
         self.add_spring_row("surface", 0.5, 0.5, (point.x, point.y, point.z), DEFAULT_STIFFNESS)
 
     def remove_selected_springs(self):
-        for row in sorted({index.row() for index in self.springs.selectedIndexes()}, reverse=True):
-            self.springs.removeRow(row)
+        remove_selected_rows(self.springs)
 
     def spring_rows(self):
         """[(owner, u, v, target, stiffness)] from the table; ValueError names a bad cell."""
         rows = []
-        for row in range(self.springs.rowCount()):
-            values = []
-            for column in range(1, len(SPRING_COLUMNS)):
-                item = self.springs.item(row, column)
-                text = item.text() if item is not None else ""
-                try:
-                    values.append(float(text))
-                except ValueError:
-                    raise ValueError("spring %d: %s %r is not a number"
-                                     % (row + 1, SPRING_COLUMNS[column], text)) from None
+        for row, values in enumerate(read_rows(self.springs, SPRING_COLUMNS, start=1)):
             owner = self.springs.cellWidget(row, 0).currentText()
             rows.append((owner, values[0], values[1], FreeCAD.Vector(*values[2:5]), values[5]))
         return rows

@@ -109,6 +109,26 @@ class TransactionPanel:
         return QtWidgets.QDialogButtonBox.Ok | QtWidgets.QDialogButtonBox.Cancel
 
 
+class BasePicker:
+    """Selection observer of a BasePanel: ``picked(sub_name, point)`` is called for a
+    click on the panel's Base (nothing else), while the feature exists."""
+
+    def __init__(self, panel):
+        self.panel = panel
+
+    def addSelection(self, doc_name, obj_name, sub_name, point):
+        try:
+            base = self.panel.obj.Base
+        except ReferenceError:              # the feature is gone (undo, closed document)
+            self.panel.cleanup()
+            return
+        if base is not None and obj_name == base.Name:
+            self.picked(sub_name, point)
+
+    def picked(self, sub_name, point):
+        raise NotImplementedError
+
+
 class BasePanel(TransactionPanel):
     """A panel that shows its feature's ``Base`` while it is open, so that the user
     can pick on it, and listens to the selection through ``picker``.
