@@ -11,7 +11,6 @@ import FreeCAD
 import DNurbsWorkbench as dn
 from DNurbsWorkbench import solver
 
-from tests.features import test_sculpt
 from tests.support.documents import DocumentTestMixin, saved_python_states
 
 V = FreeCAD.Vector
@@ -44,9 +43,6 @@ class FFDTestCase(DocumentTestMixin, unittest.TestCase):
 
     def make_pull(self, rise=2.0):
         return dn.makeFFD(self.box, springs=[((5, 4, 6), (5, 4, 6 + rise), 100.0)], fix=["zmin"])
-
-    # recompute, then the feature is invalid and its status names the problem
-    assert_fails_with = test_sculpt.SculptTestCase.assert_fails_with
 
 
 class TestFFDFeature(FFDTestCase):

@@ -69,14 +69,6 @@ class MorphTestCase(DocumentTestMixin, unittest.TestCase):
         self.b.Placement = FreeCAD.Placement(V(0, 0, 0), FreeCAD.Rotation(V(0, 0, 1), 90))
         self.doc.recompute()
 
-    def assert_fails_with(self, obj, *fragments):
-        self.doc.recompute()
-        self.assertFalse(obj.isValid(), "the feature recomputed although its input is bad")
-        message = obj.getStatusString()
-        for fragment in fragments:
-            self.assertIn(fragment, message)
-        self.assertIn(fragments[0], obj.Status)
-
 
 class TestMorphFeature(MorphTestCase):
 

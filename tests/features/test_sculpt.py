@@ -79,14 +79,6 @@ class SculptTestCase(DocumentTestMixin, unittest.TestCase):
         self.doc.recompute()
         return obj
 
-    def assert_fails_with(self, obj, *fragments):
-        self.doc.recompute()
-        self.assertFalse(obj.isValid(), "the feature recomputed although its input is bad")
-        message = obj.getStatusString()
-        for fragment in fragments:
-            self.assertIn(fragment, message)
-        self.assertIn(fragments[0], obj.Status)
-
 
 class TestSculptSurface(SculptTestCase):
 

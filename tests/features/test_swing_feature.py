@@ -55,13 +55,6 @@ class SwingTestCase(DocumentTestMixin, unittest.TestCase):
         self.trajectory = self.add_curve("Trajectory", Part.makeCircle(1.0))
         self.doc.recompute()
 
-    def assert_fails_with(self, obj, *fragments):
-        self.doc.recompute()
-        self.assertFalse(obj.isValid(), "the feature recomputed although its input is bad")
-        for fragment in fragments:
-            self.assertIn(fragment, obj.getStatusString())
-        self.assertIn(fragments[0], obj.Status)
-
 
 class TestSwingFeature(SwingTestCase):
 

@@ -49,13 +49,6 @@ class TrimmedPatchTestCase(DocumentTestMixin, unittest.TestCase):
         obj.FixedControlPoints = list(range(49))  # nothing moves: the trim alone shows
         self.doc.recompute()
 
-    def assert_fails_with(self, obj, *fragments):
-        self.doc.recompute()
-        self.assertFalse(obj.isValid(), "the feature recomputed although its input is bad")
-        for fragment in fragments:
-            self.assertIn(fragment, obj.getStatusString())
-        self.assertTrue(obj.Status.startswith("failed: "), obj.Status)
-
 
 class TestLoops(TrimmedPatchTestCase):
     def test_curves_are_stored_exactly_and_trim_the_face(self):

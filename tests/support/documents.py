@@ -35,6 +35,17 @@ class DocumentTestMixin:
         self._opened.append(self.doc.Name)
         return path
 
+    def assert_fails_with(self, obj, *fragments):
+        """Recompute: ``obj`` must be invalid, its message must hold every fragment and its
+        Status say "failed: " with the first one."""
+        self.doc.recompute()
+        self.assertFalse(obj.isValid(), "the feature recomputed although its input is bad")
+        message = obj.getStatusString()
+        for fragment in fragments:
+            self.assertIn(fragment, message)
+        self.assertTrue(obj.Status.startswith("failed: "), obj.Status)
+        self.assertIn(fragments[0], obj.Status)
+
 
 def saved_python_states(path, file_name="Document.xml"):
     """{(object name, property name): decoded JSON} of every Python object property
