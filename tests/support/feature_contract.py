@@ -190,13 +190,9 @@ class FeatureContractMixin(DocumentTestMixin):
     def assert_failed_keeping(self, obj, good, case):
         """Recompute: ``obj`` is invalid, its message holds the case's words (and the
         feature's label), and it keeps the shape ``good``."""
-        self.doc.recompute()
-        self.assertFalse(obj.isValid(), f"{case[:-1]}: recomputed although bad")
-        message = obj.getStatusString()
-        self.assertIn(case[-1], message)
+        self.assert_fails_with(obj, case[-1])
         if self.message_names_feature:
-            self.assertIn(obj.Label, message)
-        self.assertTrue(obj.Status.startswith("failed: "), obj.Status)
+            self.assertIn(obj.Label, obj.getStatusString())
         self.assert_same_shape(obj.Shape, good, f"{case[:-1]}: last good shape")
 
     def test_contract_every_property_has_a_tooltip_and_is_on_the_object(self):
