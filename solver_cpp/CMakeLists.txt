@@ -14,7 +14,7 @@ option(DNURBS_NATIVE "Optimize for the build machine's CPU" ON)
 
 add_library(dnurbs_core STATIC
     src/basis.cpp src/quadrature.cpp src/derivs.cpp src/model.cpp src/material.cpp
-    src/element.cpp src/element_matrices.cpp src/physics.cpp src/kronecker.cpp
+    src/element.cpp src/element_matrices.cpp src/physics.cpp src/assembled_operator.cpp src/kronecker.cpp
     src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp
     src/spatial.cpp)
 target_include_directories(dnurbs_core PUBLIC include)

@@ -20,13 +20,12 @@ Physics::Physics(std::vector<Patch>& patches, bool frozen) : patches_(patches), 
     require(!patches_.empty(), "simulation: at least one model is needed");
     ndof_ = 0;
     state_.resize(patches_.size());
-    combined_.resize(patches_.size());
+    assembled_.resize(patches_.size());
     s_prev_.resize(patches_.size());
     for (size_t k = 0; k < patches_.size(); ++k) {
         patches_[k].offset = ndof_;
         ndof_ += patches_[k].model.ndof();
         state_[k].resize(size_t(patches_[k].elements.size()));
-        combined_[k].resize(size_t(patches_[k].elements.size()));
         s_prev_[k].resize(size_t(patches_[k].elements.size()));
     }
     load_.setZero(ndof_);
@@ -41,6 +40,9 @@ void Physics::set_threads(int n) {
     threads_ = n;
     scratch_.assign(size_t(n), Eigen::VectorXd());
     if (kron_) kron_->set_threads(n);
+    for (auto& g : assembled_)
+        for (AssembledOperator* op : {&g.M, &g.D, &g.K, &g.M_prev, &g.D_prev, &g.K_prev, &g.combined})
+            op->set_threads(n);
 }
 
 int Physics::element_count() const {
@@ -103,8 +105,6 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
     if (!refresh && !need_loads && !dyn) return;
     std::vector<Eigen::VectorXd> pks;
     for (const Patch& patch : patches_) pks.push_back(p.segment(patch.offset, patch.model.ndof()));
-    std::vector<Eigen::VectorXd> part_mp(static_cast<size_t>(threads_));
-    for (auto& v : part_mp) v.setZero(ndof_);
     for (auto& v : part_load) v.setZero(ndof_);
     for (auto& v : part_cross) v.setZero(ndof_);
     std::vector<Eigen::VectorXd> pks_prev;
@@ -134,9 +134,6 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
                 Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
                 st.now.M.apply(pml, yl);  // ∫μ Jᵀ s⁻ ≈ M p⁻ with the kept J
                 scatter(yl, el.cp, patch.offset, part_cross[size_t(t)]);
-                yl.setZero();
-                st.now.M.apply(pl, yl);
-                scatter(yl, el.cp, patch.offset, part_mp[size_t(t)]);
                 if (st.load.size()) scatter(st.load, el.cp, patch.offset, part_load[size_t(t)]);
                 s_prev_[size_t(k)][size_t(e)].resize(0, 0);  // next formation evaluates s⁻ afresh
                 return;
@@ -182,12 +179,7 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
                 scatter(yl, el.cp, patch.offset, part_cross[size_t(t)]);
             }
         }
-        if (dyn) {
-            s_prev_[size_t(k)][size_t(e)] = std::move(res.s_now);
-            Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
-            st.now.M.apply(gather(p, el.cp, patch.offset), yl);
-            scatter(yl, el.cp, patch.offset, part_mp[size_t(t)]);
-        }
+        if (dyn) s_prev_[size_t(k)][size_t(e)] = std::move(res.s_now);
     });
     if (need_loads) {
         load_.setZero(ndof_);
@@ -195,12 +187,14 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         loads_cached_ = loads;
         loads_valid_ = true;
     }
+    if (refresh)
+        for (size_t k = 0; k < patches_.size(); ++k) assemble_patch(k, dyn && !first);
     if (dyn) {
         cross_.setZero(ndof_);
         for (const auto& v : part_cross) cross_ += v;
         mp_prev_ = first ? Eigen::VectorXd() : std::move(mp_now_);
         mp_now_.setZero(ndof_);
-        for (const auto& v : part_mp) mp_now_ += v;
+        for (size_t k = 0; k < patches_.size(); ++k) assembled_[k].M.apply(p, mp_now_, patches_[k].offset);
     }
     if (refresh && frozen_) {
         frozen_weights_.resize(ndof_ / 4);
@@ -238,6 +232,69 @@ int Physics::terms_of(const ElementState& st, double a, double b, double c, bool
     return n;
 }
 
+void Physics::assemble_patch(size_t k, bool keep_previous) {
+    Assembled& g = assembled_[k];
+    const std::vector<Element>& els = patches_[k].elements.elements();
+    if (!g.pattern || g.pattern->elements() != int(els.size())) {
+        std::vector<const std::vector<int>*> cps;
+        for (const Element& el : els) cps.push_back(&el.cp);
+        g.pattern = std::make_shared<const PairPattern>(cps, patches_[k].model.ncp());
+        for (AssembledOperator* op : {&g.M, &g.D, &g.K, &g.M_prev, &g.D_prev, &g.K_prev, &g.combined}) {
+            *op = AssembledOperator(g.pattern, !frozen_);
+            op->set_threads(threads_);
+        }
+        keep_previous = false;
+    }
+    if (keep_previous) {
+        std::swap(g.M, g.M_prev);
+        std::swap(g.D, g.D_prev);
+        std::swap(g.K, g.K_prev);
+        g.d_scale_prev = g.d_scale;
+        g.d_scaled_prev = g.d_scaled;
+    }
+    const std::vector<ElementState>& st = state_[k];
+    g.d_scaled = true;
+    g.d_scale = st.empty() ? 0.0 : st[0].now.damping_scale;
+    for (const ElementState& s : st)
+        if (!s.now.damping_scales_mass || s.now.damping_scale != g.d_scale) g.d_scaled = false;
+    auto one = [](const Blocks& X, const Blocks** terms, double* coeffs, double c) {
+        if (X.S.size() == 0) return 0;
+        terms[0] = &X;
+        coeffs[0] = c;
+        return 1;
+    };
+    g.M.assemble([&](int e, const Blocks** t, double* c) { return one(st[size_t(e)].now.M, t, c, 1.0); });
+    g.K.assemble([&](int e, const Blocks** t, double* c) { return one(st[size_t(e)].now.K, t, c, 1.0); });
+    if (!g.d_scaled)
+        g.D.assemble([&](int e, const Blocks** t, double* c) {
+            const ElementResult& now = st[size_t(e)].now;
+            return now.damping_scales_mass ? one(now.M, t, c, now.damping_scale) : one(now.D, t, c, 1.0);
+        });
+}
+
+// a M + b D + c K of one patch as assembled terms, extrapolated (eq. 30:
+// 2 X(t) - X(t - Δt)) when asked and possible.
+int Physics::global_terms(const Assembled& g, double a, double b, double c, bool extrapolate,
+                          const AssembledOperator** ops, double* coeffs) const {
+    const bool ex = extrapolate && have_prev_;
+    int n = 0;
+    auto add = [&](const AssembledOperator& X, double coeff) {
+        if (coeff == 0.0) return;
+        ops[n] = &X;
+        coeffs[n++] = coeff;
+    };
+    const double f = ex ? 2.0 : 1.0;
+    add(g.M, f * (a + (g.d_scaled ? b * g.d_scale : 0.0)));
+    if (!g.d_scaled) add(g.D, f * b);
+    add(g.K, f * c);
+    if (ex) {
+        add(g.M_prev, -(a + (g.d_scaled_prev ? b * g.d_scale_prev : 0.0)));
+        if (!g.d_scaled_prev) add(g.D_prev, -b);
+        add(g.K_prev, -c);
+    }
+    return n;
+}
+
 void Physics::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y,
                     bool extrapolate) const {
     require(have_now_, "simulation: matrices used before they were formed");
@@ -246,33 +303,24 @@ void Physics::apply(double a, double b, double c, const Eigen::VectorXd& x, Eige
         kron_->apply(a, b, c, x, y);
         return;
     }
-    for (auto& v : scratch_) v.setZero(ndof_);
-    for_elements([&](int k, int e, int t) {
-        const Patch& patch = patches_[size_t(k)];
-        const Element& el = patch.elements.elements()[size_t(e)];
-        const Blocks* terms[6];
+    for (size_t k = 0; k < patches_.size(); ++k) {
+        const AssembledOperator* ops[6];
         double coeffs[6];
-        const int n = terms_of(state_[size_t(k)][size_t(e)], a, b, c, extrapolate, terms, coeffs);
-        const Eigen::MatrixXd xl = gather(x, el.cp, patch.offset);
-        Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
-        for (int i = 0; i < n; ++i) terms[i]->apply(xl, yl, coeffs[i]);
-        scatter(yl, el.cp, patch.offset, scratch_[size_t(t)]);
-    });
-    for (const auto& v : scratch_) y += v;
+        const int n = global_terms(assembled_[k], a, b, c, extrapolate, ops, coeffs);
+        for (int i = 0; i < n; ++i) ops[i]->apply(x, y, patches_[k].offset, coeffs[i]);
+    }
 }
 
 void Physics::combine(double a, double b, double c, bool extrapolate) {
     require(have_now_, "simulation: matrices used before they were formed");
     kron_abc_ = {a, b, c};
     if (kron_) return;
-    for_elements([&](int k, int e, int) {
-        const Blocks* terms[6];
+    for (Assembled& g : assembled_) {
+        const AssembledOperator* ops[6];
         double coeffs[6];
-        const ElementState& st = state_[size_t(k)][size_t(e)];
-        const int n = terms_of(st, a, b, c, extrapolate, terms, coeffs);
-        const int nloc = int(patches_[size_t(k)].elements.elements()[size_t(e)].cp.size());
-        combined_[size_t(k)][size_t(e)].assign_combination(terms, coeffs, n, nloc, !frozen_);
-    });
+        const int n = global_terms(g, a, b, c, extrapolate, ops, coeffs);
+        g.combined.combine(ops, coeffs, n);
+    }
 }
 
 void Physics::apply_combined(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
@@ -281,15 +329,7 @@ void Physics::apply_combined(const Eigen::VectorXd& x, Eigen::VectorXd& y) const
         kron_->apply(kron_abc_[0], kron_abc_[1], kron_abc_[2], x, y);
         return;
     }
-    for (auto& v : scratch_) v.setZero(ndof_);
-    for_elements([&](int k, int e, int t) {
-        const Patch& patch = patches_[size_t(k)];
-        const Element& el = patch.elements.elements()[size_t(e)];
-        Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
-        combined_[size_t(k)][size_t(e)].apply(gather(x, el.cp, patch.offset), yl);
-        scatter(yl, el.cp, patch.offset, scratch_[size_t(t)]);
-    });
-    for (const auto& v : scratch_) y += v;
+    for (size_t k = 0; k < patches_.size(); ++k) assembled_[k].combined.apply(x, y, patches_[k].offset);
 }
 
 Eigen::VectorXd Physics::cross(bool extrapolate) const {
@@ -304,42 +344,16 @@ std::vector<Eigen::Matrix4d> Physics::combined_point_blocks() const {
         for (int i = 0; i < ndof_ / 4; ++i) blocks[size_t(i)].diagonal() = d.segment<4>(4 * i);
         return blocks;
     }
-    for (size_t k = 0; k < patches_.size(); ++k) {
-        const Patch& patch = patches_[k];
-        for (int e = 0; e < patch.elements.size(); ++e) {
-            const Element& el = patch.elements.elements()[size_t(e)];
-            const Blocks& A = combined_[k][size_t(e)];
-            for (size_t i = 0; i < el.cp.size(); ++i) {
-                Eigen::Matrix4d& B = blocks[size_t(patch.offset / 4 + el.cp[i])];
-                const Eigen::Index ii = Eigen::Index(i);
-                for (int x = 0; x < 3; ++x) B(x, x) += A.S(ii, ii);
-                if (!A.has_weights()) continue;
-                for (int x = 0; x < 3; ++x) {
-                    B(x, 3) += A.P[x](ii, ii);
-                    B(3, x) += A.P[x](ii, ii);
-                }
-                B(3, 3) += A.Q(ii, ii);
-            }
-        }
-    }
+    for (size_t k = 0; k < patches_.size(); ++k)
+        for (int i = 0; i < patches_[k].model.ncp(); ++i)
+            blocks[size_t(patches_[k].offset / 4 + i)] = assembled_[k].combined.point_block(i);
     return blocks;
 }
 
 Eigen::VectorXd Physics::combined_diagonal() const {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(ndof_);
     if (kron_) return kron_->diagonal(kron_abc_[0], kron_abc_[1], kron_abc_[2]);
-    for (size_t k = 0; k < patches_.size(); ++k) {
-        const Patch& patch = patches_[k];
-        for (int e = 0; e < patch.elements.size(); ++e) {
-            const Element& el = patch.elements.elements()[size_t(e)];
-            const Blocks& A = combined_[k][size_t(e)];
-            for (size_t i = 0; i < el.cp.size(); ++i) {
-                const int g = patch.offset + 4 * el.cp[i];
-                for (int x = 0; x < 3; ++x) d[g + x] += A.S(Eigen::Index(i), Eigen::Index(i));
-                if (A.has_weights()) d[g + 3] += A.Q(Eigen::Index(i), Eigen::Index(i));
-            }
-        }
-    }
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(ndof_);
+    for (size_t k = 0; k < patches_.size(); ++k) assembled_[k].combined.add_diagonal(d, patches_[k].offset);
     return d;
 }
 

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "dnurbs/assembled_operator.hpp"
 #include "dnurbs/element_matrices.hpp"
 
 namespace dnurbs {
@@ -104,7 +105,21 @@ private:
     bool have_now_ = false;
     bool history_valid_ = false;
     std::vector<std::vector<ElementState>> state_;   // [patch][element]
-    std::vector<std::vector<Blocks>> combined_;       // [patch][element]
+    // Per patch: M, D, K assembled now and one step before (eq. 30), and
+    // the combination of the last combine(). D is left unassembled when
+    // every element's damping is damping_scale x its mass.
+    struct Assembled {
+        std::shared_ptr<const PairPattern> pattern;
+        AssembledOperator M, D, K;
+        AssembledOperator M_prev, D_prev, K_prev;
+        AssembledOperator combined;
+        double d_scale = 0.0, d_scale_prev = 0.0;   // D = d_scale M when d_scaled
+        bool d_scaled = true, d_scaled_prev = true;
+    };
+    void assemble_patch(size_t k, bool keep_previous);
+    int global_terms(const Assembled& g, double a, double b, double c, bool extrapolate,
+                     const AssembledOperator** ops, double* coeffs) const;
+    std::vector<Assembled> assembled_;                // [patch]
     std::vector<std::vector<Eigen::MatrixXd>> s_prev_; // [patch][element] (nqp, 3)
     Eigen::VectorXd frozen_weights_;
     Eigen::VectorXd load_, cross_, mp_now_, mp_prev_;

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Global matrices of one patch (M, D, K of eqs. 12, 14, 16 or a combination
+// a M + b D + c K) assembled into a control-point sparse pattern, in the
+// structured form of element_matrices.hpp. Element-by-element products touch
+// every control-point pair once per element holding both (up to (p+1)^dim
+// times); the assembled matrix touches it once, and conjugate gradients
+// takes many products per assembly (§6.3).
+#pragma once
+#include <Eigen/Dense>
+#include <memory>
+#include <vector>
+
+#include "dnurbs/element_matrices.hpp"
+
+namespace dnurbs {
+
+// The pairs of control points that share an element, and where each
+// element's local pairs land in it.
+struct PairPattern {
+    // cps[e]: element e's control points (patch-local indices).
+    PairPattern(const std::vector<const std::vector<int>*>& cps, int ncp);
+    int ncp = 0;
+    std::vector<int> row_ptr, col, diag;      // CSR over control points; diag[i]: pair (i, i) or -1
+    std::vector<std::vector<int>> slot;       // [element] (nloc * nloc) pair index, a * nloc + b
+    std::vector<std::vector<int>> colours;    // elements grouped so no two in a group share a point
+    int elements() const { return int(slot.size()); }
+    int pairs() const { return int(col.size()); }
+};
+
+class AssembledOperator {
+public:
+    AssembledOperator() = default;
+    // weights: the position-weight blocks P and weight blocks Q exist.
+    AssembledOperator(std::shared_ptr<const PairPattern> pattern, bool weights);
+    bool empty() const { return !pattern_; }
+    void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
+
+    // this = Σ_t coeffs[t] terms[t] over elements; terms_of(e, terms, coeffs)
+    // fills element e's terms (at most 6) and returns their count.
+    template <class TermsOf> void assemble(TermsOf&& terms_of);
+    // this = Σ_t coeffs[t] ops[t] (same pattern).
+    void combine(const AssembledOperator* const* ops, const double* coeffs, int count);
+
+    // y[offset + 4 i + r] += scale (A x)[offset + 4 i + r]; x, y global (ndof).
+    void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int offset, double scale = 1.0) const;
+    void add_diagonal(Eigen::VectorXd& d, int offset) const;
+    // 4x4 diagonal block [x y z w] of control point i.
+    Eigen::Matrix4d point_block(int i) const;
+
+private:
+    // Per pair (i, j), `stride_` values: S(i,j), then with weights
+    // P[x](i,j) (position x of i, weight of j), P[x](j,i), Q(i,j).
+    static constexpr int kStrideWeights = 8;
+    void add_element(int e, const Blocks* const* terms, const double* coeffs, int count);
+
+    std::shared_ptr<const PairPattern> pattern_;
+    int stride_ = 1, threads_ = 1;
+    bool weights_ = false;
+    std::vector<double> values_;  // (pairs * stride_)
+};
+
+template <class TermsOf>
+void AssembledOperator::assemble(TermsOf&& terms_of) {
+    std::fill(values_.begin(), values_.end(), 0.0);
+    for (const std::vector<int>& group : pattern_->colours) {
+        const int n = int(group.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 64 && threads_ > 1)
+        for (int g = 0; g < n; ++g) {
+            const Blocks* terms[6];
+            double coeffs[6];
+            const int e = group[size_t(g)];
+            const int count = terms_of(e, terms, coeffs);
+            add_element(e, terms, coeffs, count);
+        }
+    }
+}
+
+}  // namespace dnurbs

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dnurbs/assembled_operator.hpp"
+
+#include <algorithm>
+
+namespace dnurbs {
+
+namespace {
+
+// Greedy colouring of elements by shared control points: elements of one
+// colour write disjoint pairs, so each colour assembles in parallel.
+std::vector<std::vector<int>> colour_elements(const std::vector<const std::vector<int>*>& cps, int ncp) {
+    std::vector<std::vector<int>> of_point(static_cast<size_t>(ncp));
+    for (size_t e = 0; e < cps.size(); ++e)
+        for (int i : *cps[e]) of_point[size_t(i)].push_back(int(e));
+    std::vector<int> colour(cps.size(), -1);
+    std::vector<std::vector<int>> groups;
+    std::vector<char> taken;
+    for (size_t e = 0; e < cps.size(); ++e) {
+        taken.assign(groups.size() + 1, 0);
+        for (int i : *cps[e])
+            for (int f : of_point[size_t(i)])
+                if (colour[size_t(f)] >= 0) taken[size_t(colour[size_t(f)])] = 1;
+        int c = 0;
+        while (taken[size_t(c)]) ++c;
+        colour[e] = c;
+        if (c == int(groups.size())) groups.emplace_back();
+        groups[size_t(c)].push_back(int(e));
+    }
+    return groups;
+}
+
+}  // namespace
+
+PairPattern::PairPattern(const std::vector<const std::vector<int>*>& cps, int n) : ncp(n) {
+    std::vector<std::vector<int>> cols(static_cast<size_t>(ncp));
+    for (const std::vector<int>* c : cps)
+        for (int i : *c)
+            for (int j : *c) cols[size_t(i)].push_back(j);
+    row_ptr.assign(size_t(ncp) + 1, 0);
+    diag.assign(size_t(ncp), -1);
+    for (int i = 0; i < ncp; ++i) {
+        std::vector<int>& r = cols[size_t(i)];
+        std::sort(r.begin(), r.end());
+        r.erase(std::unique(r.begin(), r.end()), r.end());
+        for (int j : r) {
+            if (j == i) diag[size_t(i)] = int(col.size());
+            col.push_back(j);
+        }
+        row_ptr[size_t(i) + 1] = int(col.size());
+    }
+    slot.assign(cps.size(), {});
+    for (size_t e = 0; e < cps.size(); ++e) {
+        const std::vector<int>& c = *cps[e];
+        const int nl = int(c.size());
+        std::vector<int>& s = slot[e];
+        s.resize(size_t(nl) * size_t(nl));
+        for (int a = 0; a < nl; ++a) {
+            const int* first = col.data() + row_ptr[size_t(c[size_t(a)])];
+            const int* last = col.data() + row_ptr[size_t(c[size_t(a)]) + 1];
+            for (int b = 0; b < nl; ++b)
+                s[size_t(a * nl + b)] = int(std::lower_bound(first, last, c[size_t(b)]) - col.data());
+        }
+    }
+    colours = colour_elements(cps, ncp);
+}
+
+AssembledOperator::AssembledOperator(std::shared_ptr<const PairPattern> pattern, bool weights)
+    : pattern_(std::move(pattern)), stride_(weights ? kStrideWeights : 1), weights_(weights) {
+    values_.assign(size_t(pattern_->pairs()) * size_t(stride_), 0.0);
+}
+
+void AssembledOperator::add_element(int e, const Blocks* const* terms, const double* coeffs, int count) {
+    const std::vector<int>& s = pattern_->slot[size_t(e)];
+    double* v = values_.data();
+    for (int t = 0; t < count; ++t) {
+        const Blocks& B = *terms[t];
+        const double c = coeffs[t];
+        const int n = int(B.S.rows());
+        const bool w = weights_ && B.has_weights();
+        for (int b = 0; b < n; ++b)
+            for (int a = 0; a < n; ++a) {
+                double* z = v + size_t(stride_) * size_t(s[size_t(a * n + b)]);
+                z[0] += c * B.S(a, b);
+                if (!w) continue;
+                for (int x = 0; x < 3; ++x) {
+                    z[1 + x] += c * B.P[x](a, b);
+                    z[4 + x] += c * B.P[x](b, a);
+                }
+                z[7] += c * B.Q(a, b);
+            }
+    }
+}
+
+void AssembledOperator::combine(const AssembledOperator* const* ops, const double* coeffs, int count) {
+    const int n = int(values_.size());
+    double* v = values_.data();
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 100000 && threads_ > 1)
+    for (int k = 0; k < n; ++k) {
+        double acc = 0.0;
+        for (int t = 0; t < count; ++t) acc += coeffs[t] * ops[t]->values_[size_t(k)];
+        v[k] = acc;
+    }
+}
+
+void AssembledOperator::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int offset, double scale) const {
+    if (scale == 0.0) return;
+    const PairPattern& pat = *pattern_;
+    const double* xs = x.data() + offset;
+    double* ys = y.data() + offset;
+    const double* v = values_.data();
+    const int* col = pat.col.data();
+#pragma omp parallel for schedule(static) num_threads(threads_) if (pat.ncp > 256 && threads_ > 1)
+    for (int i = 0; i < pat.ncp; ++i) {
+        double acc[4] = {0, 0, 0, 0};
+        const int end = pat.row_ptr[size_t(i) + 1];
+        if (weights_) {
+            for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
+                const double* xj = xs + 4 * col[k];
+                const double* z = v + kStrideWeights * size_t(k);
+                acc[0] += z[0] * xj[0] + z[1] * xj[3];
+                acc[1] += z[0] * xj[1] + z[2] * xj[3];
+                acc[2] += z[0] * xj[2] + z[3] * xj[3];
+                acc[3] += z[4] * xj[0] + z[5] * xj[1] + z[6] * xj[2] + z[7] * xj[3];
+            }
+        } else {
+            for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
+                const double* xj = xs + 4 * col[k];
+                acc[0] += v[k] * xj[0];
+                acc[1] += v[k] * xj[1];
+                acc[2] += v[k] * xj[2];
+            }
+        }
+        for (int r = 0; r < 4; ++r) ys[4 * i + r] += scale * acc[r];
+    }
+}
+
+void AssembledOperator::add_diagonal(Eigen::VectorXd& d, int offset) const {
+    for (int i = 0; i < pattern_->ncp; ++i) {
+        const int k = pattern_->diag[size_t(i)];
+        if (k < 0) continue;
+        const double* z = values_.data() + size_t(stride_) * size_t(k);
+        for (int x = 0; x < 3; ++x) d[offset + 4 * i + x] += z[0];
+        if (weights_) d[offset + 4 * i + 3] += z[7];
+    }
+}
+
+Eigen::Matrix4d AssembledOperator::point_block(int i) const {
+    Eigen::Matrix4d B = Eigen::Matrix4d::Zero();
+    const int k = pattern_->diag[size_t(i)];
+    if (k < 0) return B;
+    const double* z = values_.data() + size_t(stride_) * size_t(k);
+    for (int x = 0; x < 3; ++x) B(x, x) = z[0];
+    if (!weights_) return B;
+    for (int x = 0; x < 3; ++x) {
+        B(x, 3) = z[1 + x];
+        B(3, x) = z[4 + x];
+    }
+    B(3, 3) = z[7];
+    return B;
+}
+
+}  // namespace dnurbs
