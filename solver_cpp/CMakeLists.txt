@@ -13,7 +13,7 @@ find_package(pybind11 CONFIG REQUIRED HINTS ${DNURBS_PYBIND11_DIR})
 option(DNURBS_NATIVE "Optimize for the build machine's CPU" ON)
 
 add_library(dnurbs_core STATIC
-    src/basis.cpp src/quadrature.cpp src/derivs.cpp src/model.cpp src/material.cpp
+    src/basis.cpp src/quadrature.cpp src/derivs.cpp src/model.cpp src/surface_jacobian.cpp src/material.cpp
     src/element.cpp src/element_matrices.cpp src/physics.cpp src/assembled_operator.cpp src/kronecker.cpp
     src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp
     src/spatial.cpp)

@@ -57,6 +57,10 @@ void Model::point_basis(const double* params, PointBasis& out) const {
 
 void Model::local_jacobian(const PointBasis& b, const Eigen::VectorXd& p, int max_order,
                            LocalJacobian& out) const {
+    if (dim() == 2 && max_order == 2 && surface_order2_layout()) {
+        surface_jacobian(b, p, out);
+        return;
+    }
     const DerivTable& table = deriv_table(dim());
     const int nt = table.count(max_order);
     const int nl = nloc();

@@ -60,6 +60,10 @@ public:
     Eigen::MatrixXd dense_jacobian(const double* params, int term) const;
 
 private:
+    // Surfaces to order 2 (the hot path of every surface step): surface_jacobian.cpp.
+    static bool surface_order2_layout();
+    void surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, LocalJacobian& out) const;
+
     std::vector<KnotVector> bases_;
     int ncp_ = 0;
     Eigen::VectorXd p_;

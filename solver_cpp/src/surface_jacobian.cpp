@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The local Jacobian of a surface with derivatives to order 2 (eqs. 4-9 and
+// their parametric derivatives), the case every surface step evaluates at
+// every quadrature point: the six terms (1, u, v, uu, uv, vv) and their
+// Leibniz expansions written out, on fixed-size arrays. Same results as the
+// general path of model.cpp (tests compare both against finite differences).
+#include <cmath>
+
+#include "dnurbs/derivs.hpp"
+#include "dnurbs/errors.hpp"
+#include "dnurbs/model.hpp"
+
+namespace dnurbs {
+
+namespace {
+constexpr int kTerms = 6;  // 1, u, v, uu, uv, vv (derivs.hpp order)
+constexpr int kMaxLocal = (KnotVector::kMaxDegree + 1) * (KnotVector::kMaxDegree + 1);
+}  // namespace
+
+bool Model::surface_order2_layout() {
+    static const bool ok = [] {
+        const DerivTable& t = deriv_table(2);
+        const MultiIndex want[kTerms] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {1, 1, 0}, {0, 2, 0}};
+        if (t.count(2) != kTerms) return false;
+        for (int k = 0; k < kTerms; ++k)
+            if (t.terms[size_t(k)] != want[k]) return false;
+        return true;
+    }();
+    return ok;
+}
+
+void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, LocalJacobian& out) const {
+    const int pu = bases_[0].degree(), pv = bases_[1].degree();
+    const int nv = bases_[1].count();
+    const int nl = (pu + 1) * (pv + 1);
+    out.nterms = kTerms;
+    out.cp.resize(size_t(nl));
+    if (out.R.rows() != nl || out.R.cols() != kTerms) out.R.resize(nl, kTerms);
+    if (out.Wc.rows() != nl || out.Wc.cols() != 3 * kTerms) out.Wc.resize(nl, 3 * kTerms);
+    out.s.resize(kTerms, 3);
+    double* R = out.R.data();    // column-major: R[k*nl + i]
+    double* Wc = out.Wc.data();  // column-major: Wc[(3k+x)*nl + i]
+    const double* pp = p.data();
+
+    // Homogeneous derivatives w_i B_δ,i (B the tensor products), their sums W_δ.
+    alignas(64) double w[kMaxLocal], inv_w[kMaxLocal], P[3][kMaxLocal];
+    double Wd[kTerms] = {0, 0, 0, 0, 0, 0};
+    const auto& du = b.ders[0];
+    const auto& dv = b.ders[1];
+    int l = 0;
+    for (int a = 0; a <= pu; ++a) {
+        const int row = bases_[0].pole_of(b.span[0] - pu + a) * nv;
+        const double u0 = du(0, a), u1 = du(1, a), u2 = du(2, a);
+        for (int c = 0; c <= pv; ++c, ++l) {
+            const int g = row + bases_[1].pole_of(b.span[1] - pv + c);
+            out.cp[size_t(l)] = g;
+            const double* q = pp + 4 * g;
+            const double wi = q[3];
+            w[l] = wi;
+            P[0][l] = q[0], P[1][l] = q[1], P[2][l] = q[2];
+            const double v0 = dv(0, c), v1 = dv(1, c), v2 = dv(2, c);
+            const double wb[kTerms] = {wi * u0 * v0, wi * u1 * v0, wi * u0 * v1,
+                                       wi * u2 * v0, wi * u1 * v1, wi * u0 * v2};
+            for (int k = 0; k < kTerms; ++k) {
+                R[k * nl + l] = wb[k];
+                Wd[k] += wb[k];
+            }
+        }
+    }
+    const double W = Wd[0];
+    if (!(W > 0) || !std::isfinite(W))
+        throw NumericalError("model: the rational denominator is not positive at this point");
+    const double iW = 1.0 / W;
+
+    // Rational derivatives by Leibniz: R_δ W = w B_δ - Σ C R_δ' W_(δ-δ').
+    double* R0 = R;
+    double* R1 = R + nl;
+    double* R2 = R + 2 * nl;
+    double* R3 = R + 3 * nl;
+    double* R4 = R + 4 * nl;
+    double* R5 = R + 5 * nl;
+    for (int i = 0; i < nl; ++i) {
+        const double r0 = R0[i] * iW;
+        const double r1 = (R1[i] - r0 * Wd[1]) * iW;
+        const double r2 = (R2[i] - r0 * Wd[2]) * iW;
+        R3[i] = (R3[i] - 2.0 * r1 * Wd[1] - r0 * Wd[3]) * iW;
+        R4[i] = (R4[i] - r1 * Wd[2] - r2 * Wd[1] - r0 * Wd[4]) * iW;
+        R5[i] = (R5[i] - 2.0 * r2 * Wd[2] - r0 * Wd[5]) * iW;
+        R0[i] = r0, R1[i] = r1, R2[i] = r2;
+        inv_w[i] = 1.0 / w[i];
+    }
+    // s_δ = Σ R_δ,i p_i.
+    double s[kTerms][3];
+    for (int k = 0; k < kTerms; ++k) {
+        const double* Rk = R + k * nl;
+        double sx = 0, sy = 0, sz = 0;
+        for (int i = 0; i < nl; ++i) sx += Rk[i] * P[0][i], sy += Rk[i] * P[1][i], sz += Rk[i] * P[2][i];
+        s[k][0] = sx, s[k][1] = sy, s[k][2] = sz;
+        out.s(k, 0) = sx, out.s(k, 1) = sy, out.s(k, 2) = sz;
+    }
+    // Weight columns ∂^δ [(R_i / w_i)(p_i - s)] (§4.1): the same Leibniz
+    // pattern with the s derivatives in place of W's.
+    for (int x = 0; x < 3; ++x) {
+        double* C0 = Wc + (0 + x) * nl;
+        double* C1 = Wc + (3 + x) * nl;
+        double* C2 = Wc + (6 + x) * nl;
+        double* C3 = Wc + (9 + x) * nl;
+        double* C4 = Wc + (12 + x) * nl;
+        double* C5 = Wc + (15 + x) * nl;
+        const double s0 = s[0][x], s1 = s[1][x], s2 = s[2][x], s3 = s[3][x], s4 = s[4][x], s5 = s[5][x];
+        for (int i = 0; i < nl; ++i) {
+            const double d = P[x][i] - s0, iw = inv_w[i];
+            C0[i] = R0[i] * d * iw;
+            C1[i] = (R1[i] * d - R0[i] * s1) * iw;
+            C2[i] = (R2[i] * d - R0[i] * s2) * iw;
+            C3[i] = (R3[i] * d - 2.0 * R1[i] * s1 - R0[i] * s3) * iw;
+            C4[i] = (R4[i] * d - R1[i] * s2 - R2[i] * s1 - R0[i] * s4) * iw;
+            C5[i] = (R5[i] * d - 2.0 * R2[i] * s2 - R0[i] * s5) * iw;
+        }
+    }
+}
+
+}  // namespace dnurbs
