@@ -78,17 +78,27 @@ void AssembledOperator::add_element(int e, const Blocks* const* terms, const dou
         const double c = coeffs[t];
         const int n = int(B.S.rows());
         const bool w = weights_ && B.has_weights();
-        for (int b = 0; b < n; ++b)
-            for (int a = 0; a < n; ++a) {
-                double* z = v + size_t(stride_) * size_t(s[size_t(a * n + b)]);
-                z[0] += c * B.S(a, b);
-                if (!w) continue;
+        // S and Q are symmetric: read them down columns (contiguous).
+        for (int a = 0; a < n; ++a) {
+            const int* sa = s.data() + size_t(a) * size_t(n);
+            const double* Sa = B.S.data() + size_t(a) * size_t(n);
+            if (!w) {
+                for (int b = 0; b < n; ++b) v[sa[b]] += c * Sa[b];
+                continue;
+            }
+            const double* Qa = B.Q.data() + size_t(a) * size_t(n);
+            const double* Pa[3] = {B.P[0].data() + size_t(a) * size_t(n), B.P[1].data() + size_t(a) * size_t(n),
+                                   B.P[2].data() + size_t(a) * size_t(n)};
+            for (int b = 0; b < n; ++b) {
+                double* z = v + kStrideWeights * size_t(sa[b]);
+                z[0] += c * Sa[b];
                 for (int x = 0; x < 3; ++x) {
                     z[1 + x] += c * B.P[x](a, b);
-                    z[4 + x] += c * B.P[x](b, a);
+                    z[4 + x] += c * Pa[x][b];
                 }
-                z[7] += c * B.Q(a, b);
+                z[7] += c * Qa[b];
             }
+        }
     }
 }
 

@@ -66,41 +66,41 @@ void symmetrize(Eigen::MatrixXd& A) {  // copy the lower triangle up
         for (Eigen::Index i = 0; i < j; ++i) A(i, j) = A(j, i);
 }
 
-// Σ_t a_t a_tᵀ etc. from column stacks: the GEMMs where the time goes.
-void accumulate(const Eigen::MatrixXd& Rm, const Eigen::MatrixXd* Wm, bool weights, Blocks& B) {
-    const int n = int(Rm.rows());
-    B.set_zero(n, weights);
-    B.S.selfadjointView<Eigen::Lower>().rankUpdate(Rm);
-    symmetrize(B.S);
-    if (!weights) return;
-    for (int x = 0; x < 3; ++x) {
-        B.P[x].noalias() = Rm * Wm[x].transpose();
-        B.Q.selfadjointView<Eigen::Lower>().rankUpdate(Wm[x]);
-    }
-    symmetrize(B.Q);
-}
-
+// Column stacks of the scaled Jacobian columns, one per matrix kind; the
+// matrices are their Gram products. Kept per thread and reused: at every
+// step every element fills them again with the same sizes.
 struct Stack {
-    Eigen::MatrixXd R, W[3];
-    int col = 0;
-    void resize(int n, int T, bool weights) {
-        R.resize(n, T);
-        if (weights)
-            for (auto& w : W) w.resize(n, T);
+    Eigen::MatrixXd R, W;  // (n, T) position columns; (n, 3T) weight columns x, y, z side by side
+    int col = 0, cap = 0;
+    void reset(int n, int T, bool weights) {
+        if (R.rows() != n || R.cols() < T) R.resize(n, T);
+        if (weights && (W.rows() != n || W.cols() < 3 * T)) W.resize(n, 3 * T);
         col = 0;
+        cap = T;
     }
     void push(const LocalJacobian& J, int term, double scale, bool weights) {
         R.col(col) = scale * J.R.col(term);
         if (weights)
-            for (int x = 0; x < 3; ++x) W[x].col(col) = scale * J.Wc.col(3 * term + x);
+            for (int x = 0; x < 3; ++x) W.col(x * cap + col) = scale * J.Wc.col(3 * term + x);
         ++col;
     }
-    void shrink() {
-        R.conservativeResize(Eigen::NoChange, col);
-        if (W[0].size())
-            for (auto& w : W) w.conservativeResize(Eigen::NoChange, col);
-    }
 };
+
+// S = R Rᵀ, P[x] = R W_xᵀ, Q = Σ_x W_x W_xᵀ: the GEMMs where the time goes.
+void accumulate(const Stack& st, bool weights, Blocks& B) {
+    const int n = int(st.R.rows()), T = st.col;
+    B.set_zero(n, weights);
+    const auto R = st.R.leftCols(T);
+    B.S.selfadjointView<Eigen::Lower>().rankUpdate(R);
+    symmetrize(B.S);
+    if (!weights) return;
+    for (int x = 0; x < 3; ++x) {
+        const auto Wx = st.W.middleCols(x * st.cap, T);
+        B.P[x].noalias() = R * Wx.transpose();
+        B.Q.selfadjointView<Eigen::Lower>().rankUpdate(Wx);
+    }
+    symmetrize(B.Q);
+}
 
 double density(const Element& el, const Material& m, int dim, int q, int kind) {
     return el.density.size() ? el.density(q, kind) : m.value(dim, kind);
@@ -120,15 +120,17 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
     out.damping_scale = out.damping_scales_mass ? mat.gamma / mat.mu : 0.0;
     const bool need_d = req.damping && !out.damping_scales_mass;
 
-    Stack sm, sd, sk;
-    if (req.mass) sm.resize(n, nqp, wts);
-    if (need_d) sd.resize(n, nqp, wts);
-    if (req.stiffness) sk.resize(n, nqp * (nt - 1), wts);
-    if (req.s_prev) out.cross.setZero(n, 4);
-    if (req.force || req.pressure != 0.0) out.force.setZero(n, 4);
+    thread_local Stack sm, sd, sk;
+    thread_local LocalJacobian J;
+    if (req.mass) sm.reset(n, nqp, wts);
+    if (need_d) sd.reset(n, nqp, wts);
+    if (req.stiffness) sk.reset(n, nqp * (nt - 1), wts);
+    // `out` may hold an earlier state's results (buffers reused): clear what
+    // this request does not produce.
+    if (req.s_prev) out.cross.setZero(n, 4); else out.cross.resize(0, 0);
+    if (req.force || req.pressure != 0.0) out.force.setZero(n, 4); else out.force.resize(0, 0);
     out.s_now.resize(nqp, 3);
 
-    LocalJacobian J;
     const int order = req.stiffness ? 2 : (req.pressure != 0.0 ? 1 : 0);
     for (int q = 0; q < nqp; ++q) {
         const double w = el.qw[q];
@@ -155,18 +157,9 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
             add_load(out.force, su.cross(sv), w * req.pressure);
         }
     }
-    if (req.mass) {
-        sm.shrink();
-        accumulate(sm.R, sm.W, wts, out.M);
-    }
-    if (need_d) {
-        sd.shrink();
-        accumulate(sd.R, sd.W, wts, out.D);
-    }
-    if (req.stiffness) {
-        sk.shrink();
-        accumulate(sk.R, sk.W, wts, out.K);
-    }
+    if (req.mass) accumulate(sm, wts, out.M);
+    if (need_d) accumulate(sd, wts, out.D);
+    if (req.stiffness) accumulate(sk, wts, out.K);
 }
 
 }  // namespace dnurbs

@@ -152,15 +152,13 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
             }
             req.s_prev = &s_given;
         }
-        ElementResult res;
+        // Fresh matrices are formed in place of the previous state's (its
+        // buffers are reused), after the current state becomes the previous.
+        ElementResult loads_only;
+        if (refresh && dyn && !first) std::swap(st.prev, st.now);
+        ElementResult& res = refresh ? st.now : loads_only;
         element_matrices(patch.model, el, pk, patch.material, req, res);
         if (refresh) {
-            if (dyn && !first) st.prev = std::move(st.now);
-            st.now.M = std::move(res.M);
-            st.now.D = std::move(res.D);
-            st.now.K = std::move(res.K);
-            st.now.damping_scales_mass = res.damping_scales_mass;
-            st.now.damping_scale = res.damping_scale;
             if (dyn && lazy_tol_ > 0) {
                 st.formed = gather(p, el.cp, patch.offset);
                 const Eigen::MatrixXd xyz = st.formed.leftCols<3>();
@@ -179,7 +177,7 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
                 scatter(yl, el.cp, patch.offset, part_cross[size_t(t)]);
             }
         }
-        if (dyn) s_prev_[size_t(k)][size_t(e)] = std::move(res.s_now);
+        if (dyn) std::swap(s_prev_[size_t(k)][size_t(e)], res.s_now);
     });
     if (need_loads) {
         load_.setZero(ndof_);
