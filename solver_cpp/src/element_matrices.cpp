@@ -70,34 +70,42 @@ void symmetrize(Eigen::MatrixXd& A) {  // copy the lower triangle up
 // matrices are their Gram products. Kept per thread and reused: at every
 // step every element fills them again with the same sizes.
 struct Stack {
-    Eigen::MatrixXd R, W;  // (n, T) position columns; (n, 3T) weight columns x, y, z side by side
-    int col = 0, cap = 0;
+    Eigen::MatrixXd R;  // (n, T) position columns
+    Eigen::MatrixXd W;  // (3n, T) weight columns, rows x n .. x n + n - 1 for coordinate x
+    Eigen::MatrixXd PT; // (3n, n) product W Rᵀ: the three P blocks transposed
+    int col = 0;
     void reset(int n, int T, bool weights) {
         if (R.rows() != n || R.cols() < T) R.resize(n, T);
-        if (weights && (W.rows() != n || W.cols() < 3 * T)) W.resize(n, 3 * T);
+        if (weights && (W.rows() != 3 * n || W.cols() < T)) W.resize(3 * n, T);
         col = 0;
-        cap = T;
     }
     void push(const LocalJacobian& J, int term, double scale, bool weights) {
+        const int n = int(R.rows());
         R.col(col) = scale * J.R.col(term);
         if (weights)
-            for (int x = 0; x < 3; ++x) W.col(x * cap + col) = scale * J.Wc.col(3 * term + x);
+            for (int x = 0; x < 3; ++x) W.block(x * n, col, n, 1) = scale * J.Wc.col(3 * term + x);
         ++col;
     }
 };
 
-// S = R Rᵀ, P[x] = R W_xᵀ, Q = Σ_x W_x W_xᵀ: the GEMMs where the time goes.
-void accumulate(const Stack& st, bool weights, Blocks& B) {
+// S = R Rᵀ, P[x] = R W_xᵀ, Q = Σ_x W_x W_xᵀ: the GEMMs where the time goes
+// (the three P blocks as one product).
+void accumulate(Stack& st, bool weights, Blocks& B) {
     const int n = int(st.R.rows()), T = st.col;
-    B.set_zero(n, weights);
     const auto R = st.R.leftCols(T);
+    B.S.setZero(n, n);
     B.S.selfadjointView<Eigen::Lower>().rankUpdate(R);
     symmetrize(B.S);
-    if (!weights) return;
+    if (!weights) {
+        for (auto& P1 : B.P) P1.resize(0, 0);
+        B.Q.resize(0, 0);
+        return;
+    }
+    st.PT.noalias() = st.W.leftCols(T) * R.transpose();
+    B.Q.setZero(n, n);
     for (int x = 0; x < 3; ++x) {
-        const auto Wx = st.W.middleCols(x * st.cap, T);
-        B.P[x].noalias() = R * Wx.transpose();
-        B.Q.selfadjointView<Eigen::Lower>().rankUpdate(Wx);
+        B.P[x] = st.PT.middleRows(x * n, n).transpose();
+        B.Q.selfadjointView<Eigen::Lower>().rankUpdate(st.W.block(x * n, 0, n, T));
     }
     symmetrize(B.Q);
 }
