@@ -64,7 +64,7 @@ void AssembledOperator::assemble(TermsOf&& terms_of) {
     std::fill(values_.begin(), values_.end(), 0.0);
     for (const std::vector<int>& group : pattern_->colours) {
         const int n = int(group.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 64 && threads_ > 1)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 8 && threads_ > 1)
         for (int g = 0; g < n; ++g) {
             const Blocks* terms[6];
             double coeffs[6];
