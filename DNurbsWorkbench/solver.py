@@ -259,6 +259,15 @@ class Surface(_Model):
             raise ValueError("normal: the surface is degenerate at (%g, %g)" % (u, v))
         return n / length
 
+    def project(self, point, start=None, iterations=50):
+        """(u, v) of the surface point nearest ``point`` (3,): Newton's method
+        on the squared distance from ``start`` (u, v) or from the nearest of a
+        15 x 15 parameter grid. Periodic directions wrap; open ones stop at
+        their ends. A local minimum: for a far point on a folded surface give
+        a start near the answer."""
+        point = _vector3(point, "point")
+        return _project_to_surface(self, point, iterations, start)
+
     @classmethod
     def from_part(cls, geom):
         """Exact conversion from a Part surface or face (non-BSpline via toNurbs)."""
@@ -714,20 +723,43 @@ def _surface_frame(surface, point):
     return n, second
 
 
-def _project_to_surface(s, point, iterations=50):
-    """(u, v) of the point of a dn Surface nearest `point` (grid start, Newton)."""
-    (a, b), (c, d) = s.domain(0), s.domain(1)
-    grid = [(u, v) for u in np.linspace(a, b, 15) for v in np.linspace(c, d, 15)]
-    u, v = min(grid, key=lambda q: np.sum((s.evaluate(*q) - point) ** 2))
+def _bounded_newton_step(x, g, H, doms, periodic, scale):
+    """Newton step on the parameter box: a coordinate resting on an open end
+    that the gradient pushes outward is held, the other minimized alone."""
+    free = [d for d in (0, 1) if periodic[d] or not (
+        (x[d] <= doms[d][0] and g[d] > 0) or (x[d] >= doms[d][1] and g[d] < 0))]
+    step = np.zeros(2)
+    if len(free) == 2 and H[0, 0] > 0 and np.linalg.det(H) > 0:
+        return np.linalg.solve(H, -g)
+    for d in free:
+        # Alone, or away from a minimum's neighbourhood: 1-D Newton if
+        # convex there, else a gradient step of the Gauss-Newton size.
+        step[d] = -g[d] / (H[d, d] if (len(free) == 1 and H[d, d] > 0) else max(scale, 1e-300))
+    return step
+
+
+def _project_to_surface(s, point, iterations=50, start=None):
+    """(u, v) of the point of a dn Surface nearest `point` (grid or given start, Newton)."""
+    doms = (s.domain(0), s.domain(1))
+    periodic = (s.periodic_u, s.periodic_v)
+    if start is None:
+        grid = [(u, v) for u in np.linspace(*doms[0], 15) for v in np.linspace(*doms[1], 15)]
+        u, v = min(grid, key=lambda q: np.sum((s.evaluate(*q) - point) ** 2))
+    else:
+        u, v = (_scalar(x, "start") for x in start)
+
+    def settle(x, d):
+        (a, b), per = doms[d], periodic[d]
+        return float(a + np.mod(x - a, b - a)) if per else float(np.clip(x, a, b))
+    u, v = settle(u, 0), settle(v, 1)
     for _ in range(iterations):
         D = s.derivatives(u, v, order=2)
         r = D[0] - point
         g = np.array([r @ D[1], r @ D[2]])
         H = np.array([[D[1] @ D[1] + r @ D[3], D[1] @ D[2] + r @ D[4]],
                       [D[1] @ D[2] + r @ D[4], D[2] @ D[2] + r @ D[5]]])
-        step = np.linalg.solve(H, -g)
-        u = float(np.clip(u + step[0], a, b))
-        v = float(np.clip(v + step[1], c, d))
+        step = _bounded_newton_step((u, v), g, H, doms, periodic, D[1] @ D[1] + D[2] @ D[2])
+        u, v = settle(u + step[0], 0), settle(v + step[1], 1)
         if np.abs(step).max() < 1e-14:
             break
     return u, v
@@ -824,6 +856,14 @@ class Simulation:
     threads = property(lambda self: self._sim.threads,
                        lambda self, v: setattr(self._sim, "threads", _int(v, "threads", 1)))
 
+    def material(self, model=0):
+        """The Material a model simulates with (a copy)."""
+        core = self._sim.material(_int(model, "model", 0))
+        dim = self._models_in[model].dim
+        tension, rigidity = list(core.tension)[:dim], list(core.rigidity)[:dim * (dim + 1) // 2]
+        return Material(core.mass, core.damping, tension[0] if dim == 1 else tuple(tension),
+                        rigidity[0] if dim == 1 else tuple(rigidity))
+
     def set_material(self, material, model=0):
         """Change a model's densities while simulating (restarts from rest)."""
         if not isinstance(material, Material):
@@ -855,8 +895,9 @@ class Simulation:
         spread = _scalar(args[d + 2], "spread", 0.0) if len(args) == d + 3 else 0.0
         return self._sim.add_spring(model, params, target, k, spread)
 
-    def move_spring(self, h, target=None, u=None, v=None, w=None):
-        """Move a spring's target and/or its material point while simulating."""
+    def move_spring(self, h, target=None, u=None, v=None, w=None, stiffness=None):
+        """Move a spring's target and/or its material point, or change its
+        stiffness (>= 0), while simulating; the handle stays valid."""
         patch, params, _t, _k, _s = self._sim.spring(h)
         new = list(params)
         for i, x in enumerate((u, v, w)[:len(params)]):
@@ -866,7 +907,8 @@ class Simulation:
         if changed:
             Constraints._check_domain(self._models_in[patch], new, "spring")
         self._sim.move_spring(h, None if target is None else _vector3(target, "target"),
-                              new if changed else None)
+                              new if changed else None,
+                              None if stiffness is None else _scalar(stiffness, "stiffness", 0.0))
 
     def remove_spring(self, h):
         self._sim.remove_spring(h)

@@ -270,7 +270,7 @@ PYBIND11_MODULE(_dnurbs, m) {
             sp.spread = spread;
             return s.add_spring(sp);
         })
-        .def("move_spring", [](Simulation& s, int h, py::object target, py::object prm) {
+        .def("move_spring", [](Simulation& s, int h, py::object target, py::object prm, py::object stiffness) {
             Eigen::Vector3d t;
             std::vector<double> pv(3, 0.0);
             const Eigen::Vector3d* tp = nullptr;
@@ -287,8 +287,14 @@ PYBIND11_MODULE(_dnurbs, m) {
                 require(int(v.size()) == dim, "spring: expected " + std::to_string(dim) + " parameters");
                 pp = pv.data();
             }
-            s.move_spring(h, tp, pp);
-        })
+            double k = 0.0;
+            const double* kp = nullptr;
+            if (!stiffness.is_none()) {
+                k = stiffness.cast<double>();
+                kp = &k;
+            }
+            s.move_spring(h, tp, pp, kp);
+        }, py::arg("h"), py::arg("target"), py::arg("params"), py::arg("stiffness") = py::none())
         .def("remove_spring", &Simulation::remove_spring)
         .def("spring", [](const Simulation& s, int h) {
             const Spring& sp = s.spring(h);

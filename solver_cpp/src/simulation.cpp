@@ -176,9 +176,10 @@ const Spring& Simulation::spring(int h) const {
     return springs_[size_t(h)];
 }
 
-void Simulation::move_spring(int h, const Eigen::Vector3d* target, const double* params) {
+void Simulation::move_spring(int h, const Eigen::Vector3d* target, const double* params, const double* stiffness) {
     Spring s = spring(h);
     if (target) s.target = *target;
+    if (stiffness) s.stiffness = *stiffness;
     if (params)
         for (int d = 0; d < patches_[size_t(s.patch)].model.dim(); ++d) s.params[d] = params[d];
     validate_spring(patches_, s);

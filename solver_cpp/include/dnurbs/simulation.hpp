@@ -91,7 +91,7 @@ public:
     Eigen::VectorXd constraint_values() const;  // C(p) of the nonlinear constraints
 
     int add_spring(const Spring& s);
-    void move_spring(int handle, const Eigen::Vector3d* target, const double* params);
+    void move_spring(int h, const Eigen::Vector3d* target, const double* params, const double* stiffness = nullptr);
     void remove_spring(int handle);
     const Spring& spring(int handle) const;
     int add_spring_set(const SpringSet& s);
