@@ -41,11 +41,11 @@ def net(n, spacing, deg=3):
     return S.Surface(P, np.ones((n, n)), knots, knots, deg, deg)
 
 
-def simulation(n, spacing, weights, threads):
+def simulation(n, spacing, weights, threads, quadrature=None):
     s = net(n, spacing)
     corners = [0, n - 1, n * (n - 1), n * n - 1]
     sim = S.Simulation(s, S.Material(), S.Constraints(s).fix(corners), dt=DT, weights=weights,
-                       threads=threads, cg_iterations=CG[0], cg_tolerance=CG[1])
+                       threads=threads, cg_iterations=CG[0], cg_tolerance=CG[1], quadrature=quadrature)
     size = spacing * (n - 1)
     h = sim.add_spring(0.5, 0.5, [0.5 * size, 0.5 * size, 0.3 * size], 10.0)
     return sim, h, size
@@ -107,17 +107,22 @@ def main():
                 if weights == "dynamic" and n > 64:
                     continue
                 for threads in (1, 2):
-                    cases.append((regime, spacing, n, weights, threads))
-    for regime, spacing, n, weights, threads in cases:
+                    cases.append((regime, spacing, n, weights, threads, None))
+    # Dynamic weights also with the paper's lowest rule, 4 Gauss points per
+    # direction (the default is degree + 2 = 5 for bicubics).
+    for n in (32, 64):
+        cases.append(("sheet", 1.0, n, "dynamic", 2, 4))
+    for regime, spacing, n, weights, threads, quadrature in cases:
         if quick and n > 64:
             continue
         sp_ = spacing if spacing else 1.0 / (n - 1)
-        sim, h, size = simulation(n, sp_, weights, threads)
+        sim, h, size = simulation(n, sp_, weights, threads, quadrature)
         rate, its = time_steps(sim, h, size, budget=1.5 if n < 64 else 3.0)
         rows.append({"regime": regime, "n": n, "weights": weights, "threads": threads,
+                     "gauss_points": quadrature or 5,
                      "steps_per_s": round(rate, 2), "cg_iterations_per_step": round(its, 2)})
-        print("solver_bench: %-11s %3d^2 %-7s %d thread(s): %8.1f steps/s, %.1f CG its/step"
-              % (regime, n, weights, threads, rate, its), file=sys.stderr)
+        print("solver_bench: %-11s %3d^2 %-7s %d thread(s) %d Gauss: %8.1f steps/s, %.1f CG its/step"
+              % (regime, n, weights, threads, quadrature or 5, rate, its), file=sys.stderr)
     peers = []
     for regime, spacing in (("sheet", 1.0), ("unit square", None)):
         for n in (32, 64, 100):
@@ -127,14 +132,18 @@ def main():
                           "steps_per_s": round(rate, 2)})
             print("solver_bench: peer %-11s %3d^2: %8.1f steps/s" % (regime, n, rate), file=sys.stderr)
 
-    def rate_of(regime, n, weights, threads=2):
+    def rate_of(regime, n, weights, gauss=5, threads=2):
         best = [r["steps_per_s"] for r in rows if r["regime"] == regime and r["n"] == n and
-                r["weights"] == weights and r["threads"] <= threads]
+                r["weights"] == weights and r["threads"] <= threads and r["gauss_points"] == gauss]
         return max(best) if best else None
 
     targets = [
         {"case": "dynamic 32^2 sheet", "target": 60, "measured": rate_of("sheet", 32, "dynamic")},
+        {"case": "dynamic 32^2 sheet, 4 Gauss points", "target": 60,
+         "measured": rate_of("sheet", 32, "dynamic", 4)},
         {"case": "dynamic 64^2 sheet", "target": 15, "measured": rate_of("sheet", 64, "dynamic")},
+        {"case": "dynamic 64^2 sheet, 4 Gauss points", "target": 15,
+         "measured": rate_of("sheet", 64, "dynamic", 4)},
         {"case": "frozen 100^2 sheet", "target": 200, "measured": rate_of("sheet", 100, "frozen")},
     ]
     for t in targets:
@@ -162,7 +171,8 @@ def plot(rows, peers, path):
         for weights in ("frozen", "dynamic"):
             for threads, style in ((1, "--"), (2, "-")):
                 pts = [(r["n"], 1000.0 / r["steps_per_s"]) for r in rows
-                       if r["regime"] == regime and r["weights"] == weights and r["threads"] == threads]
+                       if r["regime"] == regime and r["weights"] == weights and r["threads"] == threads
+                       and r["gauss_points"] == 5]
                 if pts:
                     ax.plot(*zip(*pts), style, marker="o", label="%s, %d thread%s" % (weights, threads,
                                                                                      "s" if threads > 1 else ""))
