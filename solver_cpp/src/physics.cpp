@@ -185,15 +185,6 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         loads_cached_ = loads;
         loads_valid_ = true;
     }
-    if (refresh)
-        for (size_t k = 0; k < patches_.size(); ++k) assemble_patch(k, dyn && !first);
-    if (dyn) {
-        cross_.setZero(ndof_);
-        for (const auto& v : part_cross) cross_ += v;
-        mp_prev_ = first ? Eigen::VectorXd() : std::move(mp_now_);
-        mp_now_.setZero(ndof_);
-        for (size_t k = 0; k < patches_.size(); ++k) assembled_[k].M.apply(p, mp_now_, patches_[k].offset);
-    }
     if (refresh && frozen_) {
         frozen_weights_.resize(ndof_ / 4);
         for (int i = 0; i < ndof_ / 4; ++i) frozen_weights_[i] = p[4 * i + 3];
@@ -201,6 +192,16 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         if (patches_.size() == 1 && KroneckerOperator::applicable(patches_[0]))
             kron_ = std::make_unique<KroneckerOperator>(patches_[0]);
         if (kron_) kron_->set_threads(threads_);
+    }
+    // The Kronecker operator replaces the assembled matrices when it applies.
+    if (refresh && !kron_)
+        for (size_t k = 0; k < patches_.size(); ++k) assemble_patch(k, dyn && !first);
+    if (dyn) {
+        cross_.setZero(ndof_);
+        for (const auto& v : part_cross) cross_ += v;
+        mp_prev_ = first ? Eigen::VectorXd() : std::move(mp_now_);
+        mp_now_.setZero(ndof_);
+        for (size_t k = 0; k < patches_.size(); ++k) assembled_[k].M.apply(p, mp_now_, patches_[k].offset);
     }
     have_prev_ = dyn && !first;
     have_now_ = true;
