@@ -16,7 +16,7 @@ so the other buttons, the wheel and the navigation cube keep working.
 import numpy as np
 from pivy import coin
 
-from .sculpt_mesh import intersect_ray, nearest_vertex, project
+from .sculpt_mesh import intersect_ray, nearest_vertex
 
 #: A press this close (pixels) to a pinned spring's material point holds that spring.
 GRAB_RADIUS_PX = 12
@@ -122,7 +122,7 @@ class SculptInteraction:
         model = self.session.model
         points, _ = self.session.points_and_normals()
         start = self.session.grid.parameters_of(nearest_vertex(points, picked))
-        start = project(model, picked, start)
+        start = model.project(picked, start=start, iterations=20)
         hit = intersect_ray(model, picked, self.ray_direction(picked), start)
         return start if hit is None else hit
 

@@ -100,32 +100,6 @@ def nearest_vertex(points, point):
     return int(np.argmin(np.sum((points - np.asarray(point)) ** 2, axis=1)))
 
 
-def project(surface, point, start, iterations=20):
-    """(u, v) of the point of ``surface`` nearest ``point``, by Newton's method from
-    ``start`` (u, v) (a nearby grid vertex), clamped to the parameter domain
-    (periodic directions wrap)."""
-    (u0, u1), (v0, v1) = surface.domain(0), surface.domain(1)
-    u, v = start
-    point = np.asarray(point, dtype=float)
-    for _ in range(iterations):
-        D = surface.derivatives(u, v, order=2)
-        r = D[0] - point
-        g = np.array([r @ D[1], r @ D[2]])
-        H = np.array([[D[1] @ D[1] + r @ D[3], D[1] @ D[2] + r @ D[4]],
-                      [D[1] @ D[2] + r @ D[4], D[2] @ D[2] + r @ D[5]]])
-        try:
-            step = np.linalg.solve(H, -g)
-        except np.linalg.LinAlgError:
-            break
-        if not np.all(np.isfinite(step)):
-            break
-        u = _into(u + step[0], u0, u1, surface.periodic_u)
-        v = _into(v + step[1], v0, v1, surface.periodic_v)
-        if np.abs(step).max() < 1e-12 * max(1.0, u1 - u0, v1 - v0):
-            break
-    return float(u), float(v)
-
-
 def intersect_ray(surface, origin, direction, start, iterations=20):
     """(u, v) where the ray origin + t direction meets ``surface``, by Newton's method on
     s(u, v) - origin - t direction = 0 from ``start`` (u, v); None when it does not

@@ -9,8 +9,7 @@ import FreeCAD
 import Part
 
 from DNurbsWorkbench import solver
-from DNurbsWorkbench.gui.sculpt_mesh import (SurfaceGrid, intersect_ray, nearest_vertex,
-                                             project)
+from DNurbsWorkbench.gui.sculpt_mesh import SurfaceGrid, intersect_ray, nearest_vertex
 
 
 def rational_patch():
@@ -78,7 +77,7 @@ class TestPicking(unittest.TestCase):
             on = np.array(self.part.value(u, v))
             off = on + 0.5 * np.array(self.part.normal(u, v))
             start = self.grid.parameters_of(nearest_vertex(self.points, off))
-            pu, pv = project(self.model, off, start)
+            pu, pv = self.model.project(off, start=start)
             self.assertAlmostEqual(pu, u, places=7)
             self.assertAlmostEqual(pv, v, places=7)
 
