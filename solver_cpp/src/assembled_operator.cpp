@@ -145,6 +145,22 @@ void AssembledOperator::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int 
     }
 }
 
+void AssembledOperator::triplets(int offset, double c, std::vector<Eigen::Triplet<double>>& out) const {
+    const PairPattern& pat = *pattern_;
+    for (int i = 0; i < pat.ncp; ++i)
+        for (int k = pat.row_ptr[size_t(i)]; k < pat.row_ptr[size_t(i) + 1]; ++k) {
+            const int gi = offset + 4 * i, gj = offset + 4 * pat.col[size_t(k)];
+            const double* z = values_.data() + size_t(stride_) * size_t(k);
+            for (int x = 0; x < 3; ++x) out.emplace_back(gi + x, gj + x, c * z[0]);
+            if (!weights_) continue;
+            for (int x = 0; x < 3; ++x) {
+                out.emplace_back(gi + x, gj + 3, c * z[1 + x]);
+                out.emplace_back(gi + 3, gj + x, c * z[4 + x]);
+            }
+            out.emplace_back(gi + 3, gj + 3, c * z[7]);
+        }
+}
+
 void AssembledOperator::add_diagonal(Eigen::VectorXd& d, int offset) const {
     for (int i = 0; i < pattern_->ncp; ++i) {
         const int k = pattern_->diag[size_t(i)];

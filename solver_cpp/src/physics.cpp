@@ -71,6 +71,28 @@ void Physics::for_elements(F&& f) const {
     if (error) std::rethrow_exception(error);
 }
 
+// As for_elements, colour by colour (the patch's PairPattern colours): the
+// elements running together share no control point.
+template <class F>
+void Physics::for_elements_by_colour(F&& f) const {
+    std::exception_ptr error;
+    for (size_t k = 0; k < patches_.size() && !error; ++k)
+        for (const std::vector<int>& group : assembled_[k].pattern->colours) {
+            const int n = int(group.size());
+#pragma omp parallel for schedule(dynamic, 2) num_threads(threads_) if (n > 4 && threads_ > 1)
+            for (int g = 0; g < n; ++g) {
+                try {
+                    f(int(k), group[size_t(g)], omp_get_thread_num());
+                } catch (...) {
+#pragma omp critical(dnurbs_element_error)
+                    if (!error) error = std::current_exception();
+                }
+            }
+            if (error) break;
+        }
+    if (error) std::rethrow_exception(error);
+}
+
 bool Physics::weights_changed(const Eigen::VectorXd& p) const {
     if (frozen_weights_.size() != ndof_ / 4) return true;
     for (int i = 0; i < ndof_ / 4; ++i)
@@ -111,7 +133,12 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
     if (loads.p_prev)
         for (const Patch& patch : patches_) pks_prev.push_back(loads.p_prev->segment(patch.offset, patch.model.ndof()));
 
-    for_elements([&](int k, int e, int t) {
+    const bool fuse = fused() && refresh;
+    if (fuse) {
+        for (size_t k = 0; k < patches_.size(); ++k) begin_assembly(k, !first);
+        if (scratch_results_.size() != size_t(threads_)) scratch_results_.resize(size_t(threads_));
+    }
+    auto element = [&](int k, int e, int t) {
         const Patch& patch = patches_[size_t(k)];
         const Element& el = patch.elements.elements()[size_t(e)];
         ElementState& st = state_[size_t(k)][size_t(e)];
@@ -155,10 +182,21 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         // Fresh matrices are formed in place of the previous state's (its
         // buffers are reused), after the current state becomes the previous.
         ElementResult loads_only;
-        if (refresh && dyn && !first) std::swap(st.prev, st.now);
-        ElementResult& res = refresh ? st.now : loads_only;
+        if (refresh && dyn && !first && !fuse) std::swap(st.prev, st.now);
+        ElementResult& res = fuse ? scratch_results_[size_t(t)] : refresh ? st.now : loads_only;
         element_matrices(patch.model, el, pk, patch.material, req, res);
-        if (refresh) {
+        if (fuse) {
+            Assembled& g = assembled_[size_t(k)];
+            g.M.add(e, res.M, 1.0);
+            g.K.add(e, res.K, 1.0);
+            if (!g.d_scaled) {
+                if (res.damping_scales_mass)
+                    g.D.add(e, res.M, res.damping_scale);
+                else
+                    g.D.add(e, res.D, 1.0);
+            }
+        }
+        if (refresh && !fuse) {
             if (dyn && lazy_tol_ > 0) {
                 st.formed = gather(p, el.cp, patch.offset);
                 const Eigen::MatrixXd xyz = st.formed.leftCols<3>();
@@ -173,12 +211,16 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
             } else {
                 // No history: s(t - Δt) = s(t), so the term is M(t) p(t).
                 Eigen::MatrixXd yl = Eigen::MatrixXd::Zero(Eigen::Index(el.cp.size()), 4);
-                st.now.M.apply(gather(p, el.cp, patch.offset), yl);
+                res.M.apply(gather(p, el.cp, patch.offset), yl);
                 scatter(yl, el.cp, patch.offset, part_cross[size_t(t)]);
             }
         }
         if (dyn) std::swap(s_prev_[size_t(k)][size_t(e)], res.s_now);
-    });
+    };
+    if (fuse)
+        for_elements_by_colour(element);
+    else
+        for_elements(element);
     if (need_loads) {
         load_.setZero(ndof_);
         for (const auto& v : part_load) load_ += v;
@@ -194,8 +236,11 @@ void Physics::update(const Eigen::VectorXd& p, const Loads& loads) {
         if (kron_) kron_->set_threads(threads_);
     }
     // The Kronecker operator replaces the assembled matrices when it applies.
-    if (refresh && !kron_)
-        for (size_t k = 0; k < patches_.size(); ++k) assemble_patch(k, dyn && !first);
+    if (refresh && !kron_ && !fuse)
+        for (size_t k = 0; k < patches_.size(); ++k) {
+            begin_assembly(k, dyn && !first);
+            assemble_patch(k);
+        }
     if (dyn) {
         cross_.setZero(ndof_);
         for (const auto& v : part_cross) cross_ += v;
@@ -231,7 +276,11 @@ int Physics::terms_of(const ElementState& st, double a, double b, double c, bool
     return n;
 }
 
-void Physics::assemble_patch(size_t k, bool keep_previous) {
+// The patch's pattern (built on first use), the current matrices made the
+// previous ones (eq. 30) when asked, the current ones zeroed, and whether D
+// will be d_scale x M (every element of uniform material, μ > 0: the rule of
+// element_matrices).
+void Physics::begin_assembly(size_t k, bool keep_previous) {
     Assembled& g = assembled_[k];
     const std::vector<Element>& els = patches_[k].elements.elements();
     if (!g.pattern || g.pattern->elements() != int(els.size())) {
@@ -251,11 +300,20 @@ void Physics::assemble_patch(size_t k, bool keep_previous) {
         g.d_scale_prev = g.d_scale;
         g.d_scaled_prev = g.d_scaled;
     }
+    const Material& mat = patches_[k].material;
+    g.d_scaled = mat.mu > 0;
+    for (const Element& el : els)
+        if (el.density.size()) g.d_scaled = false;
+    g.d_scale = g.d_scaled ? mat.gamma / mat.mu : 0.0;
+    g.M.zero();
+    g.K.zero();
+    if (!g.d_scaled) g.D.zero();
+}
+
+// The current matrices from the kept element matrices.
+void Physics::assemble_patch(size_t k) {
+    Assembled& g = assembled_[k];
     const std::vector<ElementState>& st = state_[k];
-    g.d_scaled = true;
-    g.d_scale = st.empty() ? 0.0 : st[0].now.damping_scale;
-    for (const ElementState& s : st)
-        if (!s.now.damping_scales_mass || s.now.damping_scale != g.d_scale) g.d_scaled = false;
     auto one = [](const Blocks& X, const Blocks** terms, double* coeffs, double c) {
         if (X.S.size() == 0) return 0;
         terms[0] = &X;
@@ -359,6 +417,17 @@ Eigen::VectorXd Physics::combined_diagonal() const {
 SparseMatrix Physics::assemble(double a, double b, double c, bool extrapolate) const {
     require(have_now_, "matrices: formed before use");
     std::vector<Eigen::Triplet<double>> trip;
+    if (fused()) {  // no element matrices kept: from the assembled ones
+        for (size_t k = 0; k < patches_.size(); ++k) {
+            const AssembledOperator* ops[6];
+            double coeffs[6];
+            const int n = global_terms(assembled_[k], a, b, c, extrapolate, ops, coeffs);
+            for (int i = 0; i < n; ++i) ops[i]->triplets(patches_[k].offset, coeffs[i], trip);
+        }
+        SparseMatrix S(ndof_, ndof_);
+        S.setFromTriplets(trip.begin(), trip.end());
+        return S;
+    }
     for (size_t k = 0; k < patches_.size(); ++k) {
         const Patch& patch = patches_[k];
         for (int e = 0; e < patch.elements.size(); ++e) {

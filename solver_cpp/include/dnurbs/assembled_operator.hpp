@@ -7,6 +7,7 @@
 // takes many products per assembly (§6.3).
 #pragma once
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <memory>
 #include <vector>
 
@@ -38,6 +39,15 @@ public:
     // this = Σ_t coeffs[t] terms[t] over elements; terms_of(e, terms, coeffs)
     // fills element e's terms (at most 6) and returns their count.
     template <class TermsOf> void assemble(TermsOf&& terms_of);
+    // Element by element: zero(), then add(e, X, c) for the elements in
+    // any order, concurrently only for elements of one colour.
+    void zero() { std::fill(values_.begin(), values_.end(), 0.0); }
+    void add(int e, const Blocks& X, double c) {
+        const Blocks* t = &X;
+        add_element(e, &t, &c, 1);
+    }
+    // Triplets of c x this at global index offset (rows/columns 4i + r).
+    void triplets(int offset, double c, std::vector<Eigen::Triplet<double>>& out) const;
     // this = Σ_t coeffs[t] ops[t] (same pattern).
     void combine(const AssembledOperator* const* ops, const double* coeffs, int count);
 

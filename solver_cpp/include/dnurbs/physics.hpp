@@ -116,10 +116,16 @@ private:
         double d_scale = 0.0, d_scale_prev = 0.0;   // D = d_scale M when d_scaled
         bool d_scaled = true, d_scaled_prev = true;
     };
-    void assemble_patch(size_t k, bool keep_previous);
+    // Dynamic weights without lazy matrices: element matrices go straight
+    // into the assembled ones while hot in cache and are not kept.
+    bool fused() const { return !frozen_ && lazy_tol_ == 0.0; }
+    template <class F> void for_elements_by_colour(F&& f) const;
+    void begin_assembly(size_t k, bool keep_previous);
+    void assemble_patch(size_t k);
     int global_terms(const Assembled& g, double a, double b, double c, bool extrapolate,
                      const AssembledOperator** ops, double* coeffs) const;
     std::vector<Assembled> assembled_;                // [patch]
+    std::vector<ElementResult> scratch_results_;      // [thread] fused element matrices
     std::vector<std::vector<Eigen::MatrixXd>> s_prev_; // [patch][element] (nqp, 3)
     Eigen::VectorXd frozen_weights_;
     Eigen::VectorXd load_, cross_, mp_now_, mp_prev_;
