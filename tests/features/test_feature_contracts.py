@@ -35,6 +35,9 @@ def missing_sub_element(link, sub):
 class TestRoundContract(FeatureContractMixin, unittest.TestCase):
     edit = ("Radius", 2.0)
     bad_inputs = (("Radius", 25.0, "radius 25 mm exceeds"),
+                  ("Radius", NAN, "radius must be positive"),
+                  ("Tension", NAN, "tension"),
+                  ("Fullness", NAN, "fullness"),
                   ("Edges", ["Edge40"], "Edge40"),
                   (delete_object("Box"), "no Base"))
     # Geometry errors name the edge ("Edge10: radius 25 mm exceeds ..."), not the feature.
