@@ -33,6 +33,7 @@ def missing_sub_element(link, sub):
 
 
 class TestRoundContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Box", "Length", 30.0)
     edit = ("Radius", 2.0)
     bad_inputs = (("Radius", 25.0, "radius 25 mm exceeds"),
                   ("Radius", NAN, "radius must be positive"),
@@ -53,6 +54,7 @@ class TestRoundContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestSculptContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Patch", "Placement", FreeCAD.Placement(V(0, 0, 5), FreeCAD.Rotation()))
     edit = ("TensionU", 3.0)
     bad_inputs = (("Mass", -1.0, "Mass must be > 0"),
                   ("TensionU", NAN, "TensionU"),
@@ -75,6 +77,7 @@ class TestSculptContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestFitContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Cloud", "Points", Points.Points([V(x, y, 0.1 * x * y) for x in range(5) for y in range(5)]))
     edit = ("PolesU", 6)
     bad_inputs = (("Tension", NAN, "Tension"),
                   ("SpringConstant", NAN, "SpringConstant"),
@@ -93,6 +96,7 @@ class TestFitContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestMorphContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("EllipseB", "MajorRadius", 4.0)
     edit = ("Height", 5.0)
     bad_inputs = (("Offset", 1.5, "Offset"),
                   ("Offset", NAN, "Offset"),
@@ -111,6 +115,7 @@ class TestMorphContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestTrimmedPatchContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Patch", "Placement", FreeCAD.Placement(V(0, 0, 5), FreeCAD.Rotation()))
     edit = ("SpringStiffness", [10.0])
     bad_inputs = (("Ghost", 2.0, "Ghost"),
                   ("Ghost", NAN, "Ghost"),
@@ -133,6 +138,7 @@ class TestTrimmedPatchContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestFFDContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Box", "Length", 12.0)
     edit = ("SpringTarget", [V(5, 4, 9)])
     bad_inputs = (("LatticeX", 1, "LatticeX"),
                   ("Tolerance", NAN, "Tolerance"),
@@ -163,6 +169,7 @@ class TestFFDContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestSweepContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Path", "Z2", 12.0)
     edit = ("ProfileSpringStiffness", [20.0])
     bad_inputs = (("ProfileTension", NAN, "ProfileTension"),
                   ("Tolerance", NAN, "Tolerance"),
@@ -181,6 +188,7 @@ class TestSweepContract(FeatureContractMixin, unittest.TestCase):
 
 
 class TestSwingContract(FeatureContractMixin, unittest.TestCase):
+    input_edit = ("Trajectory", "Shape", Part.makeCircle(1.5))
     edit = ("Alpha", 1.5)
     bad_inputs = (("Alpha", NAN, "Alpha"),
                   ("ProfileRigidity", -1.0, "ProfileRigidity"),

@@ -12,7 +12,7 @@ A feature's test module adds one class::
             ...                                      # the feature in self.doc, recomputed
 
 and gets the checks below: save -> close -> reopen -> recompute gives the same
-shape and properties; an older file (a property missing) gains it on reopen;
+shape and properties; editing an input (``input_edit``) recomputes the feature; an older file (a property missing) gains it on reopen;
 undo and redo of a property change restore both shapes; bad input makes the
 feature invalid with a message naming the problem and keeps the last shape;
 every property has a tooltip; numbers in millimetres are lengths (units).
@@ -62,6 +62,8 @@ class FeatureContractMixin(DocumentTestMixin):
 
     #: (property, value): a change that changes the shape.
     edit = None
+    #: (input object name, property, value): an edit of an input that changes the shape.
+    input_edit = None
     #: (property, bad value, words of the message) or (function(test, obj), words).
     bad_inputs = ()
     #: False where messages name the element (Edge5) but not the feature.
@@ -141,6 +143,15 @@ class FeatureContractMixin(DocumentTestMixin):
         self.assertIn(row[1], obj.PropertiesList)
         self.assertEqual(plain_value(getattr(obj, row[1])), row[4])
         self.assertEqual(obj.getGroupOfProperty(row[1]), row[2])
+
+    def test_contract_editing_an_input_recomputes_the_feature(self):
+        obj = self.made()
+        before = shape_fingerprint(obj.Shape)
+        name, prop, value = self.input_edit
+        setattr(self.doc.getObject(name), prop, value)
+        self.doc.recompute()
+        self.assertTrue(obj.isValid(), obj.getStatusString())
+        self.assert_different_shape(obj.Shape, before, f"{name}.{prop} = {value!r}")
 
     def test_contract_undo_and_redo_of_a_property_change_restore_the_shapes(self):
         obj = self.made()
