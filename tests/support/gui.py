@@ -73,11 +73,16 @@ class PanelContractMixin(CommandTestMixin):
 
     - double-click opens the panel in its own transaction; a change made while it is
       open (as the panel's Apply makes it) is undone by Cancel, shape and all;
+    - OK with a bad input keeps the panel open and says why, once;
     - the view provider reopens from a saved file with its class and icon, and the
       reopened feature can be edited again.
     """
 
     edit = None
+    #: (property, bad value, words of the message), a property the panel's form does not
+    #: write back (the form would set it right again); by default the first of bad_inputs.
+    panel_bad_input = None
+    bad_inputs = ()
 
     def make(self):
         raise NotImplementedError
@@ -105,6 +110,24 @@ class PanelContractMixin(CommandTestMixin):
         self.assertEqual(plain_value(getattr(obj, name)), old)
         self.assertEqual(shape_fingerprint(obj.Shape), before)
         self.assertEqual(self.doc.UndoCount, undo_count)
+
+    def test_panel_ok_with_bad_input_stays_open_and_says_why(self):
+        from unittest import mock
+
+        obj = self.make()
+        name, value, words = self.panel_bad_input or next(
+            case for case in self.bad_inputs if not callable(case[0]))
+        panel = self.open_panel(obj)
+        setattr(obj, name, value)
+        with mock.patch("DNurbsWorkbench.gui.transaction_panel.show_error") as shown:
+            self.assertFalse(panel.accept())
+        shown.assert_called_once()
+        self.assertIn(words, shown.call_args[0][1])
+        self.assertTrue(FreeCADGui.Control.activeDialog())
+        panel.reject()
+        process_events()
+        self.doc.recompute()
+        self.assertTrue(obj.isValid(), obj.getStatusString())
 
     def test_view_provider_reopens_with_its_class_and_icon(self):
         import os
