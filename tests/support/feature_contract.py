@@ -206,13 +206,15 @@ class FeatureContractMixin(DocumentTestMixin):
             self.assertIn(obj.Label, obj.getStatusString())
         self.assert_same_shape(obj.Shape, good, f"{case[:-1]}: last good shape")
 
-    def test_contract_every_property_has_a_tooltip_and_is_on_the_object(self):
+    def test_contract_every_property_has_a_tooltip_and_results_are_read_only(self):
         obj = self.made()
         for type_name, name, group, tooltip, _ in self.declared(obj):
             with self.subTest(property=name):
                 self.assertEqual(obj.getTypeIdOfProperty(name), type_name)
                 self.assertEqual(obj.getGroupOfProperty(name), group)
                 self.assertGreater(len(obj.getDocumentationOfProperty(name).strip()), 10)
+        for name in obj.Proxy.read_only:
+            self.assertIn("ReadOnly", obj.getEditorMode(name), f"{name} is a result: read-only")
 
     def test_contract_millimetres_are_lengths(self):
         obj = self.made()
