@@ -59,9 +59,9 @@ class _Projector:
     """Orthogonal projection onto one face's surface along a seam.
 
     Each point starts Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the
-    previous foot point (the seam is sampled in order); the first from the seam's
-    own curve on the face when it has one (a start only: Newton still finds the
-    foot), else from a coarse grid; OpenCASCADE's projection is the fallback when
+    seam's own curve on the face when it has one (a start only: Newton still finds
+    the foot), else from the previous foot point (the seam is sampled in order),
+    else from a coarse grid; OpenCASCADE's projection is the fallback when
     Newton does not converge.  Each Surface.parameter call on a large B-spline
     surface costs about a millisecond; a Newton step, a few microseconds.
     """
@@ -134,11 +134,13 @@ class _Projector:
         x = point
         uv = None
         starts = []
-        if self.uv is not None:
-            starts.append(self.uv)
-        elif self.pcurve is not None and t is not None:
+        # the seam's own curve on the face lands next to the foot point (Newton then
+        # confirms it in a step or two); the previous foot point is the next best start
+        if self.pcurve is not None and t is not None:
             p = self.pcurve.value(t)
             starts.append((p.x, p.y))
+        if self.uv is not None:
+            starts.append(self.uv)
         for start in starts:
             try:
                 uv = self._newton(x, *start)

@@ -365,25 +365,18 @@ class CornerPatch:
             count[0, j] = max(count[0, j], 1)
             fixed[0, j] = True
         poles[fixed] /= count[fixed][:, None]
-        # start the free poles on a bilinear blend of the fixed ones (any start works:
-        # the equilibrium is one linear solve)
-        for i in range(nu):
-            for j in range(nv):
-                if not fixed[i, j]:
-                    fu, fv = i / (nu - 1), j / (nv - 1)
-                    poles[i, j] = ((1 - fv) * poles[i, 0] + fv * poles[i, nv - 1]
-                                   + (1 - fu) * poles[0, j] + fu * poles[nu - 1, j]
-                                   - (1 - fu) * (1 - fv) * poles[0, 0]
-                                   - (1 - fu) * fv * poles[0, nv - 1]
-                                   - fu * (1 - fv) * poles[nu - 1, 0] - fu * fv * poles[nu - 1, nv - 1])
+        # the free poles need no start: the equilibrium is one linear solve of the
+        # held ones (patch_energy.relax_grid)
         planes = []
         rings = (1, 2) if (self.continuity == "G2" and self.plane is not None) else (1,)
         for i in rings:
             for j in range(nv):
                 if not fixed[i, j]:
                     planes.append((i * nv + j, self.normal_a, float(self.normal_a.dot(self.c_a))))
-        wu = self.scale
-        wv = max(norm(self.sides[2].end.end - self.sides[2].end.start), 1e-9)
+        # the corner's sizes set the densities; rounded to 10 digits so that equal
+        # corners (a box's eight) share one factorization (patch_energy's cache)
+        wu = float("%.10g" % self.scale)
+        wv = float("%.10g" % max(norm(self.sides[2].end.end - self.sides[2].end.start), 1e-9))
         self.poles = relax_grid(self.bu, self.bv, (self.tension / wu ** 2, self.tension / wv ** 2),
                                 (1.0 / wu ** 4, 2.0 / (wu * wv) ** 2, 1.0 / wv ** 4),
                                 poles, fixed, planes)

@@ -31,6 +31,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
+from . import blend_equilibrium
 from .section import hermite_quintic
 from .vec3 import cross, norm
 from .spline_interp import interpolate
@@ -192,12 +193,35 @@ def _fix_rows(cons, net, rows):
                 % (" and curvature" if len(rows) > 4 else ""))
 
 
+def blend_densities(width, tension=0.0):
+    """(tension (a11, a22), rigidity (b11, b12, b22)): a thin plate under tension, the
+    same in both directions for sections W mm long."""
+    return (tension, tension / width ** 2), (1.0, 2.0 / width ** 2, 1.0 / width ** 4)
+
+
 def blend_material(width, tension=0.0):
-    """Thin plate under tension, the same in both directions for sections W mm long."""
+    """The solver's Material of ``blend_densities``."""
     from .. import solver as dn_solver
-    return dn_solver.Material(mass=1.0, damping=1.0,
-                              tension=(tension, tension / width ** 2),
-                              rigidity=(1.0, 2.0 / width ** 2, 1.0 / width ** 4))
+    alpha, beta = blend_densities(width, tension)
+    return dn_solver.Material(mass=1.0, damping=1.0, tension=alpha, rigidity=beta)
+
+
+def _start_net(patches, joined, continuity, vb, closed):
+    """The starting net (count, nv, 3): closed-form sections interpolated along u,
+    patch by patch; its held rows are exactly the continuity data."""
+    from .blend_patch import joined_net
+    blocks = []
+    for patch in patches:
+        blocks.append(interpolate(patch.basis, patch.params,
+                                  section_nets(patch.ends, vb, continuity)))
+    net = joined_net(blocks, closed and len(patches) > 1)
+    if len(patches) > 1:
+        _square_joint_steps(patches, joined, net, fixed_rows(vb.count, continuity), closed)
+    return net
+
+
+def _section_width(patches):
+    return float(np.mean([0.5 * (e.a1 + e.a2) for p in patches for e in p.ends]))
 
 
 def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False):
@@ -206,19 +230,10 @@ def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False)
     Returns (model, constraints, material, start net (count, nv, 3)).
     """
     from .. import solver as dn_solver
-    from .blend_patch import joined_net
     shape = shape or Shape()
     vb = vb or section_basis()
     nv = vb.count
-    # the starting net: closed-form sections interpolated along u, patch by patch;
-    # its fixed rows are exactly the continuity data
-    blocks = []
-    for patch in patches:
-        blocks.append(interpolate(patch.basis, patch.params,
-                                  section_nets(patch.ends, vb, continuity)))
-    net = joined_net(blocks, closed and len(patches) > 1)
-    if len(patches) > 1:
-        _square_joint_steps(patches, joined, net, fixed_rows(nv, continuity), closed)
+    net = _start_net(patches, joined, continuity, vb, closed)
     count = net.shape[0]
     model = dn_solver.Surface(net, np.ones((count, nv)), joined["knots"], list(vb.knots),
                               joined["degree"], V_DEGREE, periodic_u=joined["periodic"])
@@ -230,19 +245,50 @@ def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False)
     if len(patches) > 1 and free:
         A, b = _joint_rows(patches, joined, net, free, closed)
         cons.linear(A, b, "tangent-plane continuity across the chain's joints")
-    width = float(np.mean([0.5 * (e.a1 + e.a2) for p in patches for e in p.ends]))
-    return model, cons, blend_material(width, shape.tension), net
+    return model, cons, blend_material(_section_width(patches), shape.tension), net
 
 
-def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False):
+def _static_blend(patches, joined, continuity, shape, vb, closed):
+    """(poles, info) of the equilibrium from the Kronecker-structured stiffness
+    (blend_equilibrium.py); raises NotSolvable when that system is singular."""
+    net = _start_net(patches, joined, continuity, vb, closed)
+    nv = vb.count
+    held = fixed_rows(nv, continuity)
+    free = [j for j in range(nv) if j not in held]
+    extra = None
+    if len(patches) > 1 and free:
+        extra = _joint_rows(patches, joined, net, free, closed)
+    u_gram = blend_equilibrium.gram_matrices(joined["knots"], joined["degree"],
+                                             joined["periodic"])
+    v_gram = blend_equilibrium.gram_matrices(list(vb.knots), V_DEGREE)
+    terms = blend_equilibrium.stiffness_terms(
+        u_gram, v_gram, *blend_densities(_section_width(patches), shape.tension))
+    poles, residual = blend_equilibrium.solve_static(terms, net, held, extra)
+    if not residual < RELAX_TOL:
+        raise blend_equilibrium.NotSolvable("residual %.3g" % residual)
+    return poles, {"steps": 0, "converged": True, "residual": residual, "solve": "static"}
+
+
+def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False,
+                use_solver=False):
     """Relax the joined net of ``patches``; returns (poles (count, nv, 3), relax info).
 
     patches : BlendPatch list (params, ends, basis) joined end to end (C0 knots,
         tangent planes kept continuous by constraints), or one periodic patch.
     joined : from ``blend_patch.joined_basis`` (knots in the solver's convention).
     closed : the patches close up (a closed chain of several edges).
+    use_solver : relax with the compiled solver's dynamics (Simulation.relax) instead
+        of the direct static solve; the direct solve falls back to it anyway when
+        its system is singular.  Both reach the same equilibrium of eq. (15).
     """
     from .. import solver as dn_solver
+    shape = shape or Shape()
+    vb = vb or section_basis()
+    if not use_solver:
+        try:
+            return _static_blend(patches, joined, continuity, shape, vb, closed)
+        except blend_equilibrium.NotSolvable:
+            pass
     model, cons, material, net = blend_system(patches, joined, continuity, shape, vb, closed)
     # non-rational degree 5 x 5 with uniform densities: every integrand of M and K
     # has degree <= 10 per direction, which 6 Gauss points integrate exactly

@@ -162,6 +162,19 @@ def _rectangle(free):
     return rows, cols
 
 
+@lru_cache(maxsize=16)
+def _free_block_factor(basis_u, basis_v, tension, rigidity, rows, cols):
+    """Cholesky factor of the free block sum c (A[I, I] x B[J, J]).
+
+    Cached: x and y share it within a patch, and equal corners (the eight of a box)
+    share it between patches; it is most of a corner patch's cost.
+    """
+    rows, cols = np.array(rows), np.array(cols)
+    Kff = sum(k * np.kron(A[np.ix_(rows, rows)], B[np.ix_(cols, cols)])
+              for k, A, B in _terms(basis_u, basis_v, tension, rigidity))
+    return sla.cho_factor(Kff)
+
+
 def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
     """``relax`` for a tensor-product patch, using the Kronecker structure of K.
 
@@ -192,18 +205,14 @@ def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
         K = sum(c * np.kron(A, B) for c, A, B in terms)
         return relax(K, poles.reshape(-1, 3), fixed.ravel(), planes).reshape(poles.shape)
     out = local.copy()
-    factors = {}
     for c in range(3):
         rows, cols = blocks[c]
         X = local[:, c].reshape(nu, nv).copy()
         X[np.ix_(rows, cols)] = 0.0
         pull = sum(k * (A @ X @ B.T) for k, A, B in terms)[np.ix_(rows, cols)].ravel()
-        key = (tuple(rows), tuple(cols))
-        if key not in factors:
-            Kff = sum(k * np.kron(A[np.ix_(rows, rows)], B[np.ix_(cols, cols)])
-                      for k, A, B in terms)
-            factors[key] = sla.cho_factor(Kff)
-        solution = sla.cho_solve(factors[key], -pull)
+        factor = _free_block_factor(basis_u, basis_v, tuple(tension), tuple(rigidity),
+                                    tuple(rows), tuple(cols))
+        solution = sla.cho_solve(factor, -pull)
         grid = out[:, c].reshape(nu, nv)
         grid[np.ix_(rows, cols)] = solution.reshape(rows.size, cols.size)
     return (out @ frame).reshape(poles.shape)

@@ -10,6 +10,8 @@ produced in OpenCASCADE's conventions, ready for ``buildFromPolesMultsKnots``.
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from scipy.interpolate import BSpline
 
 
@@ -34,20 +36,21 @@ class SplineBasis:
             return float(self.knots[p]), float(self.knots[p + self.count])
         return float(self.knots[p]), float(self.knots[self.count])
 
-    def matrix(self, params):
-        """(len(params), count) dense basis matrix at ``params`` (periodic: folded)."""
+    def matrix(self, params, sparse=False):
+        """(len(params), count) basis matrix at ``params`` (periodic: folded); dense,
+        or scipy.sparse CSR with ``sparse``."""
         params = np.atleast_1d(np.asarray(params, dtype=float))
         if self.periodic:
             lo, hi = self.domain
             params = lo + np.mod(params - lo, hi - lo)
-        full = BSpline.design_matrix(params, self.knots, self.degree,
-                                     extrapolate=True).toarray()
+        full = BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True)
         if not self.periodic:
-            return full
-        out = full[:, :self.count].copy()
-        extra = full.shape[1] - self.count
-        out[:, :extra] += full[:, self.count:]
-        return out
+            return full.tocsr() if sparse else full.toarray()
+        columns = np.arange(full.shape[1])
+        fold = sp.csr_matrix((np.ones(columns.size), (columns, columns % self.count)),
+                             shape=(columns.size, self.count))
+        out = full @ fold
+        return out.tocsr() if sparse else out.toarray()
 
     def occ_knots(self):
         """(knots, multiplicities) lists in OpenCASCADE's form."""
@@ -93,10 +96,17 @@ def interpolation_basis(params, degree, periodic=False, period=None):
     return SplineBasis(p, knots, n, False)
 
 
+# samples from which a sparse LU of the (banded) collocation matrix beats a dense solve
+SPARSE_FROM = 24
+
+
 def interpolate(basis, params, values):
     """Poles (count, ...) whose spline passes through ``values`` (N, ...) at ``params``."""
     values = np.asarray(values, dtype=float)
     shape = values.shape
-    colloc = basis.matrix(params)
-    poles = np.linalg.solve(colloc, values.reshape(shape[0], -1))
+    flat = values.reshape(shape[0], -1)
+    if shape[0] < SPARSE_FROM:
+        poles = np.linalg.solve(basis.matrix(params), flat)
+    else:
+        poles = spla.splu(basis.matrix(params, sparse=True).tocsc()).solve(flat)
     return poles.reshape((basis.count,) + shape[1:])
