@@ -44,8 +44,9 @@ def _extension(blend):
         if tilt > math.radians(80):
             raise RoundError("the end face meets %s almost tangentially; the blend cannot be "
                              "ended there" % link.name, end.vertex_name)
-        # the end cut reaches width * tan(tilt) past the vertex's section plane
-        out.append(width * (0.3 + 1.2 * math.tan(tilt)))
+        # the end cut reaches width * tan(tilt) past the vertex's section plane; a miter
+        # cut past the vertex (sharp edge of the other kind) up to a width further
+        out.append(width * ((1.3 if end.beyond else 0.3) + 1.2 * math.tan(tilt)))
     return out
 
 

@@ -262,11 +262,16 @@ def shape_seams(shape, faces, samples=64, radius=None):
 def interior_point(face):
     """A point of ``face`` inside its trimmed domain (FreeCAD.Vector)."""
     u0, u1, v0, v1 = face.ParameterRange
-    for fu in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
-        for fv in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
-            u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
-            if face.isPartOfDomain(u, v):
-                return face.Surface.value(u, v)
+    coarse = (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9)
+    # then a fine grid: a narrow L-shaped face (a plane trimmed along two blends
+    # mitred past a concave corner) can miss every coarse point
+    fine = tuple((k + 0.5) / 48 for k in range(48))
+    for fractions in (coarse, fine):
+        for fu in fractions:
+            for fv in fractions:
+                u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
+                if face.isPartOfDomain(u, v):
+                    return face.Surface.value(u, v)
     raise LookupError("no interior point found")
 
 

@@ -66,9 +66,12 @@ class EndCut:
         count = 6
         vs = list(np.linspace(0.0, 1.0, count))
         ts = dict(fixed or {})
-        guess = t_guess
+        # march from the free end: where the cut is fixed (a miter fading out at p_T)
+        # the surfaces touch and Newton's method has no slope to start from
+        backward = 0.0 in ts and 1.0 not in ts
         while True:
-            for v in vs:
+            guess = t_guess
+            for v in (reversed(vs) if backward else vs):
                 if v not in ts:
                     ts[v] = _root(surface, end, v, guess, tol * 0.1)
                 guess = ts[v]

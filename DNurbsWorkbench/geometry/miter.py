@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Mitred corners: two rounded edges meeting a sharp one of the same kind.
+"""Mitred corners: two rounded edges of one kind meeting a sharp edge.
 
 At a vertex with faces T, F, S where the edges T/F and T/S are rounded and F/S
 is not (the top edges of a box meeting a vertical edge; a pocket's floor edges
@@ -8,6 +8,12 @@ on past the vertex and cut each other (as Part Fillet does).  The cut curve
 runs from p_T, where the blends' contact curves on T cross (both blends are
 tangent to T there, so the miter fades out), to P on F/S, where their contact
 curves on F and S reach the sharp edge; below P the sharp edge stays.
+
+When F/S is of the other kind (two convex blends on the outer edges of an L
+meeting its sharp concave inner edge; two concave blends round the base of a
+block meeting its sharp convex vertical edge) p_T lies past the vertex: the
+blends are built longer there (EdgeEnd.beyond) and the cut is traced from P,
+since at p_T the blends touch and give Newton's method no slope.
 
 The cut is computed on the first blend (EndCut, with its end on T fixed at p_T:
 the blends touch tangentially there) and the very same edge trims the second.

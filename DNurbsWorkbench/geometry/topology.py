@@ -90,6 +90,7 @@ class EdgeEnd:
     kind: str = "face"
     s_cut: float = None
     refusal: object = None      # RoundError to raise if the blend must end on ``face``
+    beyond: bool = False        # a miter whose cut lies past the vertex (vertex_plan.py)
 
 
 def edge_ends(shape, name, edge, faces):

@@ -9,8 +9,11 @@ be trihedral (three faces, three edges) and is handled by kind:
   concave).  The three blends stop at their sections through the ball that
   touches the three faces (corner_ball.py) and a corner patch fills the
   triangle between them (corner_patch.py).
-* ``miter``: two edges rounded, the third sharp, all three of one kind: the
-  blends run on and cut each other (miter.py).
+* ``miter``: two edges of one kind rounded, the third sharp: the blends run on
+  and cut each other (miter.py).  With a sharp edge of the same kind (the top
+  edges of a box) the cut lies before the vertex; with one of the other kind
+  (the outer front edges of an L bracket meeting its sharp inner edge, a block's
+  base edges meeting its sharp vertical edges) it lies past the vertex.
 * ``sequence``: all three edges rounded, of mixed kinds.  The edge whose kind
   differs from the other two is rounded first; its blend ends on the face the
   other two share, which turns them into one tangent chain running over the
@@ -117,18 +120,23 @@ def classify(shape, chains, meeting):
     if len(meeting.ends) == 2:
         other = [e for e in edges if not any(e.isSame(s) for s in selected)][0]
         index = element_index(shape, other, "Edges")
-        if kinds[0] == kinds[1] == _edge_convex(shape, other, vertex):
+        if kinds[0] == kinds[1]:
             meeting.kind = "miter"
             meeting.convex = kinds[0]
             links = [_end_link(chains[e.index], e.which) for e in meeting.ends]
             meeting.face_t = [f for f in links[0].faces
                               if any(f.isSame(g) for g in links[1].faces)][0]
+            beyond = kinds[0] != _edge_convex(shape, other, vertex)
             for e in meeting.ends:
                 chains[e.index].ends[e.which].kind = "miter"
+                chains[e.index].ends[e.which].beyond = beyond
             return
-        raise RoundError("the selected edges %s and %s meet here with Edge%d, which is not "
-                         "selected and of the other kind (convex / concave); select Edge%d "
-                         "too" % (names[0], names[1], index + 1, index + 1), meeting.name)
+        kind = ["concave", "convex"]
+        raise RoundError("the selected edges %s (%s) and %s (%s) meet here with Edge%d, which "
+                         "is not selected: a convex and a concave blend cannot end against "
+                         "each other at a sharp edge; select Edge%d too (rounded in passes)"
+                         % (names[0], kind[kinds[0]], names[1], kind[kinds[1]], index + 1,
+                            index + 1), meeting.name)
     if len(set(kinds)) == 1:
         meeting.kind = "corner"
         meeting.convex = kinds[0]

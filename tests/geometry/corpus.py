@@ -282,4 +282,21 @@ def vertex_cases():
     rib = flush_rib()
     out.append(Case("rib_on_plate_edge", rib, flush_rib_edges(rib), 1.5,
                     "a rib's base meeting the plate's front edge: three passes"))
+    out.append(Case("l_bracket_outer_front", bracket, edges_near(bracket, V(33, 0, 6)) +
+                    edges_near(bracket, V(6, 0, 23)), 2.5,
+                    "an L's two convex front edges, its concave inner edge sharp: a miter "
+                    "past the vertex"))
+    block = block_on_plate()
+    out.append(Case("block_base_edges", block, edges_where(
+        block, lambda e: abs(e.BoundBox.ZMin) < 1e-9 and abs(e.BoundBox.ZMax) < 1e-9 and
+        e.BoundBox.XMin > 14.9 and e.BoundBox.XMax < 25.1 and e.BoundBox.YMin > 15.9 and
+        e.BoundBox.YMax < 24.1, "block base"), 1.5,
+        "the 4 concave base edges of a block, its convex vertical edges sharp: 4 miters "
+        "past the vertices"))
     return out
+
+
+def block_on_plate():
+    """A 40 x 40 x 5 plate with a 10 x 8 x 10 block standing in its middle."""
+    return Part.makeBox(40, 40, 5, V(0, 0, -5)).fuse(
+        Part.makeBox(10, 8, 10, V(15, 16, 0))).removeSplitter()

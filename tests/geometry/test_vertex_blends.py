@@ -14,9 +14,11 @@ class VertexBlends(CorpusChecks, unittest.TestCase):
     continuity = "G2"
     case_source = staticmethod(corpus.vertex_cases)
 
-    def test_same_faces_as_occt_on_boxes(self):
-        # one corner patch per box corner, no face where a miter is: as Part Fillet
-        for name in ("cube_corner", "box_all_edges", "box_top_edges"):
+    def test_same_faces_as_occt(self):
+        # one corner patch per box corner, no face where a miter is (before or past
+        # the vertex): as Part Fillet
+        for name in ("cube_corner", "box_all_edges", "box_top_edges", "l_bracket_outer_front",
+                     "block_base_edges"):
             case = [c for c in self.cases if c.name == name][0]
             with self.subTest(case=name):
                 edges = [case.shape.getElement(n) for n in case.edges]
