@@ -26,6 +26,7 @@ alpha * (1, 1 / W^2).
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.sparse as sp
@@ -86,7 +87,14 @@ def bezier_to_basis(vb):
     The quintic lies in the spline space, so interpolating it at the Greville
     abscissae reproduces it exactly.
     """
+    return _bezier_to_basis(vb.count)
+
+
+@lru_cache(maxsize=8)
+def _bezier_to_basis(count):
+    # a section basis is fixed by its pole count (section_basis): computed once
     from math import comb
+    vb = section_basis(count)
     greville = np.array([vb.knots[j + 1:j + V_DEGREE + 1].mean() for j in range(vb.count)])
     bernstein = np.array([[comb(5, i) * x ** i * (1 - x) ** (5 - i) for i in range(6)]
                           for x in greville])                     # (count, 6)

@@ -19,6 +19,7 @@ import time
 
 import Part
 
+from ._blas import one_blas_thread
 from .assembly import assemble, check_overlaps, explain_shared
 from .blend_faces import build_faces, build_surface
 from .blend_patch import Tolerances
@@ -118,11 +119,12 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
                          options.get("poles_across", 8), validate, seam_samples)
     solid_in = shape.Solids[0]
     named = resolve_edges(solid_in, edges)
-    plan = _Plan(solid_in, named, settings)
-    if not plan.sequence:
-        solid, info = plan.round()
-    else:
-        solid, info = round_in_stages(plan, named, settings, _Plan)
+    with one_blas_thread():
+        plan = _Plan(solid_in, named, settings)
+        if not plan.sequence:
+            solid, info = plan.round()
+        else:
+            solid, info = round_in_stages(plan, named, settings, _Plan)
     if report is not None:
         info["time_total"] = time.perf_counter() - start
         report.update(info)
