@@ -293,6 +293,12 @@ def vertex_cases():
         e.BoundBox.YMax < 24.1, "block base"), 1.5,
         "the 4 concave base edges of a block, its convex vertical edges sharp: 4 miters "
         "past the vertices"))
+    out.append(Case("block_all_edges", block, edges_where(
+        block, lambda e: e.BoundBox.XMin > 14.9 and e.BoundBox.XMax < 25.1 and
+        e.BoundBox.YMin > 15.9 and e.BoundBox.YMax < 24.1 and e.BoundBox.ZMin > -1e-9,
+        "block"), 1.5,
+        "all 12 edges of a block on a plate: 4 convex corner patches on top, the base "
+        "(concave) and the verticals (convex) rounded in two passes"))
     return out
 
 
