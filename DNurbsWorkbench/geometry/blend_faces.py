@@ -138,6 +138,32 @@ def _isoline_edge(surface, u):
     return line.toShape(surface, 0.0, 1.0)
 
 
+def _joint_pairs(blend, face, cut_at_start, cut_at_end):
+    """(isoline edge, face) pairs cutting the blend at the chain's joints.
+
+    The splitter returns the pieces on the left of its edges (brep_edit), so every
+    piece must lie left of one: the end cuts keep the first and the last piece, and
+    each joint keeps the piece after it.  Where the blend starts at a corner section
+    (no cut there) but is cut at its other end, each joint keeps the piece before it
+    instead.  Where neither end is cut (a chain between two corner patches) the
+    joints keep the pieces after them and ``first``, the first joint turned round,
+    splits off the first piece on its own (the splitter takes no edge twice).
+
+    Returns (pairs, first or None).
+    """
+    chain, surface = blend.chain, blend.surface
+    out, first = [], None
+    backward = not (cut_at_start or chain.closed) and cut_at_end
+    joints = [link.s0 for link in chain.links[1:]]
+    for k, s_joint in enumerate(joints):
+        edge = _isoline_edge(surface, s_joint)
+        s_u = np.array(tuple(surface.getDN(s_joint, 0.5, 1, 0)))
+        out.append((brep_edit.left_oriented(edge, face, -s_u if backward else s_u), face))
+        if k == 0 and not (cut_at_start or cut_at_end or chain.closed):
+            first = (brep_edit.left_oriented(edge, face, -s_u), face)
+    return out, first
+
+
 def build_faces(blend, extra_cuts=()):
     """Trim the blend at the chain ends, cut it at the joints: one face per link.
 
@@ -165,17 +191,18 @@ def build_faces(blend, extra_cuts=()):
         pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
     for edge, keep in extra_cuts:
         pairs.append((brep_edit.left_oriented(edge, face, keep), face))
-    joints = [link.s0 for link in chain.links[1:]]
-    for s_joint in joints:
-        edge = _isoline_edge(surface, s_joint)
-        s_u = np.array(tuple(surface.getDN(s_joint, 0.5, 1, 0)))
-        pairs.append((brep_edit.left_oriented(edge, face, s_u), face))
+    # an end face or a miter cuts the blend at an open end; a corner section does not
+    cut = [True, True] if chain.closed else [end.kind != "corner" for end in chain.ends]
+    joint_pairs, first = _joint_pairs(blend, face, cut[0], cut[1])
+    pairs += joint_pairs
     if pairs:
         left, connected = Part.makeSplitShape(face, pairs)
         pieces = []
         for f in list(connected) + list(left):
             if not any(f.isSame(g) for g in pieces):
                 pieces.append(f)
+        if first is not None:
+            pieces = list(Part.makeSplitShape(face, [first])[0][:1]) + pieces
     else:
         pieces = [face]
     if len(pieces) != len(chain.links):

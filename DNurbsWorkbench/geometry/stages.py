@@ -46,27 +46,50 @@ def map_edges(solid, named):
     return out
 
 
+def _groups(plan):
+    """Group index of every chain: chains that meet at a corner or a miter are rounded
+    in the same pass, since their vertex is built in one piece (the top edges of an
+    L's wall form corners with the wall's vertical edges, which wait for the inner
+    edge's pass)."""
+    parent = list(range(len(plan.chains)))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+    for m in plan.meetings:
+        if m.kind in ("corner", "miter"):
+            for e in m.ends[1:]:
+                parent[root(e.index)] = root(m.ends[0].index)
+    return [root(i) for i in range(len(plan.chains))]
+
+
 def _layers(plan):
     """Chain indices in rounding order: [[first pass], [second pass], ...].
 
-    At each ``sequence`` vertex the odd-kind chain goes before the two others; the
-    passes are the layers of that order (RoundError when it has a cycle).
+    At each ``sequence`` vertex the odd-kind chain goes before the two others (with
+    every chain of their groups, _groups); the passes are the layers of that order
+    (RoundError when it has a cycle).
     """
-    before = {i: set() for i in range(len(plan.chains))}    # i -> chains rounded before i
+    group = _groups(plan)
+    before = {g: set() for g in group}           # group -> groups rounded before it
     for m in plan.sequence:
         for e in m.ends:
             if e.index != m.minority:
-                before[e.index].add(m.minority)
+                before[group[e.index]].add(group[m.minority])
     layers, done = [], set()
     while len(done) < len(before):
-        ready = [i for i in before if i not in done and before[i] <= done]
+        ready = [g for g in before if g not in done and before[g] <= done]
         if not ready:
-            i = next(i for i in before if i not in done)
-            m = next(m for m in plan.sequence if any(e.index == i for e in m.ends))
+            g = next(g for g in before if g not in done)
+            i = next(i for i, h in enumerate(group) if h == g)
+            m = next((m for m in plan.sequence if any(group[e.index] == g for e in m.ends)),
+                     plan.sequence[0])
             raise RoundError("%s would have to be rounded both before and after the edges "
                              "it meets; round the edges in separate steps"
                              % plan.chains[i].name, m.name)
-        layers.append(ready)
+        layers.append(sorted(i for i, h in enumerate(group) if h in ready))
         done.update(ready)
     return layers
 

@@ -90,8 +90,7 @@ def cases():
                     "plane/cylinder concave closed (pocket floor)"))
     out.append(Case("pocket_rim", pocket, circle_edges(pocket, 0, 8), 2.0,
                     "plane/cylinder convex closed (hole rim)"))
-    lshape = Part.makeBox(20, 30, 4, V(0, -10, 0)).fuse(
-        Part.makeBox(20, 10, 20, V(0, -10, 0))).removeSplitter()
+    lshape = l_shape()
     out.append(Case("l_inner", lshape, edges_near(lshape, V(10, 0, 4)), 3.0,
                     "plane/plane concave 90"))
     for angle in (30, 60, 120, 150):
@@ -293,6 +292,12 @@ def vertex_cases():
         e.BoundBox.YMax < 24.1, "block base"), 1.5,
         "the 4 concave base edges of a block, its convex vertical edges sharp: 4 miters "
         "past the vertices"))
+    lshape = l_shape()
+    out.append(Case("l_side_corners", lshape, [edges_near(lshape, p)[0] for p in (
+        V(10, 0, 4), V(0, 10, 4), V(0, 0, 12), V(0, -5, 20), V(10, 0, 20), V(10, 20, 4),
+        V(0, 20, 2))], 1.5,
+        "an L's inner edge, the side edges running over its blend (one tangent chain in the "
+        "second pass) and corner patches at both ends of that chain"))
     out.append(Case("block_all_edges", block, edges_where(
         block, lambda e: e.BoundBox.XMin > 14.9 and e.BoundBox.XMax < 25.1 and
         e.BoundBox.YMin > 15.9 and e.BoundBox.YMax < 24.1 and e.BoundBox.ZMin > -1e-9,
@@ -300,6 +305,12 @@ def vertex_cases():
         "all 12 edges of a block on a plate: 4 convex corner patches on top, the base "
         "(concave) and the verticals (convex) rounded in two passes"))
     return out
+
+
+def l_shape():
+    """An L: a 20 x 30 x 4 plate and a 20 x 10 x 20 wall standing on its front."""
+    return Part.makeBox(20, 30, 4, V(0, -10, 0)).fuse(
+        Part.makeBox(20, 10, 20, V(0, -10, 0))).removeSplitter()
 
 
 def block_on_plate():
