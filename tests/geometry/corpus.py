@@ -292,6 +292,10 @@ def vertex_cases():
         e.BoundBox.YMax < 24.1, "block base"), 1.5,
         "the 4 concave base edges of a block, its convex vertical edges sharp: 4 miters "
         "past the vertices"))
+    bossed = Part.makeBox(30, 30, 10).fuse(Part.makeCylinder(5, 6, V(15, 15, 10))).removeSplitter()
+    out.append(Case("box_boss_all_edges", bossed, every_edge(bossed), 1.0,
+                    "every edge of a box with a round boss on top: 8 corner patches, the "
+                    "boss's base (concave) and rim (convex) closed"))
     lshape = l_shape()
     out.append(Case("l_side_corners", lshape, [edges_near(lshape, p)[0] for p in (
         V(10, 0, 4), V(0, 10, 4), V(0, 0, 12), V(0, -5, 20), V(10, 0, 20), V(10, 20, 4),
@@ -305,6 +309,15 @@ def vertex_cases():
         "all 12 edges of a block on a plate: 4 convex corner patches on top, the base "
         "(concave) and the verticals (convex) rounded in two passes"))
     return out
+
+
+def every_edge(shape):
+    """Names of every edge between two faces (not the seams of closed faces)."""
+    def between_two(e):
+        faces = shape.ancestorsOfType(e, Part.Face)
+        distinct = [f for k, f in enumerate(faces) if not any(f.isSame(g) for g in faces[:k])]
+        return len(distinct) == 2
+    return edges_where(shape, between_two, "between two faces")
 
 
 def l_shape():
