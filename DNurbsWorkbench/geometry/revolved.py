@@ -15,6 +15,8 @@ so the non-rational sampled form is kept.
 
 import math
 
+import numpy as np
+
 from .section import SectionEnds
 from .vec3 import cross, norm, vec
 
@@ -36,9 +38,13 @@ def rotate(point, centre, axis, angle):
     return centre + p * c + cross(axis, p) * s + axis * axis.dot(p) * (1.0 - c)
 
 
-def _turn(vector, axis, angle):
+def _rotation(axis, angle):
+    """(3, 3) matrix turning by ``angle`` about the unit ``axis`` (Rodrigues)."""
     c, s = math.cos(angle), math.sin(angle)
-    return vector * c + cross(axis, vector) * s + axis * axis.dot(vector) * (1.0 - c)
+    x, y, z = axis
+    return np.array(((c + x * x * (1 - c), x * y * (1 - c) - z * s, x * z * (1 - c) + y * s),
+                     (y * x * (1 - c) + z * s, c + y * y * (1 - c), y * z * (1 - c) - x * s),
+                     (z * x * (1 - c) - y * s, z * y * (1 - c) + x * s, c + z * z * (1 - c))))
 
 
 def symmetric(surface, points, centre, axis, tol):
@@ -76,10 +82,12 @@ class RevolvedSource:
 
     def section(self, s, link=None):
         angle = (self.link.t_of(s) - self.t0) * self.sense
-        e, c, a = self.ends0, self.centre, self.axis
-        return SectionEnds(rotate(e.p1, c, a, angle), _turn(e.n1, a, angle), _turn(e.d1, a, angle),
-                           e.k1, rotate(e.p2, c, a, angle), _turn(e.n2, a, angle),
-                           _turn(e.d2, a, angle), e.k2, e.a1, e.a2, e.ball_curvature)
+        e, c = self.ends0, self.centre
+        # one rotation matrix for the six vectors (a section per sample of every rim)
+        p1, n1, d1, p2, n2, d2 = np.array((e.p1 - c, e.n1, e.d1, e.p2 - c, e.n2, e.d2)) @ \
+            _rotation(self.axis, angle).T
+        return SectionEnds(p1 + c, n1, d1, e.k1, p2 + c, n2, d2, e.k2, e.a1, e.a2,
+                           e.ball_curvature)
 
     def sides(self, s, link=None):
         return self.base.sides(s, 0)
