@@ -64,7 +64,9 @@ class SectionBasis:
         return inner, mults
 
 
+@lru_cache(maxsize=8)
 def section_basis(count=8):
+    """The SectionBasis with ``count`` poles (shared: treat it as read-only)."""
     if count < 6:
         raise ValueError("a G2 section needs at least 6 poles across")
     inner = np.linspace(0.0, 1.0, count - V_DEGREE + 1)
