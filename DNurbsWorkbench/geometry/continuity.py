@@ -88,6 +88,8 @@ class _Projector:
         r = s.value(u, v) - x
         dist = r.dot(r)
         scale = 1e-12 * (1.0 + x.Length)
+        if dist <= scale * scale:
+            return u, v              # the start is on the surface at x: it is the foot
         for _ in range(30):
             su = s.getDN(u, v, 1, 0)
             sv = s.getDN(u, v, 0, 1)
