@@ -58,11 +58,92 @@ def assemble(shape, blends, corners=()):
     faces of the result when sewing copies them."""
     pairs = _splitting_pairs([(brep_edit.left_oriented(edge, face, keep), face)
                               for b in blends for edge, face, keep in b.contacts])
+    try:
+        return _assembled(shape, blends, corners, _split(shape, pairs))
+    except RoundError as exc:
+        if len({_face_key(f) for _, f in pairs}) < 2:
+            raise
+        first = exc
+    # the splitter can drop pieces when several faces' splitting curves end at the same
+    # points of one seam (the side chains of an L over its inner blend): split face by
+    # face instead, on the shell of the splits before (the faces keep sharing their
+    # edges), or else each face on its own (sewn afterwards)
+    for split in (_split_on_shells, _split_face_by_face):
+        try:
+            return _assembled(shape, blends, corners, split(shape, pairs))
+        except (RoundError, Part.OCCError, LookupError):
+            continue
+    raise first
+
+
+def _split(shape, pairs):
+    """Faces of ``shape`` split by ``pairs`` (BRepFeat_SplitShape): the kept sides and
+    everything connected to them."""
     left, connected = Part.makeSplitShape(shape, pairs)
     faces = []
     for f in list(connected) + list(left):
         if not any(f.isSame(g) for g in faces):
             faces.append(f)
+    return faces
+
+
+def _face_key(face):
+    return face.hashCode()
+
+
+def _by_face(pairs):
+    groups = {}
+    for edge, face in pairs:
+        groups.setdefault(_face_key(face), (face, []))[1].append(edge)
+    return list(groups.values())
+
+
+def _split_on_shells(shape, pairs):
+    """``_split`` one face's pairs at a time, each on the shell the previous split left
+    (a face whose boundary a neighbour's split divided is looked up again)."""
+    faces = list(shape.Faces)
+    for face, edges in _by_face(pairs):
+        shell = Part.Shell(faces)
+        target = _face_holding(shell, face, edges[0])
+        faces = _split(shell, [(e, target) for e in edges])
+    return faces
+
+
+def _face_holding(shell, face, edge):
+    """The face of ``shell`` that is ``face`` or the piece of it that ``edge`` lies on."""
+    for candidate in shell.Faces:
+        if candidate.isSame(face):
+            return candidate
+    first = edge.Edges[0]                     # an edge or a wire of edges
+    middle = first.valueAt(0.5 * (first.FirstParameter + first.LastParameter))
+    key = _surface_key(face)
+    for candidate in shell.Faces:
+        if _surface_key(candidate) == key and \
+                candidate.distToShape(Part.Vertex(middle))[0] < 1e-7:
+            return candidate
+    raise LookupError("the face split by a blend was lost")
+
+
+def _split_face_by_face(shape, pairs):
+    """``shape``'s faces with each face split on its own by its pairs (its kept pieces
+    replace it).  Faces split this way no longer share the edges a neighbour's split
+    divided, so the shell is sewn afterwards (_sewn)."""
+    faces = list(shape.Faces)
+    for face, edges in _by_face(pairs):
+        left, _ = Part.makeSplitShape(face, [(e, face) for e in edges])
+        pieces = []
+        for f in left:
+            if not any(f.isSame(g) for g in pieces):
+                pieces.append(f)
+        if not pieces:
+            raise LookupError("a face split by a blend kept nothing")
+        faces = [f for f in faces if not f.isSame(face)] + pieces
+    return faces
+
+
+def _assembled(shape, blends, corners, faces):
+    """The solid from the split ``faces`` (strips dropped, end faces rebuilt), the blend
+    pieces and the corner faces."""
     chain_edges = [link.edge for b in blends for link in b.chain.links]
     kept = []
     for f in faces:

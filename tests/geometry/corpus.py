@@ -302,6 +302,9 @@ def vertex_cases():
         V(0, 20, 2))], 1.5,
         "an L's inner edge, the side edges running over its blend (one tangent chain in the "
         "second pass) and corner patches at both ends of that chain"))
+    out.append(Case("l_all_edges", lshape, every_edge(lshape), 1.5,
+                    "all 18 edges of an L: corners, the inner edge first, both side chains "
+                    "over its blend with corners at their ends"))
     out.append(Case("block_all_edges", block, edges_where(
         block, lambda e: e.BoundBox.XMin > 14.9 and e.BoundBox.XMax < 25.1 and
         e.BoundBox.YMin > 15.9 and e.BoundBox.YMax < 24.1 and e.BoundBox.ZMin > -1e-9,

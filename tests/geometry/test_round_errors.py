@@ -99,16 +99,6 @@ class TestRefusals(unittest.TestCase):
         err = self.assertRefused("pass 2", solid, base + front + vertical, 1.5)
         self.assertIn(base[0], str(err))
 
-    def test_every_edge_of_an_l_refused(self):
-        # both side chains of the L run over the inner edge's blend in one pass; their
-        # contact curves end at the same points of the top face's seam with that blend
-        # and the result does not close: refused (one side works: l_side_corners)
-        shape = corpus.l_shape()
-        names = corpus.every_edge(shape)
-        self.assertEqual(len(names), 18)
-        err = self.assertRefused("pass 2", shape, names, 1.5)
-        self.assertIn("do not close up", str(err))
-
     def test_four_edges_at_a_vertex(self):
         # the apex of a square pyramid: four rounded edges, four faces
         corners = [V(-10, -10, 0), V(10, -10, 0), V(10, 10, 0), V(-10, 10, 0)]
