@@ -302,6 +302,9 @@ def vertex_cases():
         V(0, 20, 2))], 1.5,
         "an L's inner edge, the side edges running over its blend (one tangent chain in the "
         "second pass) and corner patches at both ends of that chain"))
+    out.append(Case("bracket_all_edges", bracket, every_edge(bracket), 1.0,
+                    "every edge of the sample bracket (an L with a boss and a hole): "
+                    "corners, miters, passes, closed rims"))
     out.append(Case("l_all_edges", lshape, every_edge(lshape), 1.5,
                     "all 18 edges of an L: corners, the inner edge first, both side chains "
                     "over its blend with corners at their ends"))

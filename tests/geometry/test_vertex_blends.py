@@ -19,7 +19,7 @@ class VertexBlends(CorpusChecks, unittest.TestCase):
         # the vertex): as Part Fillet
         for name in ("cube_corner", "box_all_edges", "box_top_edges", "l_bracket_outer_front",
                      "block_base_edges", "block_all_edges", "l_side_corners",
-                     "box_boss_all_edges", "l_all_edges"):
+                     "box_boss_all_edges", "l_all_edges", "bracket_all_edges"):
             case = [c for c in self.cases if c.name == name][0]
             with self.subTest(case=name):
                 edges = [case.shape.getElement(n) for n in case.edges]
