@@ -18,7 +18,8 @@ tangent chain would, it is refused with the name of that edge.
 
 import Part
 
-from .errors import RoundError
+from .continuity import interior_point
+from .errors import RadiusTooLarge, RoundError
 
 
 def _chain_of(plan, edge):
@@ -65,6 +66,32 @@ def _groups(plan):
     return [root(i) for i in range(len(plan.chains))]
 
 
+def _user_name(step, name, named):
+    """``name`` if the user selected it, else the name of the selected edge whose chain
+    runs on along it (the edges of a pass's solid have names of their own)."""
+    selected = {n for n, _ in named}
+    if name in selected:
+        return name
+    for chain in step.chains:
+        if any(link.name == name for link in chain.links):
+            return next((l.name for l in chain.links if l.name in selected), chain.name)
+    return name
+
+
+def _on_earlier_blend(step, name, original):
+    """True when the link ``name`` of the pass ``step`` runs along a face that an
+    earlier pass made (a face on no surface of the ``original`` solid)."""
+    if step is None:
+        return False
+    links = [link for chain in step.chains for link in chain.links if link.name == name]
+    for face in (f for link in links for f in link.faces):
+        probe = interior_point(face)
+        if all(old.Surface.value(*old.Surface.parameter(probe)).distanceToPoint(probe) > 1e-6
+               for old in original.Faces):
+            return True
+    return False
+
+
 def _layers(plan):
     """Chain indices in rounding order: [[first pass], [second pass], ...].
 
@@ -108,6 +135,7 @@ def round_in_stages(plan, named, settings, plan_class):
         edges = [(n, e) for n, e in named if _chain_of(plan, e) in layer]
         if k:
             edges = map_edges(solid, edges)
+        step = None
         try:
             step = plan_class(solid, edges, settings, forbidden)
             if step.sequence:
@@ -118,6 +146,14 @@ def round_in_stages(plan, named, settings, plan_class):
             if not k:
                 raise
             earlier = ", ".join(plan.chains[i].name for i in _layers(plan)[k - 1])
+            if isinstance(exc, RadiusTooLarge) and _on_earlier_blend(step, exc.element,
+                                                                     plan.solid):
+                raise RoundError("in pass %d the rolling ball runs off the blends of %s made "
+                                 "before onto the next face (the faces it rolls on change "
+                                 "along the edge, which passes do not handle yet; at %.4g mm "
+                                 "it stays on them only up to about %.3g mm)"
+                                 % (k + 1, earlier, exc.radius, exc.limit or 0.0),
+                                 _user_name(step, exc.element, named)) from None
             raise RoundError("%s (pass %d, rolling over the blends of %s made before; where "
                              "the ball leaves them the vertex cannot be rounded in passes)"
                              % (exc, k + 1, earlier), exc.element) from None

@@ -98,6 +98,10 @@ class TestRefusals(unittest.TestCase):
                                       abs(e.BoundBox.ZMax - 10) < 1e-9, "boss verticals")
         err = self.assertRefused("pass 2", solid, base + front + vertical, 1.5)
         self.assertIn(base[0], str(err))
+        # named as a ball running off the earlier blend, not as a radius to reduce, and
+        # by an edge the user selected
+        self.assertIn("runs off the blends", str(err))
+        self.assertIn(err.element, front + vertical)
 
     def test_four_edges_at_a_vertex(self):
         # the apex of a square pyramid: four rounded edges, four faces
