@@ -144,20 +144,24 @@ def _split_face_by_face(shape, pairs):
 def _assembled(shape, blends, corners, faces):
     """The solid from the split ``faces`` (strips dropped, end faces rebuilt), the blend
     pieces and the corner faces."""
-    chain_edges = [link.edge for b in blends for link in b.chain.links]
+    # hash codes identify a shape as isSame does (TShape and location): sets instead
+    # of a pairwise isSame for every edge of every face
+    chain_edges = {link.edge.hashCode() for b in blends for link in b.chain.links}
     kept = []
     for f in faces:
-        if any(e.isSame(c) for c in chain_edges for e in f.Edges):
+        if any(e.hashCode() in chain_edges for e in f.Edges):
             continue                                # the strip between edge and contact curve
+        corners_of_f = {v.hashCode() for v in f.Vertexes}
         for b in blends:
             for end, cut in b.cuts:
-                if any(v.isSame(end.vertex) for v in f.Vertexes):
+                if end.vertex.hashCode() in corners_of_f:
                     blend_cut = [e for p in b.pieces for e in p.Edges if e.isSame(cut.edge)][0]
                     try:
                         f = brep_edit.replace_corner(f, end.vertex, blend_cut)
                     except brep_edit.CornerMismatch as exc:
                         raise RoundError("cannot rebuild the end face (%s)" % exc,
                                          end.vertex_name) from None
+                    corners_of_f = {v.hashCode() for v in f.Vertexes}
         kept.append(f)
     faces = kept + [p for b in blends for p in b.pieces] + [c.face for c in corners]
     shell = Part.Shell(faces)
