@@ -95,9 +95,14 @@ def radius_limit(link, radius, span=None):
     span : (t0, t1), the part of the edge (curve parameters) the blend covers when
     it stops short of an end (at a corner patch); default the whole edge.
     """
-    first, last = span if span is not None else link.edge.ParameterRange
-    inset = 0.0 if span is not None else 0.02
-    probes = first + (last - first) * np.linspace(inset, 1.0 - inset, 9)
+    a, b = link.edge.ParameterRange
+    first, last = span if span is not None else (a, b)
+    # keep off the edge's own ends (where an end face curving inwards, the rim of a
+    # quarter cylinder, takes the contact off the face just at the vertex), not off a
+    # corner section, where the blend really ends
+    lo = 0.02 if abs(first - a) < 1e-12 * max(1.0, abs(a)) or span is None else 0.0
+    hi = 0.02 if abs(last - b) < 1e-12 * max(1.0, abs(b)) or span is None else 0.0
+    probes = first + (last - first) * np.linspace(lo, 1.0 - hi, 9)
     # the chain's own spine: its solved sections seed the blend's sampling later
     if _fits(link.edge, link.faces, radius, probes, link.spine):
         return

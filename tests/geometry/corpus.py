@@ -273,6 +273,8 @@ def vertex_cases():
     quarter = Part.makeCylinder(20, 10, V(0, 0, 0), V(0, 0, 1), 90)
     out.append(Case("quarter_cylinder_corner", quarter, at_vertex(quarter, V(20, 0, 10)), 2.0,
                     "corner patch on a plane, a plane and a cylinder"))
+    out.append(Case("quarter_cylinder_axis", quarter, at_vertex(quarter, V(0, 0, 10)), 1.0,
+                    "corner patch at the axis; the edges' far ends run into the curved rim"))
     bracket = build_round_bracket()
     inner = edges_near(bracket, V(6, 20, 6))
     out.append(Case("l_bracket_corner", bracket, inner + edges_near(bracket, V(33, 0, 6)) +
