@@ -59,9 +59,9 @@ class _Projector:
     """Orthogonal projection onto one face's surface along a seam.
 
     Each point starts Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the
-    previous foot point (the seam is sampled in order); the first from the seam's
-    own curve on the face when it has one (a start only: Newton still finds the
-    foot), else from a coarse grid; OpenCASCADE's projection is the fallback when
+    seam's own curve on the face when it has one (a start only: Newton still finds
+    the foot), else from the previous foot point (the seam is sampled in order),
+    else from a coarse grid; OpenCASCADE's projection is the fallback when
     Newton does not converge.  Each Surface.parameter call on a large B-spline
     surface costs about a millisecond; a Newton step, a few microseconds.
     """
@@ -88,6 +88,8 @@ class _Projector:
         r = s.value(u, v) - x
         dist = r.dot(r)
         scale = 1e-12 * (1.0 + x.Length)
+        if dist <= scale * scale:
+            return u, v              # the start is on the surface at x: it is the foot
         for _ in range(30):
             su = s.getDN(u, v, 1, 0)
             sv = s.getDN(u, v, 0, 1)
@@ -134,11 +136,13 @@ class _Projector:
         x = point
         uv = None
         starts = []
-        if self.uv is not None:
-            starts.append(self.uv)
-        elif self.pcurve is not None and t is not None:
+        # the seam's own curve on the face lands next to the foot point (Newton then
+        # confirms it in a step or two); the previous foot point is the next best start
+        if self.pcurve is not None and t is not None:
             p = self.pcurve.value(t)
             starts.append((p.x, p.y))
+        if self.uv is not None:
+            starts.append(self.uv)
         for start in starts:
             try:
                 uv = self._newton(x, *start)
@@ -260,11 +264,16 @@ def shape_seams(shape, faces, samples=64, radius=None):
 def interior_point(face):
     """A point of ``face`` inside its trimmed domain (FreeCAD.Vector)."""
     u0, u1, v0, v1 = face.ParameterRange
-    for fu in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
-        for fv in (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9):
-            u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
-            if face.isPartOfDomain(u, v):
-                return face.Surface.value(u, v)
+    coarse = (0.5, 0.37, 0.63, 0.21, 0.79, 0.1, 0.9)
+    # then a fine grid: a narrow L-shaped face (a plane trimmed along two blends
+    # mitred past a concave corner) can miss every coarse point
+    fine = tuple((k + 0.5) / 48 for k in range(48))
+    for fractions in (coarse, fine):
+        for fu in fractions:
+            for fv in fractions:
+                u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
+                if face.isPartOfDomain(u, v):
+                    return face.Surface.value(u, v)
     raise LookupError("no interior point found")
 
 

@@ -18,7 +18,8 @@ tangent chain would, it is refused with the name of that edge.
 
 import Part
 
-from .errors import RoundError
+from .continuity import interior_point
+from .errors import RadiusTooLarge, RoundError
 
 
 def _chain_of(plan, edge):
@@ -46,27 +47,76 @@ def map_edges(solid, named):
     return out
 
 
+def _groups(plan):
+    """Group index of every chain: chains that meet at a corner or a miter are rounded
+    in the same pass, since their vertex is built in one piece (the top edges of an
+    L's wall form corners with the wall's vertical edges, which wait for the inner
+    edge's pass)."""
+    parent = list(range(len(plan.chains)))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+    for m in plan.meetings:
+        if m.kind in ("corner", "miter"):
+            for e in m.ends[1:]:
+                parent[root(e.index)] = root(m.ends[0].index)
+    return [root(i) for i in range(len(plan.chains))]
+
+
+def _user_name(step, name, named):
+    """``name`` if the user selected it, else the name of the selected edge whose chain
+    runs on along it (the edges of a pass's solid have names of their own)."""
+    selected = {n for n, _ in named}
+    if name in selected:
+        return name
+    for chain in step.chains:
+        if any(link.name == name for link in chain.links):
+            return next((l.name for l in chain.links if l.name in selected), chain.name)
+    return name
+
+
+def _on_earlier_blend(step, name, original):
+    """True when the link ``name`` of the pass ``step`` runs along a face that an
+    earlier pass made (a face on no surface of the ``original`` solid)."""
+    if step is None:
+        return False
+    links = [link for chain in step.chains for link in chain.links if link.name == name]
+    for face in (f for link in links for f in link.faces):
+        probe = interior_point(face)
+        if all(old.Surface.value(*old.Surface.parameter(probe)).distanceToPoint(probe) > 1e-6
+               for old in original.Faces):
+            return True
+    return False
+
+
 def _layers(plan):
     """Chain indices in rounding order: [[first pass], [second pass], ...].
 
-    At each ``sequence`` vertex the odd-kind chain goes before the two others; the
-    passes are the layers of that order (RoundError when it has a cycle).
+    At each ``sequence`` vertex the odd-kind chain goes before the two others (with
+    every chain of their groups, _groups); the passes are the layers of that order
+    (RoundError when it has a cycle).
     """
-    before = {i: set() for i in range(len(plan.chains))}    # i -> chains rounded before i
+    group = _groups(plan)
+    before = {g: set() for g in group}           # group -> groups rounded before it
     for m in plan.sequence:
         for e in m.ends:
             if e.index != m.minority:
-                before[e.index].add(m.minority)
+                before[group[e.index]].add(group[m.minority])
     layers, done = [], set()
     while len(done) < len(before):
-        ready = [i for i in before if i not in done and before[i] <= done]
+        ready = [g for g in before if g not in done and before[g] <= done]
         if not ready:
-            i = next(i for i in before if i not in done)
-            m = next(m for m in plan.sequence if any(e.index == i for e in m.ends))
+            g = next(g for g in before if g not in done)
+            i = next(i for i, h in enumerate(group) if h == g)
+            m = next((m for m in plan.sequence if any(group[e.index] == g for e in m.ends)),
+                     plan.sequence[0])
             raise RoundError("%s would have to be rounded both before and after the edges "
                              "it meets; round the edges in separate steps"
                              % plan.chains[i].name, m.name)
-        layers.append(ready)
+        layers.append(sorted(i for i, h in enumerate(group) if h in ready))
         done.update(ready)
     return layers
 
@@ -85,6 +135,7 @@ def round_in_stages(plan, named, settings, plan_class):
         edges = [(n, e) for n, e in named if _chain_of(plan, e) in layer]
         if k:
             edges = map_edges(solid, edges)
+        step = None
         try:
             step = plan_class(solid, edges, settings, forbidden)
             if step.sequence:
@@ -95,6 +146,14 @@ def round_in_stages(plan, named, settings, plan_class):
             if not k:
                 raise
             earlier = ", ".join(plan.chains[i].name for i in _layers(plan)[k - 1])
+            if isinstance(exc, RadiusTooLarge) and _on_earlier_blend(step, exc.element,
+                                                                     plan.solid):
+                raise RoundError("in pass %d the rolling ball runs off the blends of %s made "
+                                 "before onto the next face (the faces it rolls on change "
+                                 "along the edge, which passes do not handle yet; at %.4g mm "
+                                 "it stays on them only up to about %.3g mm)"
+                                 % (k + 1, earlier, exc.radius, exc.limit or 0.0),
+                                 _user_name(step, exc.element, named)) from None
             raise RoundError("%s (pass %d, rolling over the blends of %s made before; where "
                              "the ball leaves them the vertex cannot be rounded in passes)"
                              % (exc, k + 1, earlier), exc.element) from None

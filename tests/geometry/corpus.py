@@ -90,8 +90,7 @@ def cases():
                     "plane/cylinder concave closed (pocket floor)"))
     out.append(Case("pocket_rim", pocket, circle_edges(pocket, 0, 8), 2.0,
                     "plane/cylinder convex closed (hole rim)"))
-    lshape = Part.makeBox(20, 30, 4, V(0, -10, 0)).fuse(
-        Part.makeBox(20, 10, 20, V(0, -10, 0))).removeSplitter()
+    lshape = l_shape()
     out.append(Case("l_inner", lshape, edges_near(lshape, V(10, 0, 4)), 3.0,
                     "plane/plane concave 90"))
     for angle in (30, 60, 120, 150):
@@ -274,6 +273,8 @@ def vertex_cases():
     quarter = Part.makeCylinder(20, 10, V(0, 0, 0), V(0, 0, 1), 90)
     out.append(Case("quarter_cylinder_corner", quarter, at_vertex(quarter, V(20, 0, 10)), 2.0,
                     "corner patch on a plane, a plane and a cylinder"))
+    out.append(Case("quarter_cylinder_axis", quarter, at_vertex(quarter, V(0, 0, 10)), 1.0,
+                    "corner patch at the axis; the edges' far ends run into the curved rim"))
     bracket = build_round_bracket()
     inner = edges_near(bracket, V(6, 20, 6))
     out.append(Case("l_bracket_corner", bracket, inner + edges_near(bracket, V(33, 0, 6)) +
@@ -282,4 +283,58 @@ def vertex_cases():
     rib = flush_rib()
     out.append(Case("rib_on_plate_edge", rib, flush_rib_edges(rib), 1.5,
                     "a rib's base meeting the plate's front edge: three passes"))
+    out.append(Case("l_bracket_outer_front", bracket, edges_near(bracket, V(33, 0, 6)) +
+                    edges_near(bracket, V(6, 0, 23)), 2.5,
+                    "an L's two convex front edges, its concave inner edge sharp: a miter "
+                    "past the vertex"))
+    block = block_on_plate()
+    out.append(Case("block_base_edges", block, edges_where(
+        block, lambda e: abs(e.BoundBox.ZMin) < 1e-9 and abs(e.BoundBox.ZMax) < 1e-9 and
+        e.BoundBox.XMin > 14.9 and e.BoundBox.XMax < 25.1 and e.BoundBox.YMin > 15.9 and
+        e.BoundBox.YMax < 24.1, "block base"), 1.5,
+        "the 4 concave base edges of a block, its convex vertical edges sharp: 4 miters "
+        "past the vertices"))
+    bossed = Part.makeBox(30, 30, 10).fuse(Part.makeCylinder(5, 6, V(15, 15, 10))).removeSplitter()
+    out.append(Case("box_boss_all_edges", bossed, every_edge(bossed), 1.0,
+                    "every edge of a box with a round boss on top: 8 corner patches, the "
+                    "boss's base (concave) and rim (convex) closed"))
+    lshape = l_shape()
+    out.append(Case("l_side_corners", lshape, [edges_near(lshape, p)[0] for p in (
+        V(10, 0, 4), V(0, 10, 4), V(0, 0, 12), V(0, -5, 20), V(10, 0, 20), V(10, 20, 4),
+        V(0, 20, 2))], 1.5,
+        "an L's inner edge, the side edges running over its blend (one tangent chain in the "
+        "second pass) and corner patches at both ends of that chain"))
+    out.append(Case("bracket_all_edges", bracket, every_edge(bracket), 1.0,
+                    "every edge of the sample bracket (an L with a boss and a hole): "
+                    "corners, miters, passes, closed rims"))
+    out.append(Case("l_all_edges", lshape, every_edge(lshape), 1.5,
+                    "all 18 edges of an L: corners, the inner edge first, both side chains "
+                    "over its blend with corners at their ends"))
+    out.append(Case("block_all_edges", block, edges_where(
+        block, lambda e: e.BoundBox.XMin > 14.9 and e.BoundBox.XMax < 25.1 and
+        e.BoundBox.YMin > 15.9 and e.BoundBox.YMax < 24.1 and e.BoundBox.ZMin > -1e-9,
+        "block"), 1.5,
+        "all 12 edges of a block on a plate: 4 convex corner patches on top, the base "
+        "(concave) and the verticals (convex) rounded in two passes"))
     return out
+
+
+def every_edge(shape):
+    """Names of every edge between two faces (not the seams of closed faces)."""
+    def between_two(e):
+        faces = shape.ancestorsOfType(e, Part.Face)
+        distinct = [f for k, f in enumerate(faces) if not any(f.isSame(g) for g in faces[:k])]
+        return len(distinct) == 2
+    return edges_where(shape, between_two, "between two faces")
+
+
+def l_shape():
+    """An L: a 20 x 30 x 4 plate and a 20 x 10 x 20 wall standing on its front."""
+    return Part.makeBox(20, 30, 4, V(0, -10, 0)).fuse(
+        Part.makeBox(20, 10, 20, V(0, -10, 0))).removeSplitter()
+
+
+def block_on_plate():
+    """A 40 x 40 x 5 plate with a 10 x 8 x 10 block standing in its middle."""
+    return Part.makeBox(40, 40, 5, V(0, 0, -5)).fuse(
+        Part.makeBox(10, 8, 10, V(15, 16, 0))).removeSplitter()
