@@ -61,10 +61,14 @@ class DNurbsRound(PropertyTable, StateMixin):
                 require_solver()
             report = {}
             start = time.perf_counter()
-            solid = round_edges(base.Shape, list(obj.Edges), float(obj.Radius),
-                                obj.Continuity, fullness=float(obj.Fullness),
-                                tension=float(obj.Tension), report=report, method=method,
-                                poles_across=int(obj.PolesAcross))
+            try:
+                solid = round_edges(base.Shape, list(obj.Edges), float(obj.Radius),
+                                    obj.Continuity, fullness=float(obj.Fullness),
+                                    tension=float(obj.Tension), report=report, method=method,
+                                    poles_across=int(obj.PolesAcross))
+            except ValueError as error:
+                # The geometry layer names the edge or vertex; say which feature too.
+                raise ValueError("%s: %s" % (obj.Label, error)) from None
             elapsed = time.perf_counter() - start
         obj.Shape = solid
         obj.Status = status_text(obj, report, elapsed)

@@ -41,8 +41,6 @@ class TestRoundContract(FeatureContractMixin, unittest.TestCase):
                   ("Fullness", NAN, "fullness"),
                   ("Edges", ["Edge40"], "Edge40"),
                   (delete_object("Box"), "no Base"))
-    # Geometry errors name the edge ("Edge10: radius 25 mm exceeds ..."), not the feature.
-    message_names_feature = False
 
     def make(self):
         box = self.doc.addObject("Part::Box", "Box")

@@ -52,7 +52,7 @@ class TestRoundFeature(unittest.TestCase):
         rnd.Radius = 25.0
         self.doc.recompute()
         self.assertIn("Invalid", rnd.State)
-        self.assertTrue(rnd.Status.startswith("failed: %s: radius 25 mm exceeds" % self.edge),
+        self.assertTrue(rnd.Status.startswith("failed: %s: %s: radius 25 mm exceeds" % (rnd.Label, self.edge)),
                         rnd.Status)
         self.assertAlmostEqual(rnd.Shape.Volume, good, places=9)
         rnd.Radius = 2.0
