@@ -29,6 +29,7 @@ equilibrium with nearest-point springs (`approximate` in `_fit_relax`).
 
 import numpy as np
 
+from ._fit_input import FitError
 from ._fit_spatial import closest_points, collocation_matrix, project_from
 
 # ε never falls below EPS_MIN: a proximal term that keeps each slide modest
@@ -38,26 +39,34 @@ INNER_PASSES = 8
 
 
 def normal_projectors(proj, bound):
-    """M_i (n, 3, 3): the springs' directions after eliminating the free
-    parameters; bound (n,) flags the fixed ones (1: u, 2: v, 3: both)."""
+    """M_i = alpha_i I + beta_i v_i v_iᵀ: the springs' directions after
+    eliminating the free parameters, as (alpha (n,), beta (n,), v (n, 3)).
+
+    bound (n,) flags the fixed parameters (1: u, 2: v, 3: both). Inside,
+    M_i = n nᵀ; on an edge only the free parameter's tangent t is eliminated,
+    M_i = I - t tᵀ; at a corner (or where the tangents degenerate) M_i = I.
+    Kept as scalars and one vector per point: the (n, 3, 3) matrices would
+    cost more to build than the products they feed.
+    """
     su, sv = proj["du"], proj["dv"]
     n = su.shape[0]
-    M = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    alpha, beta, v = np.ones(n), np.zeros(n), np.zeros((n, 3))
     normal = np.cross(su, sv)
-    length = np.linalg.norm(normal, axis=1)
+    length = np.sqrt(np.einsum("ix,ix->i", normal, normal))
     inside = (bound == 0) & (length > 0)
-    nn = normal[inside] / length[inside, None]
-    M[inside] = nn[:, :, None] * nn[:, None, :]
-    # On an edge only the tangent of the free parameter is eliminated.
+    alpha[inside], beta[inside] = 0.0, 1.0
+    v[inside] = normal[inside] / length[inside, None]
     for flag, tangent in ((1, sv), (2, su)):
-        sel = bound == flag
-        t = tangent[sel]
-        tl = np.linalg.norm(t, axis=1)
-        ok = tl > 0
-        idx = np.flatnonzero(sel)[ok]
-        t = t[ok] / tl[ok, None]
-        M[idx] = np.eye(3) - t[:, :, None] * t[:, None, :]
-    return M
+        tl = np.sqrt(np.einsum("ix,ix->i", tangent, tangent))
+        sel = (bound == flag) & (tl > 0)
+        beta[sel] = -1.0
+        v[sel] = tangent[sel] / tl[sel, None]
+    return alpha, beta, v
+
+
+def apply_projector(alpha, beta, v, r):
+    """(alpha I + beta v vᵀ) r for each point: (n, 3)."""
+    return alpha[:, None] * r + (beta * np.einsum("ix,ix->i", v, r))[:, None] * v
 
 
 def predicted_slide(proj, bound, moved, points):
@@ -96,56 +105,113 @@ class NormalSystem:
     """The step's normal equations, assembled per knot-span cell.
 
     Minimizes ½ Σ_x P_xᵀ K P_x + ½ c Σ (B_i P - y_i)ᵀ Q_i (B_i P - y_i) with
-    Q_i = M_i + ε (I - M_i) and y_i = s_i + M_i (d_i - s_i): springs of
-    stiffness c across, ε c along the surface. Unknowns: dof 3 a + x.
+    Q_i = a_i I + b_i v_i v_iᵀ (springs of stiffness c across, ε c along
+    the surface: see `spring_weights`). Unknowns: dof 3 a + x.
+
+    Nets up to DENSE_LIMIT unknowns are solved by a dense Cholesky
+    factorization: a 10x10 bicubic net couples every pole with 49 others
+    in 3 coordinates, so its 300 x 300 matrix is half full and LAPACK beats
+    a sparse LU on it. Larger nets use a sparse LU.
     """
 
+    DENSE_LIMIT = 1500
     _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
     def __init__(self, K):
         import scipy.sparse as sp
         self.K3 = sp.kron(sp.csr_matrix(K), sp.identity(3), format="csr")
         self.ndof = self.K3.shape[0]
+        self.dense = self.ndof <= self.DENSE_LIMIT
+        self._K3_dense = self.K3.toarray() if self.dense else None
 
-    def solve(self, cp, R, Q, y, c):
-        """Poles (ncp, 3) minimizing the step's quadratic model."""
-        blocks, rhs, dofs = self._cell_blocks(cp, R, Q, y)
+    def layout(self, cp, R):
+        """The points grouped by cell for collocation rows (cp, R) (n, nloc):
+        computed once per set of correspondences, reused by every `solve`."""
+        return CellLayout(cp, R)
+
+    def solve(self, layout, a, b, v, Qy, c):
+        """Poles (ncp, 3) minimizing the step's quadratic model.
+
+        a, b (n,), v (n, 3): Q_i = a_i I + b_i v_i v_iᵀ; Qy (n, 3): Q_i y_i."""
+        blocks, rhs = self._cell_blocks(layout, a, b, v, Qy)
+        dofs = layout.dofs
         n = self.ndof
+        rhs = c * np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
         flat = (dofs[:, :, None] * n + dofs[:, None, :]).ravel()
-        b = np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
+        if self.dense:
+            return self._solve_dense(flat, c * blocks.ravel(), rhs).reshape(-1, 3)
+        return self._solve_sparse(flat, c * blocks.ravel(), rhs).reshape(-1, 3)
+
+    def _solve_dense(self, flat, values, rhs):
+        import scipy.linalg as la
+        n = self.ndof
+        H = np.bincount(flat, weights=values, minlength=n * n).reshape(n, n)
+        H += self._K3_dense
+        try:
+            return la.cho_solve(la.cho_factor(H, lower=False, overwrite_a=True, check_finite=False), rhs,
+                                check_finite=False)
+        except la.LinAlgError:
+            raise FitError("points: the data do not hold the surface in place (singular fitting system)") from None
+
+    def _solve_sparse(self, flat, values, rhs):
         import scipy.sparse as sp
         import scipy.sparse.linalg as sla
-        H = sp.csc_matrix((c * blocks.ravel(), (flat // n, flat % n)), shape=(n, n)) + self.K3
-        return sla.splu(H.tocsc()).solve(c * b).reshape(-1, 3)
+        n = self.ndof
+        H = sp.csc_matrix((values, (flat // n, flat % n)), shape=(n, n)) + self.K3
+        try:
+            return sla.splu(H.tocsc()).solve(rhs)
+        except RuntimeError:
+            raise FitError("points: the data do not hold the surface in place (singular fitting system)") from None
 
-    def _cell_blocks(self, cp, R, Q, y):
-        """Per knot-span cell: Σ_i (R_i R_iᵀ) ⊗ Q_i (ncell, 3 nloc, 3 nloc),
-        Σ_i R_i ⊗ Q_i y_i (ncell, 3 nloc), and the cells' dofs (ncell, 3 nloc).
+    def _cell_blocks(self, layout, a, b, v, Qy):
+        """Per knot-span cell: Σ_i (R_i R_iᵀ) ⊗ Q_i (ncell, 3 nloc, 3 nloc) and
+        Σ_i R_i ⊗ Q_i y_i (ncell, 3 nloc).
 
-        Points are padded per cell to one length so that each sum is one
-        batched matrix product."""
-        nloc = cp.shape[1]
-        cell, first, counts = _cells(cp)
+        Q_i's entries (x, z) are a_i δ_xz + b_i v_x v_z: six weighted Gram
+        matrices of the cells' basis values, each one batched matrix product."""
+        ncell, nloc = layout.ncell, layout.nloc
+        blocks = np.empty((ncell, nloc, 3, nloc, 3))
+        for x, z in self._PAIRS:
+            w = b * v[:, x] * v[:, z]
+            if x == z:
+                w = w + a
+            G = layout.gram(w)
+            blocks[:, :, x, :, z] = G
+            blocks[:, :, z, :, x] = G
+        rhs = layout.Rt @ layout.pad(Qy)  # (ncell, nloc, 3)
+        return blocks.reshape(ncell, 3 * nloc, 3 * nloc), rhs.reshape(ncell, 3 * nloc)
+
+
+class CellLayout:
+    """Data points padded per knot-span cell to one length, so that sums
+    over a cell's points are batched matrix products.
+
+    Rp (ncell, width, nloc): basis values, zero in padding slots; Rt its
+    transpose; dofs (ncell, 3 nloc): the cells' unknowns.
+    """
+
+    def __init__(self, cp, R):
+        self.nloc = cp.shape[1]
+        cell_cp, first, counts = _cells(cp)
         order = np.argsort(first, kind="stable")
         starts = np.r_[0, np.cumsum(counts)[:-1]]
         slot = np.empty(len(order), dtype=np.int64)
         slot[order] = np.arange(len(order)) - np.repeat(starts, counts)
-        ncell, width = len(counts), int(counts.max())
-        Rp = np.zeros((ncell, width, nloc))
-        Rp[first, slot] = R
-        Qp = np.zeros((ncell, width, 3, 3))
-        Qp[first, slot] = Q
-        Qy = np.zeros((ncell, width, 3))
-        Qy[first, slot] = np.einsum("ixy,iy->ix", Q, y)
-        blocks = np.empty((ncell, nloc, 3, nloc, 3))
-        Rt = Rp.transpose(0, 2, 1)
-        for x, z in self._PAIRS:
-            G = Rt @ (Rp * Qp[:, :, x, z, None])
-            blocks[:, :, x, :, z] = G
-            blocks[:, :, z, :, x] = G
-        rhs = Rt @ Qy  # (ncell, nloc, 3)
-        dofs = (3 * cell[:, :, None] + np.arange(3)).reshape(ncell, 3 * nloc)
-        return blocks.reshape(ncell, 3 * nloc, 3 * nloc), rhs.reshape(ncell, 3 * nloc), dofs
+        self.ncell, self.width = len(counts), int(counts.max())
+        self._index = (first, slot)
+        self.Rp = self.pad(R)
+        self.Rt = self.Rp.transpose(0, 2, 1)
+        self.dofs = (3 * cell_cp[:, :, None] + np.arange(3)).reshape(self.ncell, 3 * self.nloc)
+
+    def pad(self, values):
+        """(n, ...) per point -> (ncell, width, ...) per cell slot, zero-padded."""
+        out = np.zeros((self.ncell, self.width) + values.shape[1:])
+        out[self._index] = values
+        return out
+
+    def gram(self, w):
+        """Σ_i w_i R_i R_iᵀ per cell: (ncell, nloc, nloc)."""
+        return self.Rt @ (self.Rp * self.pad(w)[:, :, None])
 
 
 def _cells(cp):
@@ -154,11 +220,6 @@ def _cells(cp):
     rows = np.zeros(len(keys), dtype=np.int64)
     rows[first] = np.arange(len(first))  # any point of the cell names its control points
     return cp[rows], first, counts
-
-
-def apply_rows(cp, R, P):
-    """B P: (n, 3) material points of collocation rows (cp, R) for poles P (ncp, 3)."""
-    return collocation_matrix(cp, R, P.shape[0]) @ P
 
 
 def energy(K, P, distances, c):
@@ -188,28 +249,10 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     held = np.zeros(len(points), dtype=proj["bound"].dtype)
     for it in range(1, max_iterations + 1):
         # Points held at an edge in the last step most likely need it again.
-        cp, R, bound = proj["cp"], proj["R"], proj["bound"] | held
-        for _ in range(INNER_PASSES):
-            M = normal_projectors(proj, bound)
-            Q = M + eps * (np.eye(3) - M)
-            s = proj["foot"]
-            y = s + np.einsum("ixy,iy->ix", M, points - s)
-            P_new = system.solve(cp, R, Q, y, c)
-            moved_s = apply_rows(cp, R, P_new)
-            leaving, slid = predicted_slide(proj, bound, moved_s, points)
-            if leaving.any():
-                bound = bound | leaving  # hold them where they are across that edge
-                continue
-            # The linear model of a slide holds for short slides only: a
-            # trust region of half a knot span, through ε.
-            if np.max(np.abs(slid - proj["params"]), initial=0.0) > max_slide and eps < 1.0:
-                eps = min(1.0, 4.0 * eps)
-                continue
-            break
+        bound = proj["bound"] | held
+        P_new, moved_s, slid, bound, eps, quadratic = _step(system, proj, bound, points, eps, c, max_slide)
         # The quadratic model at P is E(P): d_i - s_i lies in the range of M_i.
-        r = moved_s - y
-        predicted = E - (0.5 * float(np.sum(P_new * (K @ P_new)))
-                         + 0.5 * c * float(np.einsum("ix,ixy,iy->", r, Q, r)))
+        predicted = E - (0.5 * float(np.sum(P_new * (K @ P_new))) + quadratic)
         trial = _with_poles(model, P_new)
         # Newton from where the step says the material points slid; the
         # kd-tree search (global) confirms the end.
@@ -237,6 +280,42 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
         else:
             eps, nu = min(1.0, eps * nu), nu * 2.0
     return model, proj, it, converged, history
+
+
+def _step(system, proj, bound, points, eps, c, max_slide):
+    """One Levenberg-Marquardt step from the projection proj: (poles (ncp, 3),
+    their material points at the old parameters (n, 3), the predicted slid
+    parameters (n, 2), the bound flags used, ε used, the spring part of the
+    step's quadratic model at the new poles).
+
+    Points that would slide off an edge are held across it and the step is
+    solved again; so is a step whose slides leave the trust region (ε grows).
+    """
+    # The correspondences are fixed during the step: group and collocate once.
+    layout = system.layout(proj["cp"], proj["R"])
+    B = collocation_matrix(proj["cp"], proj["R"], system.ndof // 3)
+    s = proj["foot"]
+    for _ in range(INNER_PASSES):
+        alpha, beta, v = normal_projectors(proj, bound)
+        # Q = M + ε (I - M) = qa I + qb v vᵀ;  y = s + M (d - s)
+        qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
+        y = s + apply_projector(alpha, beta, v, points - s)
+        P_new = system.solve(layout, qa, qb, v, apply_projector(qa, qb, v, y), c)
+        moved_s = B @ P_new
+        leaving, slid = predicted_slide(proj, bound, moved_s, points)
+        if leaving.any():
+            bound = bound | leaving  # hold them where they are across that edge
+            continue
+        # The linear model of a slide holds for short slides only: a
+        # trust region of half a knot span, through ε.
+        if np.max(np.abs(slid - proj["params"]), initial=0.0) > max_slide and eps < 1.0:
+            eps = min(1.0, 4.0 * eps)
+            continue
+        break
+    r = moved_s - y
+    quadratic = 0.5 * c * float(np.sum(qa * np.einsum("ix,ix->i", r, r)) +
+                                np.sum(qb * np.einsum("ix,ix->i", v, r) ** 2))
+    return P_new, moved_s, slid, bound, eps, quadratic
 
 
 def shape_settled(before, after, tolerance, size):

@@ -42,6 +42,7 @@ class SpringFit:
         self.relaxations = 0
         self.history = []  # total energy after each relaxation + projection
         self.distances = distances
+        self.projection = None  # closest points of the current model, once computed
 
     @property
     def model(self):
@@ -52,6 +53,7 @@ class SpringFit:
         if not rep["converged"]:
             raise FitError("the fit did not reach equilibrium (residual %g)" % rep["residual"])
         self.relaxations += 1
+        self.projection = None  # the surface moved
 
     def run(self, max_rounds, tolerance, size, follow=True):
         """Relax, re-project (update_springs), repeat until the data's
@@ -62,7 +64,7 @@ class SpringFit:
             if not follow:
                 return True
             proj = closest_points(self.model, self.points, previous=self.params, threads=self.threads)
-            self.params = proj["params"]
+            self.params, self.projection = proj["params"], proj
             self.sim.update_springs(self.handle, params=self.params)
             energy = self.energy_at(proj["distance"])
             settled = self.distances is not None and shape_settled(self.distances, proj["distance"], tolerance, size)

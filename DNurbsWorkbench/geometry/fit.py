@@ -61,15 +61,16 @@ def fit_surface(points, poles=(7, 7), degree=(2, 2), mode="approximate", **optio
     threads = opts["threads"]
     if mode == "interpolate":
         sim, params = interpolate(sheet, xyz, material, threads)
-        model, energy, springs = sim.model, float(sim.energy()["potential"]), 0.0
+        model, energy, springs, proj = sim.model, float(sim.energy()["potential"]), 0.0, None
         extra = {"c": None, "iterations": 0, "relaxations": 1, "converged": True, "gcv": None}
     else:
         fit, extra = approximate(sheet, xyz, material, opts["c"], opts["max_iterations"], opts["tolerance"],
                                  opts["follow"], threads, {"trace": opts["gcv_trace"], "probes": opts["gcv_probes"],
                                                            "rounds": opts["gcv_rounds"]})
         model, params, energy = fit.model, fit.params, fit.deformation_energy()
-        springs = None
-    proj = closest_points(model, xyz, previous=params, threads=threads)
+        springs, proj = None, fit.projection
+    if proj is None:
+        proj = closest_points(model, xyz, previous=params, threads=threads)
     dist = proj["distance"]
     if springs is None:
         springs = 0.5 * extra["c"] * float(np.sum(dist ** 2))

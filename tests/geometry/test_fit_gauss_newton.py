@@ -1,0 +1,108 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""geometry/_fit_gauss_newton.py: the correspondence step's linear algebra.
+
+References built here with dense numpy: the (n, 3, 3) spring matrices
+Q_i = M_i + ε (I - M_i) from the tangents, and the step's normal equations
+(K ⊗ I₃ + c Σ (B_i ⊗ I₃)ᵀ Q_i (B_i ⊗ I₃)) P = c Σ (B_i ⊗ I₃)ᵀ Q_i y_i
+with the dense collocation matrix. The fast path (per-cell Gram products,
+dense Cholesky or sparse LU) must give the same poles.
+"""
+
+import unittest
+
+import numpy as np
+
+from DNurbsWorkbench.geometry import _fit_samples as samples
+from DNurbsWorkbench.geometry._fit_frame import plane_sheet, thin_plate_material
+from DNurbsWorkbench.geometry._fit_gauss_newton import NormalSystem, apply_projector, normal_projectors
+from DNurbsWorkbench.geometry._fit_relax import scalar_stiffness
+from DNurbsWorkbench.geometry._fit_spatial import closest_points, collocation_matrix
+
+
+def projection_on_a_curved_sheet(n=500, net=(7, 6), seed=3):
+    """Data, K and the closest points of a sheet that is not flat (tangents
+    not along the axes), with some points on its edges and corners."""
+    data = samples.noisy_scan(n, noise=0.3, seed=seed)
+    sheet = plane_sheet(data, net, (3, 3))
+    model = sheet.model.copy()
+    p = model.p.reshape(-1, 4)
+    p[:, 2] += 0.01 * p[:, 0] * p[:, 1] / 10.0  # a saddle: normals vary
+    model.p = p.ravel()
+    K = scalar_stiffness(model, thin_plate_material(sheet.lengths))
+    proj = closest_points(model, data)
+    return data, model, K, proj
+
+
+def dense_projector(proj, bound):
+    """M_i from its definition: I - J (JᵀJ)⁻¹ Jᵀ, J the tangents of the free parameters."""
+    M = []
+    for su, sv, flag in zip(proj["du"], proj["dv"], bound):
+        J = np.column_stack([t for t, fixed in ((su, flag & 1), (sv, flag & 2)) if not fixed] or [np.zeros(3)])
+        M.append(np.eye(3) - J @ np.linalg.pinv(J))
+    return np.array(M)
+
+
+class ProjectorTest(unittest.TestCase):
+    def test_projectors_eliminate_the_free_tangents(self):
+        data, model, K, proj = projection_on_a_curved_sheet()
+        bound = proj["bound"].copy()
+        bound[:40] = np.arange(40) % 4  # every kind: inside, u held, v held, corner
+        alpha, beta, v = normal_projectors(proj, bound)
+        ref = dense_projector(proj, bound)
+        rng = np.random.default_rng(0)
+        r = rng.normal(size=data.shape)
+        np.testing.assert_allclose(apply_projector(alpha, beta, v, r), np.einsum("ixy,iy->ix", ref, r), atol=1e-12)
+        self.assertEqual(set(np.unique(bound[:40])), {0, 1, 2, 3})
+
+
+class NormalSystemTest(unittest.TestCase):
+    def setUp(self):
+        self.data, self.model, self.K, self.proj = projection_on_a_curved_sheet()
+        self.bound = self.proj["bound"].copy()
+        self.bound[:20] = np.arange(20) % 4
+
+    def reference(self, eps, c):
+        """Poles of the step from the dense normal equations."""
+        proj, data = self.proj, self.data
+        M = dense_projector(proj, self.bound)
+        Q = M + eps * (np.eye(3) - M)
+        s = proj["foot"]
+        y = s + np.einsum("ixy,iy->ix", M, data - s)
+        ncp = self.model.ncp
+        B = collocation_matrix(proj["cp"], proj["R"], ncp).toarray()
+        B3 = np.kron(B, np.eye(3))  # row 3 i + x, column 3 a + z
+        Qb = np.zeros((3 * len(data), 3 * len(data)))
+        for i, q in enumerate(Q):
+            Qb[3 * i:3 * i + 3, 3 * i:3 * i + 3] = q
+        H = np.kron(self.K.toarray(), np.eye(3)) + c * B3.T @ Qb @ B3
+        return np.linalg.solve(H, c * B3.T @ Qb @ y.ravel()).reshape(-1, 3)
+
+    def fast(self, eps, c, dense):
+        system = NormalSystem(self.K)
+        system.dense = dense  # both factorizations on the same (small) net
+        if not dense:
+            system._K3_dense = None
+        alpha, beta, v = normal_projectors(self.proj, self.bound)
+        qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
+        s = self.proj["foot"]
+        y = s + apply_projector(alpha, beta, v, self.data - s)
+        layout = system.layout(self.proj["cp"], self.proj["R"])
+        return system.solve(layout, qa, qb, v, apply_projector(qa, qb, v, y), c)
+
+    def test_step_matches_the_dense_normal_equations(self):
+        scale = np.abs(self.data).max()
+        for eps, c in ((0.01, 1e5), (0.3, 10.0), (1.0, 1e3)):
+            ref = self.reference(eps, c)
+            for dense in (True, False):
+                np.testing.assert_allclose(self.fast(eps, c, dense), ref, atol=1e-8 * scale,
+                                           err_msg="eps %g, c %g, dense %s" % (eps, c, dense))
+
+    def test_dense_path_for_small_nets_only(self):
+        self.assertTrue(NormalSystem(self.K).dense)
+        big = plane_sheet(self.data, (30, 30), (3, 3))
+        K = scalar_stiffness(big.model, thin_plate_material(big.lengths))
+        self.assertFalse(NormalSystem(K).dense)  # 2700 unknowns: the sparse LU
+
+
+if __name__ == "__main__":
+    unittest.main()
