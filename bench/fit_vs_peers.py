@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """D-NURBS surface fitting against FreeCAD's own fitting tools, same point sets.
 
-    /usr/bin/python3 bench/fit_vs_peers.py [CASE ...] [--repeat N] [--threads T]
+    /usr/bin/python3 bench/fit_vs_peers.py [CASE ...] [--repeat N] [--rounds R] [--threads T]
 
 Cases: Fig. 3 of the paper (19 points on a hemisphere, 7x7 quadratic net; 19
 points on a convex/concave sheet, 7x7 quadratic; 25 points on a wave, 5x5
@@ -16,7 +16,11 @@ Methods:
   dnurbs_gcv         dn.fit_surface with c chosen by GCV
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash; approxSurface
 prints to stdout), timed inside it around the fitting call only (best of N,
-after a warm-up). Every result is measured here, one way for all: the distance
+after a warm-up). Timings on a shared machine are noisy, so approxSurface and
+D-NURBS are timed in R rounds (default 5), each round running the two back to
+back so that both see the same load: a row's time is the median over rounds,
+and the speed-up is the median of the rounds' ratios (all listed). Every
+result is measured here, one way for all: the distance
 of each data point to the result (nearest point, the compiled projection on the
 exact conversion of the surface, cross-checked against OCCT's distToShape on a
 subsample), and the thin-plate energy ½∫|s_uu|² + 2|s_uv|² + |s_vv|² over the
@@ -211,7 +215,8 @@ def thin_plate_energy(model):
     return 0.5 * float(np.sum(P * (Ks @ P)))
 
 
-def run_one(case_name, method, repeat, threads):
+def run_one(case_name, method, repeat, threads, measured=True):
+    """One (case, method) in a subprocess; measured=False: its time only."""
     with tempfile.TemporaryDirectory() as tmp:
         out_path = os.path.join(tmp, "result.brep")
         cmd = [sys.executable, os.path.abspath(__file__), "--worker", case_name, method, str(repeat), str(threads),
@@ -229,7 +234,9 @@ def run_one(case_name, method, repeat, threads):
                     "refused": "crashed (exit %d): %s" % (proc.returncode, " | ".join(tail))}
         with open(res_path) as f:
             out = json.load(f)
-        if "brep" in out:
+        if "brep" in out and not measured:
+            out.pop("brep")
+        elif "brep" in out:
             import Part
             shape = Part.Shape()
             shape.read(out.pop("brep"))
@@ -244,18 +251,40 @@ def markdown(rows):
         if "refused" in r:
             lines.append("| %s | %s | | | | | | refused: %s |" % (r["case"], r["method"], r["refused"][:90]))
             continue
-        note = ""
+        notes = []
         if r.get("c") is not None:
-            note = "c = %.3g" % r["c"]
+            notes.append("c = %.3g" % r["c"])
             if "gcv" in r:
-                note += ", edf %.1f" % r["gcv"]["edf"]
+                notes.append("edf %.1f" % r["gcv"]["edf"])
+        if len(r.get("times_s", ())) > 1:
+            notes.append("median of %d rounds, %.3g-%.3g s" % (len(r["times_s"]), min(r["times_s"]), max(r["times_s"])))
+        note = ", ".join(notes)
         lines.append("| %s | %s | %dx%d deg %d,%d | %.3g | %.3g | %.4g | %.3f | %s |" % (
             r["case"], r["method"], r["net"][0], r["net"][1], r["degree"][0], r["degree"][1], r["rms"], r["max"],
             r["thin_plate"], r["time_s"], note))
     return "\n".join(lines)
 
 
+TIMED = ("approxSurface", "dnurbs")  # the pair whose speed ratio the issue sets a target for
+
+
+def timing_rounds(rows, case_name, rounds, repeat, threads):
+    """Rounds 2..R of the timed pair for one case, each method back to back;
+    every row gets times_s (all rounds) and time_s (their median)."""
+    import statistics
+    timed = [r for r in rows if r["case"] == case_name and r["method"] in TIMED and "refused" not in r]
+    for r in timed:
+        r["times_s"] = [r["time_s"]]
+    for _ in range(rounds - 1):
+        for r in timed:
+            again = run_one(case_name, r["method"], repeat, threads, measured=False)
+            r["times_s"].append(again.get("time_s", float("nan")))
+    for r in timed:
+        r["time_s"] = statistics.median(r["times_s"])
+
+
 def summary(rows):
+    import statistics
     by = {(r["case"], r["method"]): r for r in rows}
     out = {}
     for case in sorted({r["case"] for r in rows}):
@@ -263,7 +292,9 @@ def summary(rows):
         entry = {}
         if a and d and "refused" not in a and "refused" not in d:
             entry["rms_ratio_dnurbs_to_approxSurface"] = d["rms"] / a["rms"] if a["rms"] > 0 else None
-            entry["speedup_vs_approxSurface"] = a["time_s"] / d["time_s"]
+            ratios = [ta / td for ta, td in zip(a.get("times_s", [a["time_s"]]), d.get("times_s", [d["time_s"]]))]
+            entry["speedup_vs_approxSurface"] = statistics.median(ratios)
+            entry["speedup_rounds"] = ratios
         elif a and "refused" in a:
             entry["approxSurface"] = "refused"
         out[case] = entry
@@ -278,11 +309,13 @@ def main(argv):
             json.dump(out, f)
         return 0
     _setup_paths()
-    repeat, threads, names = 1, 1, []
+    repeat, rounds, threads, names = 1, 5, 1, []
     it = iter(argv)
     for a in it:
         if a == "--repeat":
             repeat = int(next(it))
+        elif a == "--rounds":
+            rounds = max(1, int(next(it)))
         elif a == "--threads":
             threads = int(next(it))
         else:
@@ -299,7 +332,8 @@ def main(argv):
                 continue
             rows.append(run_one(name, method, repeat, threads))
             print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
-    result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "threads": threads,
+        timing_rounds(rows, name, rounds, repeat, threads)
+    result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "rounds": rounds, "threads": threads,
               "machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}}
     os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
     with open(os.path.join(ROOT, "bench", "results", "fit_vs_peers.json"), "w") as f:

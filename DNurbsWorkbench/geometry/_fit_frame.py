@@ -18,14 +18,17 @@ class Sheet:
     """The initial surface and what the fit needs to know about its shape.
 
     model: solver.Surface on [0, 1]²; lengths: (Lu, Lv) its mean side lengths;
-    params: (n, 2) first correspondences of the data, or None (project).
+    params: (n, 2) first correspondences of the data, or None (project);
+    nearest: True when params are the data's nearest points on model (the
+    fit then only polishes them instead of searching the whole surface).
     """
 
-    def __init__(self, model, lengths, params=None, frame=None):
+    def __init__(self, model, lengths, params=None, frame=None, nearest=False):
         self.model = model
         self.lengths = lengths
         self.params = params
         self.frame = frame
+        self.nearest = nearest and params is not None
 
 
 def uniform_knots(count, degree):
@@ -92,8 +95,9 @@ def plane_sheet(xyz, counts, degrees, margin=0.0):
     poles = (corner + size[0] * gu[:, None, None] * e1 + size[1] * gv[None, :, None] * e2)
     model = solver.Surface(poles, np.ones(counts), ku, kv, degrees[0], degrees[1])
     params = np.column_stack([(a - lo[0]) / size[0], (b - lo[1]) / size[1]])
+    # On a flat rectangle holding every projection the projections are the nearest points.
     return Sheet(model, (float(size[0]), float(size[1])), np.clip(params, 0.0, 1.0),
-                 frame=(centre, e1, e2, normal))
+                 frame=(centre, e1, e2, normal), nearest=True)
 
 
 def _rectangle_axes(ab, e1, e2, normal):

@@ -38,67 +38,84 @@ EPS_START, EPS_MIN = 1e-2, 1e-2
 INNER_PASSES = 8
 
 
-def normal_projectors(proj, bound):
-    """M_i = alpha_i I + beta_i v_i v_iᵀ: the springs' directions after
-    eliminating the free parameters, as (alpha (n,), beta (n,), v (n, 3)).
+class Tangents:
+    """What a step needs of the surface at the data's material points, from
+    a projection dict: the unit normal and unit tangents, and the first
+    fundamental form G = JᵀJ (J = [s_u s_v]) with its inverse.
 
-    bound (n,) flags the fixed parameters (1: u, 2: v, 3: both). Inside,
-    M_i = n nᵀ; on an edge only the free parameter's tangent t is eliminated,
-    M_i = I - t tᵀ; at a corner (or where the tangents degenerate) M_i = I.
-    Kept as scalars and one vector per point: the (n, 3, 3) matrices would
-    cost more to build than the products they feed.
-    """
-    su, sv = proj["du"], proj["dv"]
-    n = su.shape[0]
-    alpha, beta, v = np.ones(n), np.zeros(n), np.zeros((n, 3))
-    normal = np.cross(su, sv)
-    length = np.sqrt(np.einsum("ix,ix->i", normal, normal))
-    inside = (bound == 0) & (length > 0)
-    alpha[inside], beta[inside] = 0.0, 1.0
-    v[inside] = normal[inside] / length[inside, None]
-    for flag, tangent in ((1, sv), (2, su)):
-        tl = np.sqrt(np.einsum("ix,ix->i", tangent, tangent))
-        sel = (bound == flag) & (tl > 0)
-        beta[sel] = -1.0
-        v[sel] = tangent[sel] / tl[sel, None]
-    return alpha, beta, v
+    Computed once per step: the inner passes of a step only change which
+    parameters are held (bound) and the poles."""
+
+    def __init__(self, proj):
+        su, sv = proj["du"], proj["dv"]
+        self.uv = proj["params"]
+        self.J = np.stack([su, sv], axis=1)  # (n, 2, 3)
+        self.normal, self.has_normal = _unit(np.cross(su, sv))
+        self.tu, self.has_tu = _unit(su)
+        self.tv, self.has_tv = _unit(sv)
+        g00, g01, g11 = (np.einsum("ix,ix->i", a, b) for a, b in ((su, su), (su, sv), (sv, sv)))
+        det = g00 * g11 - g01 * g01
+        self.invertible = det > 0
+        inv_det = np.where(self.invertible, 1.0, 0.0) / np.where(self.invertible, det, 1.0)
+        self.G_inv = np.stack([np.stack([g11, -g01], axis=1), np.stack([-g01, g00], axis=1)], axis=1) * \
+            inv_det[:, None, None]
+        self.inv_g00 = np.where(g00 > 0, 1.0, 0.0) / np.where(g00 > 0, g00, 1.0)
+        self.inv_g11 = np.where(g11 > 0, 1.0, 0.0) / np.where(g11 > 0, g11, 1.0)
+
+    def projectors(self, bound):
+        """M_i = alpha_i I + beta_i v_i v_iᵀ: the springs' directions after
+        eliminating the free parameters, as (alpha (n,), beta (n,), v (n, 3)).
+
+        bound (n,) flags the fixed parameters (1: u, 2: v, 3: both). Inside,
+        M_i = n nᵀ; on an edge only the free parameter's tangent t is
+        eliminated, M_i = I - t tᵀ; at a corner (or where the tangents
+        degenerate) M_i = I. Kept as scalars and one vector per point: the
+        (n, 3, 3) matrices would cost more to build than the products they feed.
+        """
+        inside = (bound == 0) & self.has_normal
+        v_free = (bound == 1) & self.has_tv  # u held: only s_v is eliminated
+        u_free = (bound == 2) & self.has_tu
+        alpha = np.where(inside, 0.0, 1.0)
+        beta = inside - (v_free | u_free).astype(float)
+        v = np.where(inside[:, None], self.normal, np.where(v_free[:, None], self.tv, self.tu))
+        return alpha, beta, v
+
+    def slide(self, bound, moved, points):
+        """Where the linearized step slides the material points: (flags (n,)
+        of the free parameters it would push outside [0, 1] (1: u, 2: v), the
+        slid parameters u_i + δu_i (n, 2) clipped to the domain).
+
+        δu_i minimizes |s_i + J δu_i - d_i|² over the free parameters, with s_i
+        the material point moved by the step. Eliminating δu_i assumes the
+        material point may slide anywhere; near an edge of the sheet it may
+        not, so such a parameter is held for the step (an active set, like the
+        bounds of the Newton projection). moved: (n, 3).
+        """
+        g = np.einsum("ikx,ix->ik", self.J, moved - points)
+        both = -np.einsum("ikl,il->ik", self.G_inv, g)
+        delta = np.zeros_like(g)
+        inside = bound == 0
+        delta[inside] = both[inside]
+        delta[:, 1] = np.where(bound == 1, -g[:, 1] * self.inv_g11, delta[:, 1])
+        delta[:, 0] = np.where(bound == 2, -g[:, 0] * self.inv_g00, delta[:, 0])
+        new = self.uv + delta
+        out = np.zeros(len(new), dtype=int)
+        for d, flag in ((0, 1), (1, 2)):
+            leaving = ((bound & flag) == 0) & ((new[:, d] < 0.0) | (new[:, d] > 1.0))
+            out |= np.where(leaving, flag, 0)
+        return out, np.clip(new, 0.0, 1.0)
+
+
+def _unit(x):
+    """(x / |x| with zero rows kept zero (n, 3), |x| > 0 (n,))."""
+    length = np.sqrt(np.einsum("ix,ix->i", x, x))
+    ok = length > 0
+    return x / np.where(ok, length, 1.0)[:, None], ok
 
 
 def apply_projector(alpha, beta, v, r):
     """(alpha I + beta v vᵀ) r for each point: (n, 3)."""
     return alpha[:, None] * r + (beta * np.einsum("ix,ix->i", v, r))[:, None] * v
-
-
-def predicted_slide(proj, bound, moved, points):
-    """Where the linearized step slides the material points: (flags (n,) of
-    the free parameters it would push outside [0, 1] (1: u, 2: v), the slid
-    parameters u_i + δu_i (n, 2) clipped to the domain).
-
-    Eliminating δu_i assumes the material point may slide anywhere; near an
-    edge of the sheet it may not, so such a parameter is held for the step
-    (an active set, like the bounds of the Newton projection).
-    moved: s at the old parameters with the step's poles (n, 3).
-    """
-    r = moved - points
-    su, sv, uv = proj["du"], proj["dv"], proj["params"]
-    g = np.column_stack([np.einsum("ix,ix->i", su, r), np.einsum("ix,ix->i", sv, r)])
-    G = np.stack([np.einsum("ix,ix->i", su, su), np.einsum("ix,ix->i", su, sv),
-                  np.einsum("ix,ix->i", sv, sv)], axis=1)
-    delta = np.zeros_like(g)
-    det = G[:, 0] * G[:, 2] - G[:, 1] ** 2
-    ok = (bound == 0) & (det > 0)
-    delta[ok, 0] = -(G[ok, 2] * g[ok, 0] - G[ok, 1] * g[ok, 1]) / det[ok]
-    delta[ok, 1] = -(G[ok, 0] * g[ok, 1] - G[ok, 1] * g[ok, 0]) / det[ok]
-    only_v = (bound == 1) & (G[:, 2] > 0)
-    delta[only_v, 1] = -g[only_v, 1] / G[only_v, 2]
-    only_u = (bound == 2) & (G[:, 0] > 0)
-    delta[only_u, 0] = -g[only_u, 0] / G[only_u, 0]
-    new = uv + delta
-    out = np.zeros(len(uv), dtype=int)
-    for d, flag in ((0, 1), (1, 2)):
-        leaving = ((bound & flag) == 0) & ((new[:, d] < 0.0) | (new[:, d] > 1.0))
-        out |= np.where(leaving, flag, 0)
-    return out, np.clip(new, 0.0, 1.0)
 
 
 class NormalSystem:
@@ -227,7 +244,7 @@ def energy(K, P, distances, c):
     return 0.5 * float(np.sum(P * (K @ P))) + 0.5 * c * float(np.sum(distances ** 2))
 
 
-def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, threads=1):
+def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, threads=1, nearest=False):
     """Levenberg-Marquardt / Gauss-Newton on E from (model, params).
 
     Above its floor, ε follows the gain ratio ρ = (actual decrease) /
@@ -235,13 +252,16 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     Nielsen and Tingleff, "Methods for non-linear least squares problems",
     2004), and grows while a slide would exceed half a knot span.
     Stops when the data's distances to the surface settle (`shape_settled`)
-    or E falls by less than tolerance x E. Returns (model, projection dict, iterations, converged,
-    energy history).
+    or E falls by less than tolerance x E. nearest: params are already the
+    data's nearest points on model (only polished by Newton; otherwise the
+    whole surface is searched from them). Returns (model, projection dict,
+    iterations, converged, energy history).
     """
     system = NormalSystem(K)
     model = model.copy()
     P = model.poles.reshape(-1, 3)
-    proj = closest_points(model, points, previous=params, threads=threads)
+    proj = project_from(model, points, params, threads=threads) if nearest else \
+        closest_points(model, points, previous=params, threads=threads)
     E = energy(K, P, proj["distance"], c)
     history = [E]
     eps, nu, converged, it = EPS_START, 2.0, False, 0
@@ -294,15 +314,15 @@ def _step(system, proj, bound, points, eps, c, max_slide):
     # The correspondences are fixed during the step: group and collocate once.
     layout = system.layout(proj["cp"], proj["R"])
     B = collocation_matrix(proj["cp"], proj["R"], system.ndof // 3)
-    s = proj["foot"]
+    s, tangents = proj["foot"], Tangents(proj)
     for _ in range(INNER_PASSES):
-        alpha, beta, v = normal_projectors(proj, bound)
+        alpha, beta, v = tangents.projectors(bound)
         # Q = M + ε (I - M) = qa I + qb v vᵀ;  y = s + M (d - s)
         qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
         y = s + apply_projector(alpha, beta, v, points - s)
         P_new = system.solve(layout, qa, qb, v, apply_projector(qa, qb, v, y), c)
         moved_s = B @ P_new
-        leaving, slid = predicted_slide(proj, bound, moved_s, points)
+        leaving, slid = tangents.slide(bound, moved_s, points)
         if leaving.any():
             bound = bound | leaving  # hold them where they are across that edge
             continue

@@ -93,6 +93,7 @@ def approximate(sheet, points, material, c, max_iterations, tolerance, follow, t
     """
     params = sheet.params if sheet.params is not None else \
         closest_points(sheet.model, points, threads=threads)["params"]
+    nearest = sheet.nearest or sheet.params is None
     K = scalar_stiffness(sheet.model, material)
     model, gcv, steps, converged = sheet.model, None, 0, True
     start_distances = None
@@ -107,8 +108,10 @@ def approximate(sheet, points, material, c, max_iterations, tolerance, follow, t
             loose = gcv is not None and not settled and rounds < gcv_options.get("rounds", 6)
             model, proj, its, converged, _ = gauss_newton(model, params, points, K, c, max_iterations,
                                                           max(tolerance, 1e-4) if loose else tolerance,
-                                                          size, threads)
-            params, steps, start_distances = proj["params"], steps + its, proj["distance"]
+                                                          size, threads, nearest)
+            # Later rounds search the whole surface again from these params, as the first would
+            # without nearest points.
+            params, steps, start_distances, nearest = proj["params"], steps + its, proj["distance"], False
             if gcv is None or settled or rounds >= gcv_options.get("rounds", 6):
                 break
             # The correspondences depend on c and the best c on them: alternate until c settles.

@@ -153,6 +153,7 @@ def _sheet(xyz, counts, degrees, opts):
         sheet = Sheet(sheet.model, sheet.lengths, params, sheet.frame)
     elif opts["initial"] is not None:
         sheet.params = closest_points(sheet.model, xyz, threads=opts["threads"])["params"]
+        sheet.nearest = True
     return sheet
 
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from DNurbsWorkbench.geometry import _fit_samples as samples
 from DNurbsWorkbench.geometry._fit_frame import plane_sheet, thin_plate_material
-from DNurbsWorkbench.geometry._fit_gauss_newton import NormalSystem, apply_projector, normal_projectors
+from DNurbsWorkbench.geometry._fit_gauss_newton import NormalSystem, Tangents, apply_projector
 from DNurbsWorkbench.geometry._fit_relax import scalar_stiffness
 from DNurbsWorkbench.geometry._fit_spatial import closest_points, collocation_matrix
 
@@ -47,12 +47,31 @@ class ProjectorTest(unittest.TestCase):
         data, model, K, proj = projection_on_a_curved_sheet()
         bound = proj["bound"].copy()
         bound[:40] = np.arange(40) % 4  # every kind: inside, u held, v held, corner
-        alpha, beta, v = normal_projectors(proj, bound)
+        alpha, beta, v = Tangents(proj).projectors(bound)
         ref = dense_projector(proj, bound)
         rng = np.random.default_rng(0)
         r = rng.normal(size=data.shape)
         np.testing.assert_allclose(apply_projector(alpha, beta, v, r), np.einsum("ixy,iy->ix", ref, r), atol=1e-12)
         self.assertEqual(set(np.unique(bound[:40])), {0, 1, 2, 3})
+
+    def test_slide_minimizes_over_the_free_parameters(self):
+        data, model, K, proj = projection_on_a_curved_sheet()
+        bound = proj["bound"].copy()
+        bound[:40] = np.arange(40) % 4
+        rng = np.random.default_rng(1)
+        moved = proj["foot"] + rng.normal(scale=3.0, size=data.shape)  # the step moved the material points
+        leaving, slid = Tangents(proj).slide(bound, moved, data)
+        for i in range(len(data)):
+            free = [d for d, flag in ((0, 1), (1, 2)) if not bound[i] & flag]
+            delta = np.zeros(2)
+            if free:
+                J = np.column_stack([(proj["du"], proj["dv"])[d][i] for d in free])
+                delta[free] = np.linalg.lstsq(J, data[i] - moved[i], rcond=None)[0]
+            new = proj["params"][i] + delta
+            np.testing.assert_allclose(slid[i], np.clip(new, 0.0, 1.0), atol=1e-12)
+            out = sum(flag for d, flag in ((0, 1), (1, 2)) if d in free and not 0.0 <= new[d] <= 1.0)
+            self.assertEqual(leaving[i], out, i)
+        self.assertTrue(leaving.any())  # edges and corners were exercised
 
 
 class NormalSystemTest(unittest.TestCase):
@@ -82,7 +101,7 @@ class NormalSystemTest(unittest.TestCase):
         system.dense = dense  # both factorizations on the same (small) net
         if not dense:
             system._K3_dense = None
-        alpha, beta, v = normal_projectors(self.proj, self.bound)
+        alpha, beta, v = Tangents(self.proj).projectors(self.bound)
         qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
         s = self.proj["foot"]
         y = s + apply_projector(alpha, beta, v, self.data - s)
