@@ -30,7 +30,7 @@ equilibrium with nearest-point springs (`approximate` in `_fit_relax`).
 import numpy as np
 
 from ._fit_input import FitError
-from ._fit_spatial import closest_points, collocation_matrix, project_from
+from ._fit_spatial import cell_sums, closest_points, collocation_matrix, project_from
 
 # ε never falls below EPS_MIN: a proximal term that keeps each slide modest
 # (pure Gauss-Newton slides far along an ill-conditioned valley near free edges).
@@ -123,16 +123,17 @@ class NormalSystem:
 
     Minimizes ½ Σ_x P_xᵀ K P_x + ½ c Σ (B_i P - y_i)ᵀ Q_i (B_i P - y_i) with
     Q_i = a_i I + b_i v_i v_iᵀ (springs of stiffness c across, ε c along
-    the surface: see `spring_weights`). Unknowns: dof 3 a + x.
+    the surface: see `_step`). Unknowns: dof 3 a + x.
 
-    Nets up to DENSE_LIMIT unknowns are solved by a dense Cholesky
-    factorization: a 10x10 bicubic net couples every pole with 49 others
-    in 3 coordinates, so its 300 x 300 matrix is half full and LAPACK beats
-    a sparse LU on it. Larger nets use a sparse LU.
+    The per-cell sums Σ (R_i R_iᵀ) ⊗ Q_i are compiled (`cell_sums`, one pass
+    over the data; in numpy they took most of a step). Nets up to
+    DENSE_LIMIT unknowns are then solved by a dense Cholesky factorization:
+    a 10x10 bicubic net couples every pole with 49 others in 3 coordinates,
+    so its 300 x 300 matrix is half full and LAPACK beats a sparse LU on it.
+    Larger nets use a sparse LU.
     """
 
     DENSE_LIMIT = 1500
-    _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
     def __init__(self, K):
         import scipy.sparse as sp
@@ -141,17 +142,13 @@ class NormalSystem:
         self.dense = self.ndof <= self.DENSE_LIMIT
         self._K3_dense = self.K3.toarray() if self.dense else None
 
-    def layout(self, cp, R):
-        """The points grouped by cell for collocation rows (cp, R) (n, nloc):
-        computed once per set of correspondences, reused by every `solve`."""
-        return CellLayout(cp, R)
-
-    def solve(self, layout, a, b, v, Qy, c):
+    def solve(self, cp, R, a, b, v, Qy, c):
         """Poles (ncp, 3) minimizing the step's quadratic model.
 
-        a, b (n,), v (n, 3): Q_i = a_i I + b_i v_i v_iᵀ; Qy (n, 3): Q_i y_i."""
-        blocks, rhs = self._cell_blocks(layout, a, b, v, Qy)
-        dofs = layout.dofs
+        cp, R (n, nloc): collocation rows; a, b (n,), v (n, 3):
+        Q_i = a_i I + b_i v_i v_iᵀ; Qy (n, 3): Q_i y_i."""
+        cells, blocks, rhs = cell_sums(cp, R, a, b, v, Qy, self.ndof // 3)
+        dofs = (3 * cells[:, :, None] + np.arange(3)).reshape(len(cells), -1)
         n = self.ndof
         rhs = c * np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
         flat = (dofs[:, :, None] * n + dofs[:, None, :]).ravel()
@@ -179,64 +176,6 @@ class NormalSystem:
             return sla.splu(H.tocsc()).solve(rhs)
         except RuntimeError:
             raise FitError("points: the data do not hold the surface in place (singular fitting system)") from None
-
-    def _cell_blocks(self, layout, a, b, v, Qy):
-        """Per knot-span cell: Σ_i (R_i R_iᵀ) ⊗ Q_i (ncell, 3 nloc, 3 nloc) and
-        Σ_i R_i ⊗ Q_i y_i (ncell, 3 nloc).
-
-        Q_i's entries (x, z) are a_i δ_xz + b_i v_x v_z: six weighted Gram
-        matrices of the cells' basis values, each one batched matrix product."""
-        ncell, nloc = layout.ncell, layout.nloc
-        blocks = np.empty((ncell, nloc, 3, nloc, 3))
-        for x, z in self._PAIRS:
-            w = b * v[:, x] * v[:, z]
-            if x == z:
-                w = w + a
-            G = layout.gram(w)
-            blocks[:, :, x, :, z] = G
-            blocks[:, :, z, :, x] = G
-        rhs = layout.Rt @ layout.pad(Qy)  # (ncell, nloc, 3)
-        return blocks.reshape(ncell, 3 * nloc, 3 * nloc), rhs.reshape(ncell, 3 * nloc)
-
-
-class CellLayout:
-    """Data points padded per knot-span cell to one length, so that sums
-    over a cell's points are batched matrix products.
-
-    Rp (ncell, width, nloc): basis values, zero in padding slots; Rt its
-    transpose; dofs (ncell, 3 nloc): the cells' unknowns.
-    """
-
-    def __init__(self, cp, R):
-        self.nloc = cp.shape[1]
-        cell_cp, first, counts = _cells(cp)
-        order = np.argsort(first, kind="stable")
-        starts = np.r_[0, np.cumsum(counts)[:-1]]
-        slot = np.empty(len(order), dtype=np.int64)
-        slot[order] = np.arange(len(order)) - np.repeat(starts, counts)
-        self.ncell, self.width = len(counts), int(counts.max())
-        self._index = (first, slot)
-        self.Rp = self.pad(R)
-        self.Rt = self.Rp.transpose(0, 2, 1)
-        self.dofs = (3 * cell_cp[:, :, None] + np.arange(3)).reshape(self.ncell, 3 * self.nloc)
-
-    def pad(self, values):
-        """(n, ...) per point -> (ncell, width, ...) per cell slot, zero-padded."""
-        out = np.zeros((self.ncell, self.width) + values.shape[1:])
-        out[self._index] = values
-        return out
-
-    def gram(self, w):
-        """Σ_i w_i R_i R_iᵀ per cell: (ncell, nloc, nloc)."""
-        return self.Rt @ (self.Rp * self.pad(w)[:, :, None])
-
-
-def _cells(cp):
-    """(control points of each cell (ncell, nloc), cell of each point (n,), points per cell)."""
-    keys, first, counts = np.unique(cp[:, 0], return_inverse=True, return_counts=True)
-    rows = np.zeros(len(keys), dtype=np.int64)
-    rows[first] = np.arange(len(first))  # any point of the cell names its control points
-    return cp[rows], first, counts
 
 
 def energy(K, P, distances, c):
@@ -311,8 +250,7 @@ def _step(system, proj, bound, points, eps, c, max_slide):
     Points that would slide off an edge are held across it and the step is
     solved again; so is a step whose slides leave the trust region (ε grows).
     """
-    # The correspondences are fixed during the step: group and collocate once.
-    layout = system.layout(proj["cp"], proj["R"])
+    # The correspondences are fixed during the step: collocate once.
     B = collocation_matrix(proj["cp"], proj["R"], system.ndof // 3)
     s, tangents = proj["foot"], Tangents(proj)
     for _ in range(INNER_PASSES):
@@ -320,7 +258,7 @@ def _step(system, proj, bound, points, eps, c, max_slide):
         # Q = M + ε (I - M) = qa I + qb v vᵀ;  y = s + M (d - s)
         qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
         y = s + apply_projector(alpha, beta, v, points - s)
-        P_new = system.solve(layout, qa, qb, v, apply_projector(qa, qb, v, y), c)
+        P_new = system.solve(proj["cp"], proj["R"], qa, qb, v, apply_projector(qa, qb, v, y), c)
         moved_s = B @ P_new
         leaving, slid = tangents.slide(bound, moved_s, points)
         if leaving.any():

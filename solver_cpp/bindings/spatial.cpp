@@ -107,4 +107,15 @@ void register_spatial(py::module_& m) {
         }
         return py::make_tuple(points, cp, R);
     }, py::arg("model"), py::arg("params"), "(points (n, 3), cp (n, nloc), R (n, nloc)) at params (n, 2)");
+    m.def("cell_sums", [](const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Eigen::VectorXd& a,
+                          const Eigen::VectorXd& b, const RowMatrix3& v, const RowMatrix3& Qy, int ncp) {
+        CellSums r;
+        {
+            py::gil_scoped_release release;
+            r = cell_sums(cp, R, a, b, v, Qy, ncp);
+        }
+        return py::make_tuple(r.cp, r.blocks, r.rhs);
+    }, py::arg("cp"), py::arg("R"), py::arg("a"), py::arg("b"), py::arg("v"), py::arg("Qy"), py::arg("ncp"),
+       "per-cell sums of the fit's Gauss-Newton step: (cp (ncell, nloc), blocks (ncell, (3 nloc)^2) = "
+       "Σ (R Rᵀ) ⊗ (a I + b v vᵀ), rhs (ncell, 3 nloc) = Σ R ⊗ Qy); unknowns 3 l + x");
 }

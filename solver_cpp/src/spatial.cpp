@@ -9,6 +9,7 @@
 #include <cmath>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "dnurbs/errors.hpp"
 
@@ -405,4 +406,138 @@ void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points
     }
 }
 
+
+namespace {
+
+// Q's six distinct entries (x <= z), in the order of kPairX/kPairZ.
+constexpr int kPairX[6] = {0, 0, 0, 1, 1, 2};
+constexpr int kPairZ[6] = {0, 1, 2, 1, 2, 2};
+
+// Running sums of one cell: for each pair of local control points a <= b
+// the six weighted products Σ R_a R_b Q_xz (stored [a][b][k], k the pair of
+// coordinates, so that a point's update is one contiguous sweep), and the
+// right-hand side Σ R_a Qy_x (nloc x 3).
+struct CellAccumulator {
+    std::vector<double> gram, rhs;
+    explicit CellAccumulator(int nloc) : gram(size_t(6) * nloc * nloc, 0.0), rhs(size_t(3) * nloc, 0.0) {}
+};
+
+// Adds one point. NLOC > 0 fixes the row length at compile time (the common
+// nets) so that the sweeps unroll; 0 reads it from nloc. The sums do not
+// alias the point's values (__restrict lets the compiler vectorize: 6x
+// faster than the plain loop on a 20,000-point bicubic fit).
+template <int NLOC>
+void accumulate(CellAccumulator& acc, const double* __restrict R, int nloc, const double* __restrict q,
+                const double* __restrict qy) {
+    const int L = NLOC > 0 ? NLOC : nloc;
+    double* __restrict g = acc.gram.data();
+    double* __restrict r = acc.rhs.data();
+    for (int a = 0; a < L; ++a) {
+        const double ra = R[a];
+        double* ga = g + size_t(6) * (size_t(a) * L + a);
+        for (int b = a; b < L; ++b, ga += 6) {
+            const double rab = ra * R[b];
+            for (int k = 0; k < 6; ++k) ga[k] += rab * q[k];
+        }
+        for (int x = 0; x < 3; ++x) r[3 * a + x] += ra * qy[x];
+    }
+}
+
+using Accumulate = void (*)(CellAccumulator&, const double*, int, const double*, const double*);
+
+Accumulate accumulator_for(int nloc) {
+    switch (nloc) {
+        case 9: return accumulate<9>;    // biquadratic
+        case 12: return accumulate<12>;  // quadratic x cubic
+        case 16: return accumulate<16>;  // bicubic
+        case 25: return accumulate<25>;  // biquartic
+        default: return accumulate<0>;
+    }
+}
+
+// The data points grouped by knot-span cell. A cell is named by the first
+// control point of its points' collocation rows (any of its points names
+// its control points). Cells in order of first appearance; the points of
+// cell c are order[start[c] .. start[c + 1]).
+struct CellGroups {
+    std::vector<int> first_point, start, order;
+};
+
+CellGroups group_by_cell(const Eigen::MatrixXi& cp, int ncp) {
+    const int n = int(cp.rows());
+    std::vector<int> slot(static_cast<size_t>(ncp), -1), cell(static_cast<size_t>(n));
+    CellGroups g;
+    std::vector<int> count;
+    for (int i = 0; i < n; ++i) {
+        const int key = cp(i, 0);
+        require(key >= 0 && key < ncp, "cell sums: control point index out of range");
+        if (slot[size_t(key)] < 0) {
+            slot[size_t(key)] = int(g.first_point.size());
+            g.first_point.push_back(i);
+            count.push_back(0);
+        }
+        cell[size_t(i)] = slot[size_t(key)];
+        ++count[size_t(cell[size_t(i)])];
+    }
+    // Counting sort of the points by cell.
+    g.start.assign(count.size() + 1, 0);
+    for (size_t c = 0; c < count.size(); ++c) g.start[c + 1] = g.start[c] + count[c];
+    std::vector<int> next(g.start.begin(), g.start.end() - 1);
+    g.order.resize(size_t(n));
+    for (int i = 0; i < n; ++i) g.order[size_t(next[size_t(cell[size_t(i)])]++)] = i;
+    return g;
+}
+
+// A cell's sums as its (3 nloc)² block (row-major, unknowns 3 l + x) and 3 nloc right-hand side.
+void write_cell(const CellAccumulator& acc, int nloc, double* block, double* rhs) {
+    const int m = 3 * nloc;
+    for (int p = 0; p < nloc; ++p)
+        for (int q = p; q < nloc; ++q)
+            for (int k = 0; k < 6; ++k) {
+                const double g = acc.gram[size_t(6) * (size_t(p) * nloc + q) + k];
+                const int x = kPairX[k], z = kPairZ[k];
+                // Symmetric twice over: (p, x; q, z) = (q, z; p, x), and Q's x <-> z.
+                block[size_t(3 * p + x) * m + 3 * q + z] = g;
+                block[size_t(3 * q + z) * m + 3 * p + x] = g;
+                block[size_t(3 * p + z) * m + 3 * q + x] = g;
+                block[size_t(3 * q + x) * m + 3 * p + z] = g;
+            }
+    for (int j = 0; j < m; ++j) rhs[j] = acc.rhs[size_t(j)];
+}
+
+}  // namespace
+
+CellSums cell_sums(const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Eigen::VectorXd& a,
+                   const Eigen::VectorXd& b, const RowMatrix3& v, const RowMatrix3& Qy, int ncp) {
+    const Eigen::Index n = cp.rows();
+    const int nloc = int(cp.cols());
+    require(R.rows() == n && R.cols() == nloc, "cell sums: R must have the shape of cp");
+    require(a.size() == n && b.size() == n && v.rows() == n && Qy.rows() == n,
+            "cell sums: one a, b, v and Qy per point");
+    require(nloc >= 1 && ncp >= 1, "cell sums: empty collocation rows");
+    const CellGroups groups = group_by_cell(cp, ncp);
+    const int nc = int(groups.first_point.size()), m = 3 * nloc;
+    CellSums out;
+    out.cp.resize(nc, nloc);
+    out.blocks.resize(nc, Eigen::Index(m) * m);
+    out.rhs.resize(nc, m);
+    const Accumulate add = accumulator_for(nloc);
+    std::vector<double> row(static_cast<size_t>(nloc));
+    for (int c = 0; c < nc; ++c) {
+        // One cell at a time: its sums stay in the L1 cache while its points are added.
+        CellAccumulator acc(nloc);
+        for (int j = groups.start[size_t(c)]; j < groups.start[size_t(c) + 1]; ++j) {
+            const int i = groups.order[size_t(j)];
+            const double q[6] = {a[i] + b[i] * v(i, 0) * v(i, 0), b[i] * v(i, 0) * v(i, 1),
+                                 b[i] * v(i, 0) * v(i, 2),        a[i] + b[i] * v(i, 1) * v(i, 1),
+                                 b[i] * v(i, 1) * v(i, 2),        a[i] + b[i] * v(i, 2) * v(i, 2)};
+            const double qy[3] = {Qy(i, 0), Qy(i, 1), Qy(i, 2)};
+            for (int l = 0; l < nloc; ++l) row[size_t(l)] = R(i, l);
+            add(acc, row.data(), nloc, q, qy);
+        }
+        out.cp.row(c) = cp.row(groups.first_point[size_t(c)]);
+        write_cell(acc, nloc, &out.blocks(c, 0), &out.rhs(c, 0));
+    }
+    return out;
+}
 }  // namespace dnurbs

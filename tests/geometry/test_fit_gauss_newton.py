@@ -19,11 +19,11 @@ from DNurbsWorkbench.geometry._fit_relax import scalar_stiffness
 from DNurbsWorkbench.geometry._fit_spatial import closest_points, collocation_matrix
 
 
-def projection_on_a_curved_sheet(n=500, net=(7, 6), seed=3):
+def projection_on_a_curved_sheet(n=500, net=(7, 6), degree=(3, 3), seed=3):
     """Data, K and the closest points of a sheet that is not flat (tangents
     not along the axes), with some points on its edges and corners."""
     data = samples.noisy_scan(n, noise=0.3, seed=seed)
-    sheet = plane_sheet(data, net, (3, 3))
+    sheet = plane_sheet(data, net, degree)
     model = sheet.model.copy()
     p = model.p.reshape(-1, 4)
     p[:, 2] += 0.01 * p[:, 0] * p[:, 1] / 10.0  # a saddle: normals vary
@@ -75,8 +75,10 @@ class ProjectorTest(unittest.TestCase):
 
 
 class NormalSystemTest(unittest.TestCase):
+    degree = (3, 3)  # 16 basis values per point: the compiled sums' unrolled path
+
     def setUp(self):
-        self.data, self.model, self.K, self.proj = projection_on_a_curved_sheet()
+        self.data, self.model, self.K, self.proj = projection_on_a_curved_sheet(degree=self.degree)
         self.bound = self.proj["bound"].copy()
         self.bound[:20] = np.arange(20) % 4
 
@@ -105,8 +107,7 @@ class NormalSystemTest(unittest.TestCase):
         qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
         s = self.proj["foot"]
         y = s + apply_projector(alpha, beta, v, self.data - s)
-        layout = system.layout(self.proj["cp"], self.proj["R"])
-        return system.solve(layout, qa, qb, v, apply_projector(qa, qb, v, y), c)
+        return system.solve(self.proj["cp"], self.proj["R"], qa, qb, v, apply_projector(qa, qb, v, y), c)
 
     def test_step_matches_the_dense_normal_equations(self):
         scale = np.abs(self.data).max()
@@ -121,6 +122,11 @@ class NormalSystemTest(unittest.TestCase):
         big = plane_sheet(self.data, (30, 30), (3, 3))
         K = scalar_stiffness(big.model, thin_plate_material(big.lengths))
         self.assertFalse(NormalSystem(K).dense)  # 2700 unknowns: the sparse LU
+
+
+
+class NormalSystemOtherDegreesTest(NormalSystemTest):
+    degree = (1, 2)  # 6 basis values per point: the compiled sums' general path
 
 
 if __name__ == "__main__":

@@ -69,4 +69,20 @@ SurfaceProjection closest_points(const Model& m, const RowMatrix3& points, const
 void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points, Eigen::MatrixXi& cp,
                     Eigen::MatrixXd& R);
 
+// Per-cell sums of the spring fit's Gauss-Newton step (geometry/_fit_gauss_newton.py):
+// for the data points of each knot-span cell (points sharing the control
+// points of their collocation rows),
+//   blocks = Σ_i (R_i R_iᵀ) ⊗ Q_i,   rhs = Σ_i R_i ⊗ Qy_i,   Q_i = a_i I₃ + b_i v_i v_iᵀ,
+// with unknowns ordered 3 l + x (l the local control point, x the coordinate).
+struct CellSums {
+    Eigen::MatrixXi cp;  // (ncell, nloc) control points of each cell
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> blocks;  // (ncell, (3 nloc)²)
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rhs;     // (ncell, 3 nloc)
+};
+
+// cp, R (n, nloc): collocation rows (SurfaceProjection::cp, R); a, b (n);
+// v, Qy (n, 3); ncp: number of control points (cp's values lie in [0, ncp)).
+CellSums cell_sums(const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Eigen::VectorXd& a,
+                   const Eigen::VectorXd& b, const RowMatrix3& v, const RowMatrix3& Qy, int ncp);
+
 }  // namespace dnurbs
