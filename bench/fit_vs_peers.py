@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """D-NURBS surface fitting against FreeCAD's own fitting tools, same point sets.
 
-    /usr/bin/python3 bench/fit_vs_peers.py [CASE ...] [--repeat N] [--rounds R] [--threads T]
+    /usr/bin/python3 bench/fit_vs_peers.py [CASE ...] [--repeat N] [--rounds R] [--threads T] [--cpus 0,1]
 
 Cases: Fig. 3 of the paper (19 points on a hemisphere, 7x7 quadratic net; 19
 points on a convex/concave sheet, 7x7 quadratic; 25 points on a wave, 5x5
@@ -19,13 +19,16 @@ prints to stdout), timed inside it around the fitting call only (best of N,
 after a warm-up). Timings on a shared machine are noisy, so approxSurface and
 D-NURBS are timed in R rounds (default 5), each round running the two back to
 back so that both see the same load: a row's time is the median over rounds,
-and the speed-up is the median of the rounds' ratios (all listed). Every
+and the speed-up is the median of the rounds' ratios (all listed).
+approxSurface runs part of its work on several threads; --threads T gives
+D-NURBS T OpenMP threads (default 1), and --cpus pins every worker to the
+listed CPUs (e.g. --cpus 0: both methods on one core). Every
 result is measured here, one way for all: the distance
 of each data point to the result (nearest point, the compiled projection on the
 exact conversion of the surface, cross-checked against OCCT's distToShape on a
 subsample), and the thin-plate energy ½∫|s_uu|² + 2|s_uv|² + |s_vv|² over the
 surface reparametrized to [0, 1]² (dn.solver.matrices with frozen weights).
-Prints the JSON and writes bench/results/fit_vs_peers.{json,md}.
+Prints the JSON and writes bench/results/fit_vs_peers[_threadsT][_cpusL].{json,md}.
 """
 
 import json
@@ -122,6 +125,9 @@ def _warm_up(method, threads):
 
 
 def worker(case_name, method, repeat, threads, out_path):
+    cpus = os.environ.get("DNURBS_BENCH_CPUS")
+    if cpus:  # before any library starts its threads
+        os.sched_setaffinity(0, {int(c) for c in cpus.split(",")})
     _setup_paths()
     points, poles, degree, grid = cases()[case_name]
     _warm_up(method, threads)
@@ -309,13 +315,16 @@ def main(argv):
             json.dump(out, f)
         return 0
     _setup_paths()
-    repeat, rounds, threads, names = 1, 5, 1, []
+    repeat, rounds, threads, names, cpus = 1, 5, 1, [], None
     it = iter(argv)
     for a in it:
         if a == "--repeat":
             repeat = int(next(it))
         elif a == "--rounds":
             rounds = max(1, int(next(it)))
+        elif a == "--cpus":
+            cpus = next(it)
+            os.environ["DNURBS_BENCH_CPUS"] = cpus  # inherited by the workers
         elif a == "--threads":
             threads = int(next(it))
         else:
@@ -334,11 +343,15 @@ def main(argv):
             print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
         timing_rounds(rows, name, rounds, repeat, threads)
     result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "rounds": rounds, "threads": threads,
+              "cpus": cpus or "all",
               "machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}}
     os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
-    with open(os.path.join(ROOT, "bench", "results", "fit_vs_peers.json"), "w") as f:
+    # Other configurations than the default get their own files, so that runs can be compared.
+    stem = "fit_vs_peers" + ("" if threads == 1 else "_threads%d" % threads) + \
+        ("" if not cpus else "_cpus" + cpus.replace(",", "-"))
+    with open(os.path.join(ROOT, "bench", "results", stem + ".json"), "w") as f:
         json.dump(result, f, indent=1)
-    with open(os.path.join(ROOT, "bench", "results", "fit_vs_peers.md"), "w") as f:
+    with open(os.path.join(ROOT, "bench", "results", stem + ".md"), "w") as f:
         f.write(markdown(rows) + "\n\n```\n" + json.dumps(result["summary"], indent=1) + "\n```\n")
     print(json.dumps(result))
     return 0

@@ -47,20 +47,17 @@ class Tangents:
     parameters are held (bound) and the poles."""
 
     def __init__(self, proj):
-        su, sv = proj["du"], proj["dv"]
+        self.su, self.sv = su, sv = proj["du"], proj["dv"]
         self.uv = proj["params"]
-        self.J = np.stack([su, sv], axis=1)  # (n, 2, 3)
         self.normal, self.has_normal = _unit(np.cross(su, sv))
         self.tu, self.has_tu = _unit(su)
         self.tv, self.has_tv = _unit(sv)
         g00, g01, g11 = (np.einsum("ix,ix->i", a, b) for a, b in ((su, su), (su, sv), (sv, sv)))
         det = g00 * g11 - g01 * g01
-        self.invertible = det > 0
-        inv_det = np.where(self.invertible, 1.0, 0.0) / np.where(self.invertible, det, 1.0)
-        self.G_inv = np.stack([np.stack([g11, -g01], axis=1), np.stack([-g01, g00], axis=1)], axis=1) * \
-            inv_det[:, None, None]
-        self.inv_g00 = np.where(g00 > 0, 1.0, 0.0) / np.where(g00 > 0, g00, 1.0)
-        self.inv_g11 = np.where(g11 > 0, 1.0, 0.0) / np.where(g11 > 0, g11, 1.0)
+        # G⁻¹ = [[g11, -g01], [-g01, g00]] / det where G is invertible, else 0.
+        scale = _safe_inverse(det)
+        self.G_inv = (g11 * scale, -g01 * scale, g00 * scale)
+        self.inv_g00, self.inv_g11 = _safe_inverse(g00), _safe_inverse(g11)
 
     def projectors(self, bound):
         """M_i = alpha_i I + beta_i v_i v_iᵀ: the springs' directions after
@@ -91,19 +88,24 @@ class Tangents:
         not, so such a parameter is held for the step (an active set, like the
         bounds of the Newton projection). moved: (n, 3).
         """
-        g = np.einsum("ikx,ix->ik", self.J, moved - points)
-        both = -np.einsum("ikl,il->ik", self.G_inv, g)
-        delta = np.zeros_like(g)
+        r = moved - points
+        g0, g1 = np.einsum("ix,ix->i", self.su, r), np.einsum("ix,ix->i", self.sv, r)
+        i00, i01, i11 = self.G_inv
         inside = bound == 0
-        delta[inside] = both[inside]
-        delta[:, 1] = np.where(bound == 1, -g[:, 1] * self.inv_g11, delta[:, 1])
-        delta[:, 0] = np.where(bound == 2, -g[:, 0] * self.inv_g00, delta[:, 0])
-        new = self.uv + delta
+        du = np.where(inside, -(i00 * g0 + i01 * g1), np.where(bound == 2, -g0 * self.inv_g00, 0.0))
+        dv = np.where(inside, -(i01 * g0 + i11 * g1), np.where(bound == 1, -g1 * self.inv_g11, 0.0))
+        new = self.uv + np.column_stack([du, dv])
         out = np.zeros(len(new), dtype=int)
         for d, flag in ((0, 1), (1, 2)):
             leaving = ((bound & flag) == 0) & ((new[:, d] < 0.0) | (new[:, d] > 1.0))
             out |= np.where(leaving, flag, 0)
         return out, np.clip(new, 0.0, 1.0)
+
+
+def _safe_inverse(x):
+    """1 / x where x > 0, else 0 (n,)."""
+    ok = x > 0
+    return np.where(ok, 1.0, 0.0) / np.where(ok, x, 1.0)
 
 
 def _unit(x):
@@ -135,8 +137,9 @@ class NormalSystem:
 
     DENSE_LIMIT = 1500
 
-    def __init__(self, K):
+    def __init__(self, K, threads=1):
         import scipy.sparse as sp
+        self.threads = threads
         self.K3 = sp.kron(sp.csr_matrix(K), sp.identity(3), format="csr")
         self.ndof = self.K3.shape[0]
         self.dense = self.ndof <= self.DENSE_LIMIT
@@ -147,7 +150,7 @@ class NormalSystem:
 
         cp, R (n, nloc): collocation rows; a, b (n,), v (n, 3):
         Q_i = a_i I + b_i v_i v_iᵀ; Qy (n, 3): Q_i y_i."""
-        cells, blocks, rhs = cell_sums(cp, R, a, b, v, Qy, self.ndof // 3)
+        cells, blocks, rhs = cell_sums(cp, R, a, b, v, Qy, self.ndof // 3, self.threads)
         dofs = (3 * cells[:, :, None] + np.arange(3)).reshape(len(cells), -1)
         n = self.ndof
         rhs = c * np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
@@ -196,7 +199,7 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     whole surface is searched from them). Returns (model, projection dict,
     iterations, converged, energy history).
     """
-    system = NormalSystem(K)
+    system = NormalSystem(K, threads)
     model = model.copy()
     P = model.poles.reshape(-1, 3)
     proj = project_from(model, points, params, threads=threads) if nearest else \

@@ -76,11 +76,13 @@ class SpringFit:
         return False
 
     def energy_at(self, distances):
-        P = self.sim.p.reshape(-1, 4)[:, :3]
-        return 0.5 * float(np.sum(P * (self.K @ P))) + 0.5 * self.c * float(np.sum(distances ** 2))
+        return self.deformation_energy() + 0.5 * self.c * float(np.sum(distances ** 2))
 
     def deformation_energy(self):
-        return float(self.sim.energy()["potential"])
+        """U of eq. (15) at the current poles: ½ Σ_x P_xᵀ K P_x at frozen weights
+        (equal to the Simulation's potential energy, without its spring sums)."""
+        P = self.sim.p.reshape(-1, 4)[:, :3]
+        return 0.5 * float(np.sum(P * (self.K @ P)))
 
 
 def approximate(sheet, points, material, c, max_iterations, tolerance, follow, threads, gcv_options):

@@ -58,15 +58,15 @@ def project_from(model, points, start, iterations=30, threads=1):
                                   threads=int(threads))
 
 
-def cell_sums(cp, R, a, b, v, Qy, ncp):
+def cell_sums(cp, R, a, b, v, Qy, ncp, threads=1):
     """Per knot-span cell sums of the Gauss-Newton step (compiled):
     (cell control points (ncell, nloc), Σ (R_i R_iᵀ) ⊗ Q_i (ncell, 3 nloc, 3 nloc),
     Σ R_i ⊗ Qy_i (ncell, 3 nloc)) with Q_i = a_i I + b_i v_i v_iᵀ, unknowns 3 l + x.
 
-    cp, R (n, nloc) collocation rows; a, b (n,); v, Qy (n, 3)."""
+    cp, R (n, nloc) collocation rows; a, b (n,); v, Qy (n, 3); threads: cells in parallel."""
     f = np.ascontiguousarray
     cells, blocks, rhs = _core().cell_sums(np.asfortranarray(cp, dtype=np.int32), np.asfortranarray(R, dtype=float),
                                            f(a, dtype=float), f(b, dtype=float), f(v, dtype=float),
-                                           f(Qy, dtype=float), int(ncp))
+                                           f(Qy, dtype=float), int(ncp), threads=int(threads))
     m = 3 * cells.shape[1]
     return cells, blocks.reshape(-1, m, m), rhs

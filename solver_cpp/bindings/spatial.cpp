@@ -107,15 +107,20 @@ void register_spatial(py::module_& m) {
         }
         return py::make_tuple(points, cp, R);
     }, py::arg("model"), py::arg("params"), "(points (n, 3), cp (n, nloc), R (n, nloc)) at params (n, 2)");
-    m.def("cell_sums", [](const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Eigen::VectorXd& a,
-                          const Eigen::VectorXd& b, const RowMatrix3& v, const RowMatrix3& Qy, int ncp) {
+    // Eigen::Ref: numpy arrays of the right layout are read in place, not copied.
+    m.def("cell_sums", [](const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                          const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                          const Eigen::Ref<const RowMatrix3>& v, const Eigen::Ref<const RowMatrix3>& Qy, int ncp,
+                          int threads) {
+        require(threads >= 1, "threads: must be at least 1");
         CellSums r;
         {
             py::gil_scoped_release release;
-            r = cell_sums(cp, R, a, b, v, Qy, ncp);
+            r = cell_sums(cp, R, a, b, v, Qy, ncp, threads);
         }
         return py::make_tuple(r.cp, r.blocks, r.rhs);
     }, py::arg("cp"), py::arg("R"), py::arg("a"), py::arg("b"), py::arg("v"), py::arg("Qy"), py::arg("ncp"),
+       py::arg("threads") = 1,
        "per-cell sums of the fit's Gauss-Newton step: (cp (ncell, nloc), blocks (ncell, (3 nloc)^2) = "
        "Σ (R Rᵀ) ⊗ (a I + b v vᵀ), rhs (ncell, 3 nloc) = Σ R ⊗ Qy); unknowns 3 l + x");
 }

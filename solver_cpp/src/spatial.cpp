@@ -463,7 +463,7 @@ struct CellGroups {
     std::vector<int> first_point, start, order;
 };
 
-CellGroups group_by_cell(const Eigen::MatrixXi& cp, int ncp) {
+CellGroups group_by_cell(const Eigen::Ref<const Eigen::MatrixXi>& cp, int ncp) {
     const int n = int(cp.rows());
     std::vector<int> slot(static_cast<size_t>(ncp), -1), cell(static_cast<size_t>(n));
     CellGroups g;
@@ -507,8 +507,10 @@ void write_cell(const CellAccumulator& acc, int nloc, double* block, double* rhs
 
 }  // namespace
 
-CellSums cell_sums(const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Eigen::VectorXd& a,
-                   const Eigen::VectorXd& b, const RowMatrix3& v, const RowMatrix3& Qy, int ncp) {
+CellSums cell_sums(const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                   const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                   const Eigen::Ref<const RowMatrix3>& v, const Eigen::Ref<const RowMatrix3>& Qy, int ncp,
+                   int threads) {
     const Eigen::Index n = cp.rows();
     const int nloc = int(cp.cols());
     require(R.rows() == n && R.cols() == nloc, "cell sums: R must have the shape of cp");
@@ -522,9 +524,9 @@ CellSums cell_sums(const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Ei
     out.blocks.resize(nc, Eigen::Index(m) * m);
     out.rhs.resize(nc, m);
     const Accumulate add = accumulator_for(nloc);
-    std::vector<double> row(static_cast<size_t>(nloc));
-    for (int c = 0; c < nc; ++c) {
-        // One cell at a time: its sums stay in the L1 cache while its points are added.
+    // One cell at a time: its sums stay in the L1 cache while its points are added.
+    parallel_for(nc, threads, [&](int c) {
+        std::vector<double> row(static_cast<size_t>(nloc));
         CellAccumulator acc(nloc);
         for (int j = groups.start[size_t(c)]; j < groups.start[size_t(c) + 1]; ++j) {
             const int i = groups.order[size_t(j)];
@@ -537,7 +539,7 @@ CellSums cell_sums(const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Ei
         }
         out.cp.row(c) = cp.row(groups.first_point[size_t(c)]);
         write_cell(acc, nloc, &out.blocks(c, 0), &out.rhs(c, 0));
-    }
+    });
     return out;
 }
 }  // namespace dnurbs

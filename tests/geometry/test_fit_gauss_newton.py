@@ -98,8 +98,8 @@ class NormalSystemTest(unittest.TestCase):
         H = np.kron(self.K.toarray(), np.eye(3)) + c * B3.T @ Qb @ B3
         return np.linalg.solve(H, c * B3.T @ Qb @ y.ravel()).reshape(-1, 3)
 
-    def fast(self, eps, c, dense):
-        system = NormalSystem(self.K)
+    def fast(self, eps, c, dense, threads=1):
+        system = NormalSystem(self.K, threads)
         system.dense = dense  # both factorizations on the same (small) net
         if not dense:
             system._K3_dense = None
@@ -116,6 +116,8 @@ class NormalSystemTest(unittest.TestCase):
             for dense in (True, False):
                 np.testing.assert_allclose(self.fast(eps, c, dense), ref, atol=1e-8 * scale,
                                            err_msg="eps %g, c %g, dense %s" % (eps, c, dense))
+            # cells summed on two threads: the same sums
+            np.testing.assert_array_equal(self.fast(eps, c, True, threads=2), self.fast(eps, c, True))
 
     def test_dense_path_for_small_nets_only(self):
         self.assertTrue(NormalSystem(self.K).dense)

@@ -152,5 +152,38 @@ class CollocationTest(unittest.TestCase):
             np.testing.assert_allclose(B[i].toarray().ravel(), J[0, 0::4], atol=1e-13)
 
 
+class CellSumsTest(unittest.TestCase):
+    """cell_sums against per-point sums in numpy, grouped by hand."""
+
+    def test_sums_per_cell_match_the_points(self):
+        model = curved_patch()
+        rng = np.random.default_rng(5)
+        params = rng.uniform(0, 1, (300, 2))
+        _, cp, R = core().surface_points(model._m, params)
+        n, nloc = cp.shape
+        a, b = rng.uniform(0.01, 1, n), rng.uniform(-1, 1, n)
+        v, Qy = rng.normal(size=(n, 3)), rng.normal(size=(n, 3))
+        cells, blocks, rhs = spatial.cell_sums(cp, R, a, b, v, Qy, model.ncp)
+        self.assertEqual(len(np.unique(cp[:, 0])), len(cells))
+        for c in range(len(cells)):
+            mine = np.flatnonzero(cp[:, 0] == cells[c, 0])
+            self.assertTrue(np.all(cp[mine] == cells[c]))  # a cell's points share their control points
+            Q = a[mine, None, None] * np.eye(3) + b[mine, None, None] * v[mine, :, None] * v[mine, None, :]
+            ref = np.einsum("ia,ib,ixz->axbz", R[mine], R[mine], Q).reshape(3 * nloc, 3 * nloc)
+            np.testing.assert_allclose(blocks[c], ref, atol=1e-12)
+            np.testing.assert_allclose(rhs[c], np.einsum("ia,ix->ax", R[mine], Qy[mine]).ravel(), atol=1e-12)
+
+    def test_bad_input_is_a_value_error(self):
+        cp = np.zeros((2, 4), dtype=np.int32)
+        R = np.ones((2, 4))
+        one, vec = np.ones(2), np.ones((2, 3))
+        with self.assertRaisesRegex(ValueError, "out of range"):
+            spatial.cell_sums(cp + 7, R, one, one, vec, vec, 5)
+        with self.assertRaisesRegex(ValueError, "shape"):
+            spatial.cell_sums(cp, np.ones((2, 3)), one, one, vec, vec, 5)
+        with self.assertRaisesRegex(ValueError, "one a, b"):
+            spatial.cell_sums(cp, R, np.ones(3), one, vec, vec, 5)
+
+
 if __name__ == "__main__":
     unittest.main()

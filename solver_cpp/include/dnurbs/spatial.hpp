@@ -81,8 +81,11 @@ struct CellSums {
 };
 
 // cp, R (n, nloc): collocation rows (SurfaceProjection::cp, R); a, b (n);
-// v, Qy (n, 3); ncp: number of control points (cp's values lie in [0, ncp)).
-CellSums cell_sums(const Eigen::MatrixXi& cp, const Eigen::MatrixXd& R, const Eigen::VectorXd& a,
-                   const Eigen::VectorXd& b, const RowMatrix3& v, const RowMatrix3& Qy, int ncp);
+// v, Qy (n, 3); ncp: number of control points (cp's values lie in [0, ncp));
+// threads: cells are summed in parallel.
+CellSums cell_sums(const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                   const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                   const Eigen::Ref<const RowMatrix3>& v, const Eigen::Ref<const RowMatrix3>& Qy, int ncp,
+                   int threads = 1);
 
 }  // namespace dnurbs
