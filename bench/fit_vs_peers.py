@@ -16,10 +16,11 @@ Methods:
   dnurbs_gcv         dn.fit_surface with c chosen by GCV
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash; approxSurface
 prints to stdout), timed inside it around the fitting call only (best of N,
-after a warm-up). Timings on a shared machine are noisy, so approxSurface and
-D-NURBS are timed in R rounds (default 5), each round running the two back to
-back so that both see the same load: a row's time is the median over rounds,
-and the speed-up is the median of the rounds' ratios (all listed).
+after a warm-up; also the CPU time of all the process's threads). Timings on a
+shared machine are noisy, so approxSurface and D-NURBS are timed in R rounds
+(default 3) of N fits each (default 3, the best kept), each round running the
+two back to back so that both see the same load: a row's time is the median
+over rounds, and the speed-up is the median of the rounds' ratios (all listed).
 approxSurface runs part of its work on several threads; --threads T gives
 D-NURBS T OpenMP threads (default 1), and --cpus pins every worker to the
 listed CPUs (e.g. --cpus 0: both methods on one core). Every
@@ -132,17 +133,18 @@ def worker(case_name, method, repeat, threads, out_path):
     points, poles, degree, grid = cases()[case_name]
     _warm_up(method, threads)
     out = {"case": case_name, "method": method, "points": len(points)}
-    times = []
+    times, cpu = [], []
     face = None
     try:
         for _ in range(repeat):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             face = _fit(method, points, poles, degree, grid, threads)
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)  # all of the process's threads
     except Exception as exc:  # the peer refused: that is a result too
         out["refused"] = "%s: %s" % (type(exc).__name__, exc)
         return out
-    out["time_s"] = min(times)
+    out["time_s"], out["cpu_s"] = min(times), min(cpu)
     s = face.Surface
     out["net"] = [s.NbUPoles, s.NbVPoles]
     out["degree"] = [s.UDegree, s.VDegree]
@@ -251,11 +253,11 @@ def run_one(case_name, method, repeat, threads, measured=True):
 
 
 def markdown(rows):
-    lines = ["| case | method | net | rms | max | thin-plate energy | time (s) | note |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| case | method | net | rms | max | thin-plate energy | time (s) | CPU (s) | note |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         if "refused" in r:
-            lines.append("| %s | %s | | | | | | refused: %s |" % (r["case"], r["method"], r["refused"][:90]))
+            lines.append("| %s | %s | | | | | | | refused: %s |" % (r["case"], r["method"], r["refused"][:90]))
             continue
         notes = []
         if r.get("c") is not None:
@@ -265,9 +267,9 @@ def markdown(rows):
         if len(r.get("times_s", ())) > 1:
             notes.append("median of %d rounds, %.3g-%.3g s" % (len(r["times_s"]), min(r["times_s"]), max(r["times_s"])))
         note = ", ".join(notes)
-        lines.append("| %s | %s | %dx%d deg %d,%d | %.3g | %.3g | %.4g | %.3f | %s |" % (
+        lines.append("| %s | %s | %dx%d deg %d,%d | %.3g | %.3g | %.4g | %.3f | %.3f | %s |" % (
             r["case"], r["method"], r["net"][0], r["net"][1], r["degree"][0], r["degree"][1], r["rms"], r["max"],
-            r["thin_plate"], r["time_s"], note))
+            r["thin_plate"], r["time_s"], r["cpu_s"], note))
     return "\n".join(lines)
 
 
@@ -280,13 +282,14 @@ def timing_rounds(rows, case_name, rounds, repeat, threads):
     import statistics
     timed = [r for r in rows if r["case"] == case_name and r["method"] in TIMED and "refused" not in r]
     for r in timed:
-        r["times_s"] = [r["time_s"]]
+        r["times_s"], r["cpus_s"] = [r["time_s"]], [r["cpu_s"]]
     for _ in range(rounds - 1):
         for r in timed:
             again = run_one(case_name, r["method"], repeat, threads, measured=False)
             r["times_s"].append(again.get("time_s", float("nan")))
+            r["cpus_s"].append(again.get("cpu_s", float("nan")))
     for r in timed:
-        r["time_s"] = statistics.median(r["times_s"])
+        r["time_s"], r["cpu_s"] = statistics.median(r["times_s"]), statistics.median(r["cpus_s"])
 
 
 def summary(rows):
@@ -298,9 +301,10 @@ def summary(rows):
         entry = {}
         if a and d and "refused" not in a and "refused" not in d:
             entry["rms_ratio_dnurbs_to_approxSurface"] = d["rms"] / a["rms"] if a["rms"] > 0 else None
-            ratios = [ta / td for ta, td in zip(a.get("times_s", [a["time_s"]]), d.get("times_s", [d["time_s"]]))]
-            entry["speedup_vs_approxSurface"] = statistics.median(ratios)
-            entry["speedup_rounds"] = ratios
+            for rounds_key, key, label in (("times_s", "time_s", "speedup"), ("cpus_s", "cpu_s", "cpu_speedup")):
+                ratios = [ta / td for ta, td in zip(a.get(rounds_key) or [a[key]], d.get(rounds_key) or [d[key]])]
+                entry[label + "_vs_approxSurface"] = statistics.median(ratios)
+                entry[label + "_rounds"] = ratios
         elif a and "refused" in a:
             entry["approxSurface"] = "refused"
         out[case] = entry
@@ -315,7 +319,7 @@ def main(argv):
             json.dump(out, f)
         return 0
     _setup_paths()
-    repeat, rounds, threads, names, cpus = 1, 5, 1, [], None
+    repeat, rounds, threads, names, cpus = 3, 3, 1, [], None
     it = iter(argv)
     for a in it:
         if a == "--repeat":

@@ -136,6 +136,7 @@ class NormalSystem:
     """
 
     DENSE_LIMIT = 1500
+    LOW_RANK_LIMIT = 64
 
     def __init__(self, K, threads=1):
         import scipy.sparse as sp
@@ -144,41 +145,98 @@ class NormalSystem:
         self.ndof = self.K3.shape[0]
         self.dense = self.ndof <= self.DENSE_LIMIT
         self._K3_dense = self.K3.toarray() if self.dense else None
+        self._base = None  # the last factorization (Factorization)
 
     def solve(self, cp, R, a, b, v, Qy, c):
         """Poles (ncp, 3) minimizing the step's quadratic model.
 
         cp, R (n, nloc): collocation rows; a, b (n,), v (n, 3):
-        Q_i = a_i I + b_i v_i v_iᵀ; Qy (n, 3): Q_i y_i."""
+        Q_i = a_i I + b_i v_i v_iᵀ; Qy (n, 3): Q_i y_i.
+
+        A step solves again when a few points are held at an edge: with the
+        same rows and c and at most LOW_RANK_LIMIT springs changed since the
+        last factorization, the change is a low-rank update of it (Woodbury)
+        instead of a new assembly and factorization."""
+        base = self._base
+        if base is not None and base.cp is cp and base.R is R and base.c == c:
+            changed = base.changed(a, b, v, Qy)
+            if len(changed) <= self.LOW_RANK_LIMIT:
+                try:
+                    return self._updated(base, changed, a, b, v, Qy).reshape(-1, 3)
+                except np.linalg.LinAlgError:
+                    pass  # the updated system is singular to round-off: factor it afresh
         cells, blocks, rhs = cell_sums(cp, R, a, b, v, Qy, self.ndof // 3, self.threads)
         dofs = (3 * cells[:, :, None] + np.arange(3)).reshape(len(cells), -1)
         n = self.ndof
         rhs = c * np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
         flat = (dofs[:, :, None] * n + dofs[:, None, :]).ravel()
-        if self.dense:
-            return self._solve_dense(flat, c * blocks.ravel(), rhs).reshape(-1, 3)
-        return self._solve_sparse(flat, c * blocks.ravel(), rhs).reshape(-1, 3)
+        factor = self._factor_dense(flat, c * blocks.ravel()) if self.dense else \
+            self._factor_sparse(flat, c * blocks.ravel())
+        self._base = Factorization(cp, R, c, a, b, v, Qy, rhs, factor)
+        return factor(rhs).reshape(-1, 3)
 
-    def _solve_dense(self, flat, values, rhs):
+    def _factor_dense(self, flat, values):
+        """H⁻¹ as a function (Cholesky)."""
         import scipy.linalg as la
         n = self.ndof
         H = np.bincount(flat, weights=values, minlength=n * n).reshape(n, n)
         H += self._K3_dense
         try:
-            return la.cho_solve(la.cho_factor(H, lower=False, overwrite_a=True, check_finite=False), rhs,
-                                check_finite=False)
+            cho = la.cho_factor(H, lower=False, overwrite_a=True, check_finite=False)
         except la.LinAlgError:
             raise FitError("points: the data do not hold the surface in place (singular fitting system)") from None
+        return lambda rhs: la.cho_solve(cho, rhs, check_finite=False)
 
-    def _solve_sparse(self, flat, values, rhs):
+    def _factor_sparse(self, flat, values):
+        """H⁻¹ as a function (sparse LU)."""
         import scipy.sparse as sp
         import scipy.sparse.linalg as sla
         n = self.ndof
         H = sp.csc_matrix((values, (flat // n, flat % n)), shape=(n, n)) + self.K3
         try:
-            return sla.splu(H.tocsc()).solve(rhs)
+            return sla.splu(H.tocsc()).solve
         except RuntimeError:
             raise FitError("points: the data do not hold the surface in place (singular fitting system)") from None
+
+    def _updated(self, base, k, a, b, v, Qy):
+        """The solution after the springs of points k changed:
+        (H + U C Uᵀ)⁻¹ (r + Δr) = y - Z (I + C Uᵀ Z)⁻¹ C Uᵀ y, with y = H⁻¹ (r + Δr),
+        Z = H⁻¹ U, U (ndof, 3 m) the points' collocation rows ⊗ I₃, C = c ΔQ (3 m, 3 m)."""
+        m, c = len(k), base.c
+        rhs = base.rhs.copy()
+        if m == 0:
+            return base.factor(rhs)
+        U = np.zeros((self.ndof, 3 * m))
+        columns = 3 * np.arange(m)[:, None]
+        for x in range(3):
+            U[3 * base.cp[k] + x, columns + x] = base.R[k]
+        dQ = _q_matrices(a[k], b[k], v[k]) - _q_matrices(base.a[k], base.b[k], base.v[k])
+        C = np.zeros((3 * m, 3 * m))
+        for j in range(m):
+            C[3 * j:3 * j + 3, 3 * j:3 * j + 3] = c * dQ[j]
+        rhs += c * (U @ (Qy[k] - base.Qy[k]).ravel())
+        y, Z = base.factor(rhs), base.factor(U)
+        S = np.eye(3 * m) + C @ (U.T @ Z)
+        return y - Z @ np.linalg.solve(S, C @ (U.T @ y))
+
+
+class Factorization:
+    """A factored step system and the springs it was assembled from."""
+
+    def __init__(self, cp, R, c, a, b, v, Qy, rhs, factor):
+        self.cp, self.R, self.c = cp, R, c
+        self.a, self.b, self.v, self.Qy = a, b, v, Qy
+        self.rhs, self.factor = rhs, factor
+
+    def changed(self, a, b, v, Qy):
+        """Indices of the points whose springs differ from the factored ones."""
+        differ = (a != self.a) | (b != self.b) | np.any(v != self.v, axis=1) | np.any(Qy != self.Qy, axis=1)
+        return np.flatnonzero(differ)
+
+
+def _q_matrices(a, b, v):
+    """Q = a I + b v vᵀ (m, 3, 3)."""
+    return a[:, None, None] * np.eye(3) + b[:, None, None] * v[:, :, None] * v[:, None, :]
 
 
 def energy(K, P, distances, c):

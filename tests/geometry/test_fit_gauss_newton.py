@@ -119,6 +119,33 @@ class NormalSystemTest(unittest.TestCase):
             # cells summed on two threads: the same sums
             np.testing.assert_array_equal(self.fast(eps, c, True, threads=2), self.fast(eps, c, True))
 
+    def springs(self, bound, eps=0.01):
+        alpha, beta, v = Tangents(self.proj).projectors(bound)
+        qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
+        s = self.proj["foot"]
+        y = s + apply_projector(alpha, beta, v, self.data - s)
+        return qa, qb, v, apply_projector(qa, qb, v, y)
+
+    def test_a_few_changed_springs_update_the_factorization(self):
+        cp, R, c = self.proj["cp"], self.proj["R"], 1e5
+        held = self.bound.copy()
+        held[100:105] |= 1  # five more points held at an edge, as a step's second pass does
+        self.assertGreater(np.count_nonzero(held != self.bound), 0)
+        for dense in (True, False):
+            system = NormalSystem(self.K)
+            system.dense, system._K3_dense = dense, system._K3_dense if dense else None
+            system.solve(cp, R, *self.springs(self.bound), c)
+            base = system._base
+            updated = system.solve(cp, R, *self.springs(held), c)
+            self.assertIs(system._base, base)  # updated, not factored again
+            fresh = NormalSystem(self.K)
+            fresh.dense, fresh._K3_dense = dense, fresh._K3_dense if dense else None
+            np.testing.assert_allclose(updated, fresh.solve(cp, R, *self.springs(held), c),
+                                       atol=1e-9 * np.abs(self.data).max())
+            # many changes (here ε: every spring) factor afresh
+            system.solve(cp, R, *self.springs(held, eps=0.1), c)
+            self.assertIsNot(system._base, base)
+
     def test_dense_path_for_small_nets_only(self):
         self.assertTrue(NormalSystem(self.K).dense)
         big = plane_sheet(self.data, (30, 30), (3, 3))
