@@ -128,14 +128,15 @@ class NormalSystem:
     the surface: see `_step`). Unknowns: dof 3 a + x.
 
     The per-cell sums Σ (R_i R_iᵀ) ⊗ Q_i are compiled (`cell_sums`, one pass
-    over the data; in numpy they took most of a step). Nets up to
-    DENSE_LIMIT unknowns are then solved by a dense Cholesky factorization:
-    a 10x10 bicubic net couples every pole with 49 others in 3 coordinates,
-    so its 300 x 300 matrix is half full and LAPACK beats a sparse LU on it.
-    Larger nets use a sparse LU.
+    over the data; in numpy they took most of a step). With the poles in
+    row order the matrix is banded (half bandwidth 3 (p_u n_v + p_v) + 2),
+    and a banded Cholesky factorization (LAPACK pbtrf) needs neither sorting
+    nor fill-reducing orderings: for a 25x25 bicubic net it is 5x faster
+    than assembling a CSC matrix and a sparse LU. Nets whose band would cost
+    more than BAND_LIMIT flops (n bw², about 60x60 poles) use the sparse LU.
     """
 
-    DENSE_LIMIT = 1500
+    BAND_LIMIT = 2e9
     LOW_RANK_LIMIT = 64
 
     def __init__(self, K, threads=1):
@@ -143,8 +144,10 @@ class NormalSystem:
         self.threads = threads
         self.K3 = sp.kron(sp.csr_matrix(K), sp.identity(3), format="csr")
         self.ndof = self.K3.shape[0]
-        self.dense = self.ndof <= self.DENSE_LIMIT
-        self._K3_dense = self.K3.toarray() if self.dense else None
+        k3 = self.K3.tocoo()
+        self._k3_upper = [x[k3.col >= k3.row] for x in (k3.row, k3.col, k3.data)]
+        bw = int(np.max(k3.col - k3.row, initial=0))
+        self.banded = self.ndof * (bw + 1) ** 2 <= self.BAND_LIMIT
         self._base = None  # the last factorization (Factorization)
 
     def solve(self, cp, R, a, b, v, Qy, c):
@@ -169,23 +172,30 @@ class NormalSystem:
         dofs = (3 * cells[:, :, None] + np.arange(3)).reshape(len(cells), -1)
         n = self.ndof
         rhs = c * np.bincount(dofs.ravel(), weights=rhs.ravel(), minlength=n)
-        flat = (dofs[:, :, None] * n + dofs[:, None, :]).ravel()
-        factor = self._factor_dense(flat, c * blocks.ravel()) if self.dense else \
-            self._factor_sparse(flat, c * blocks.ravel())
+        rows = np.broadcast_to(dofs[:, :, None], blocks.shape).ravel()
+        cols = np.broadcast_to(dofs[:, None, :], blocks.shape).ravel()
+        factor = self._factor_banded(rows, cols, c * blocks.ravel()) if self.banded else \
+            self._factor_sparse(rows * n + cols, c * blocks.ravel())
         self._base = Factorization(cp, R, c, a, b, v, Qy, rhs, factor)
         return factor(rhs).reshape(-1, 3)
 
-    def _factor_dense(self, flat, values):
-        """H⁻¹ as a function (Cholesky)."""
+    def _factor_banded(self, rows, cols, values):
+        """H⁻¹ as a function (banded Cholesky): H = K ⊗ I₃ + the cells' blocks
+        (entries rows, cols, values), its upper band stored as LAPACK's
+        ab[bw + i - j, j] = H[i, j]."""
         import scipy.linalg as la
         n = self.ndof
-        H = np.bincount(flat, weights=values, minlength=n * n).reshape(n, n)
-        H += self._K3_dense
+        kr, kc, kv = self._k3_upper
+        upper = cols >= rows
+        r, cl = np.concatenate([rows[upper], kr]), np.concatenate([cols[upper], kc])
+        bw = int(np.max(cl - r, initial=0))
+        ab = np.bincount((bw + r - cl) * n + cl, weights=np.concatenate([values[upper], kv]),
+                         minlength=(bw + 1) * n).reshape(bw + 1, n)
         try:
-            cho = la.cho_factor(H, lower=False, overwrite_a=True, check_finite=False)
+            cb = la.cholesky_banded(ab, lower=False, overwrite_ab=True, check_finite=False)
         except la.LinAlgError:
             raise FitError("points: the data do not hold the surface in place (singular fitting system)") from None
-        return lambda rhs: la.cho_solve(cho, rhs, check_finite=False)
+        return lambda rhs: la.cho_solve_banded((cb, False), rhs, check_finite=False)
 
     def _factor_sparse(self, flat, values):
         """H⁻¹ as a function (sparse LU)."""

@@ -5,7 +5,7 @@ References built here with dense numpy: the (n, 3, 3) spring matrices
 Q_i = M_i + ε (I - M_i) from the tangents, and the step's normal equations
 (K ⊗ I₃ + c Σ (B_i ⊗ I₃)ᵀ Q_i (B_i ⊗ I₃)) P = c Σ (B_i ⊗ I₃)ᵀ Q_i y_i
 with the dense collocation matrix. The fast path (per-cell Gram products,
-dense Cholesky or sparse LU) must give the same poles.
+banded Cholesky or sparse LU, low-rank updates) must give the same poles.
 """
 
 import unittest
@@ -98,11 +98,9 @@ class NormalSystemTest(unittest.TestCase):
         H = np.kron(self.K.toarray(), np.eye(3)) + c * B3.T @ Qb @ B3
         return np.linalg.solve(H, c * B3.T @ Qb @ y.ravel()).reshape(-1, 3)
 
-    def fast(self, eps, c, dense, threads=1):
+    def fast(self, eps, c, banded, threads=1):
         system = NormalSystem(self.K, threads)
-        system.dense = dense  # both factorizations on the same (small) net
-        if not dense:
-            system._K3_dense = None
+        system.banded = banded  # both factorizations on the same (small) net
         alpha, beta, v = Tangents(self.proj).projectors(self.bound)
         qa, qb = alpha + eps * (1.0 - alpha), (1.0 - eps) * beta
         s = self.proj["foot"]
@@ -113,9 +111,9 @@ class NormalSystemTest(unittest.TestCase):
         scale = np.abs(self.data).max()
         for eps, c in ((0.01, 1e5), (0.3, 10.0), (1.0, 1e3)):
             ref = self.reference(eps, c)
-            for dense in (True, False):
-                np.testing.assert_allclose(self.fast(eps, c, dense), ref, atol=1e-8 * scale,
-                                           err_msg="eps %g, c %g, dense %s" % (eps, c, dense))
+            for banded in (True, False):
+                np.testing.assert_allclose(self.fast(eps, c, banded), ref, atol=1e-8 * scale,
+                                           err_msg="eps %g, c %g, banded %s" % (eps, c, banded))
             # cells summed on two threads: the same sums
             np.testing.assert_array_equal(self.fast(eps, c, True, threads=2), self.fast(eps, c, True))
 
@@ -131,26 +129,27 @@ class NormalSystemTest(unittest.TestCase):
         held = self.bound.copy()
         held[100:105] |= 1  # five more points held at an edge, as a step's second pass does
         self.assertGreater(np.count_nonzero(held != self.bound), 0)
-        for dense in (True, False):
+        for banded in (True, False):
             system = NormalSystem(self.K)
-            system.dense, system._K3_dense = dense, system._K3_dense if dense else None
+            system.banded = banded
             system.solve(cp, R, *self.springs(self.bound), c)
             base = system._base
             updated = system.solve(cp, R, *self.springs(held), c)
             self.assertIs(system._base, base)  # updated, not factored again
             fresh = NormalSystem(self.K)
-            fresh.dense, fresh._K3_dense = dense, fresh._K3_dense if dense else None
+            fresh.banded = banded
             np.testing.assert_allclose(updated, fresh.solve(cp, R, *self.springs(held), c),
                                        atol=1e-9 * np.abs(self.data).max())
             # many changes (here ε: every spring) factor afresh
             system.solve(cp, R, *self.springs(held, eps=0.1), c)
             self.assertIsNot(system._base, base)
 
-    def test_dense_path_for_small_nets_only(self):
-        self.assertTrue(NormalSystem(self.K).dense)
-        big = plane_sheet(self.data, (30, 30), (3, 3))
-        K = scalar_stiffness(big.model, thin_plate_material(big.lengths))
-        self.assertFalse(NormalSystem(K).dense)  # 2700 unknowns: the sparse LU
+    def test_banded_path_unless_the_band_is_too_costly(self):
+        self.assertTrue(NormalSystem(self.K).banded)
+        for net, banded in (((30, 30), True), ((70, 70), False)):  # 70x70: 14,700 unknowns, half band 641
+            big = plane_sheet(self.data, net, (3, 3))
+            K = scalar_stiffness(big.model, thin_plate_material(big.lengths))
+            self.assertEqual(NormalSystem(K).banded, banded, net)
 
 
 
