@@ -120,6 +120,12 @@ public:
 
 private:
     void basis(const double uv[2], int order) {
+        // The projection ends with the collocation row at the parameters it
+        // has just evaluated: the basis values there are already at hand.
+        if (order <= cached_order_ && uv[0] == cached_uv_[0] && uv[1] == cached_uv_[1]) return;
+        cached_order_ = order;
+        cached_uv_[0] = uv[0];
+        cached_uv_[1] = uv[1];
         for (int d = 0; d < 2; ++d) {
             const KnotVector& kv = m_.basis(d);
             const double u = kv.wrap(uv[d]);
@@ -135,6 +141,8 @@ private:
     int nv_;
     int deg_[2];
     Eigen::Matrix<double, 3, KnotVector::kMaxDegree + 1> N_[2];
+    int cached_order_ = -1;  // N_ and pole_ hold the basis at cached_uv_ up to this order
+    double cached_uv_[2] = {0.0, 0.0};
     int pole_[2][KnotVector::kMaxDegree + 1];
 };
 
