@@ -21,9 +21,10 @@ shared machine are noisy, so approxSurface and D-NURBS are timed in R rounds
 (default 3) of N fits each (default 3, the best kept), each round running the
 two back to back so that both see the same load: a row's time is the median
 over rounds, and the speed-up is the median of the rounds' ratios (all listed).
-approxSurface runs part of its work on several threads; --threads T gives
-D-NURBS T OpenMP threads (default 1), and --cpus pins every worker to the
-listed CPUs (e.g. --cpus 0: both methods on one core). Every
+approxSurface runs part of its work on several threads, and so does D-NURBS by
+default (fit_surface's threads: the CPUs available); --threads T gives D-NURBS
+T OpenMP threads instead, and --cpus pins every worker to the listed CPUs
+(e.g. --cpus 0: both methods on one core). Every
 result is measured here, one way for all: the distance
 of each data point to the result (nearest point, the compiled projection on the
 exact conversion of the surface, cross-checked against OCCT's distToShape on a
@@ -96,7 +97,9 @@ def _fit(method, points, poles, degree, grid, threads):
         return Part.Face(b)
     from DNurbsWorkbench.geometry.fit import fit_surface
     options = {"c": "gcv"} if method == "dnurbs_gcv" else {}
-    face, report = fit_surface(points, poles=poles, degree=degree, threads=threads, **options)
+    if threads:  # 0: fit_surface's default
+        options["threads"] = threads
+    face, report = fit_surface(points, poles=poles, degree=degree, **options)
     _fit.last_report = {k: report[k] for k in ("c", "iterations", "relaxations", "converged", "equilibrium_shift")
                         if k in report}
     if report.get("gcv"):
@@ -319,7 +322,7 @@ def main(argv):
             json.dump(out, f)
         return 0
     _setup_paths()
-    repeat, rounds, threads, names, cpus = 3, 3, 1, [], None
+    repeat, rounds, threads, names, cpus = 3, 3, 0, [], None
     it = iter(argv)
     for a in it:
         if a == "--repeat":
@@ -346,12 +349,13 @@ def main(argv):
             rows.append(run_one(name, method, repeat, threads))
             print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
         timing_rounds(rows, name, rounds, repeat, threads)
-    result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "rounds": rounds, "threads": threads,
+    result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "rounds": rounds,
+              "threads": threads or "fit_surface default (%d CPUs)" % len(os.sched_getaffinity(0)),
               "cpus": cpus or "all",
               "machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}}
     os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
     # Other configurations than the default get their own files, so that runs can be compared.
-    stem = "fit_vs_peers" + ("" if threads == 1 else "_threads%d" % threads) + \
+    stem = "fit_vs_peers" + ("" if not threads else "_threads%d" % threads) + \
         ("" if not cpus else "_cpus" + cpus.replace(",", "-"))
     with open(os.path.join(ROOT, "bench", "results", stem + ".json"), "w") as f:
         json.dump(result, f, indent=1)
