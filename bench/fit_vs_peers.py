@@ -21,10 +21,10 @@ shared machine are noisy, so approxSurface and D-NURBS are timed in R rounds
 (default 3) of N fits each (default 3, the best kept), each round running the
 two back to back so that both see the same load: a row's time is the median
 over rounds, and the speed-up is the median of the rounds' ratios (all listed).
-approxSurface runs part of its work on several threads, and so does D-NURBS by
-default (fit_surface's threads: the CPUs available); --threads T gives D-NURBS
-T OpenMP threads instead, and --cpus pins every worker to the listed CPUs
-(e.g. --cpus 0: both methods on one core). Every
+approxSurface runs part of its work on several threads; D-NURBS runs with
+fit_surface's default threads (1) unless --threads T gives it T OpenMP threads,
+and --cpus pins every worker to the listed CPUs (e.g. --cpus 0: both methods
+on one core). Every
 result is measured here, one way for all: the distance
 of each data point to the result (nearest point, the compiled projection on the
 exact conversion of the surface, cross-checked against OCCT's distToShape on a

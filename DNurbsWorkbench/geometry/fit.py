@@ -35,7 +35,7 @@ _OPTIONS = {
     "follow": True,           # re-estimate correspondences (False: fixed attachments, Fig. 3(c))
     "max_iterations": 200,    # relax / re-project rounds
     "tolerance": 1e-6,        # rounds end when no distance moves > tolerance x (sheet size + 1e4 rms)
-    "threads": None,          # OpenMP threads of the projections and cell sums (default: the CPUs available)
+    "threads": None,          # OpenMP threads of the projections and cell sums (default 1)
     "gcv_trace": "auto",      # "exact", "hutchinson" or "auto"
     "gcv_probes": 32,         # Hutchinson probes
     "gcv_rounds": 6,          # GCV / re-projection alternations at most
@@ -107,8 +107,10 @@ def _options(options):
         if isinstance(opts[name], bool) or not isinstance(opts[name], (int, np.integer)) or opts[name] < 1:
             raise FitError("%s: expected a positive integer, got %r" % (name, opts[name]))
     threads = opts["threads"]
+    # One thread unless asked: with numpy's BLAS threads alongside, OpenMP threads that spin
+    # between parallel regions made a 20,000-point fit slower on 2 cores (0.52 s against 0.29 s).
     # Points and cells are independent: the result does not depend on the thread count.
-    opts["threads"] = len(os.sched_getaffinity(0)) if threads is None else int(threads)
+    opts["threads"] = 1 if threads is None else int(threads)
     if opts["threads"] < 1:
         raise FitError("threads: must be at least 1")
     return opts
