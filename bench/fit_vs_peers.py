@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """D-NURBS surface fitting against FreeCAD's own fitting tools, same point sets.
 
-    /usr/bin/python3 bench/fit_vs_peers.py [CASE ...] [--repeat N] [--threads T]
+    /usr/bin/python3 bench/fit_vs_peers.py [CASE ...] [--repeat N] [--rounds R] [--threads T] [--cpus 0,1]
 
 Cases: Fig. 3 of the paper (19 points on a hemisphere, 7x7 quadratic net; 19
 points on a convex/concave sheet, 7x7 quadratic; 25 points on a wave, 5x5
@@ -16,12 +16,21 @@ Methods:
   dnurbs_gcv         dn.fit_surface with c chosen by GCV
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash; approxSurface
 prints to stdout), timed inside it around the fitting call only (best of N,
-after a warm-up). Every result is measured here, one way for all: the distance
+after a warm-up; also the CPU time of all the process's threads). Timings on a
+shared machine are noisy, so approxSurface and D-NURBS are timed in R rounds
+(default 3) of N fits each (default 3, the best kept), each round running the
+two back to back so that both see the same load: a row's time is the median
+over rounds, and the speed-up is the median of the rounds' ratios (all listed).
+approxSurface runs part of its work on several threads; D-NURBS runs with
+fit_surface's default threads (1) unless --threads T gives it T OpenMP threads,
+and --cpus pins every worker to the listed CPUs (e.g. --cpus 0: both methods
+on one core). Every
+result is measured here, one way for all: the distance
 of each data point to the result (nearest point, the compiled projection on the
 exact conversion of the surface, cross-checked against OCCT's distToShape on a
 subsample), and the thin-plate energy ½∫|s_uu|² + 2|s_uv|² + |s_vv|² over the
 surface reparametrized to [0, 1]² (dn.solver.matrices with frozen weights).
-Prints the JSON and writes bench/results/fit_vs_peers.{json,md}.
+Prints the JSON and writes bench/results/fit_vs_peers[_threadsT][_cpusL].{json,md}.
 """
 
 import json
@@ -88,7 +97,9 @@ def _fit(method, points, poles, degree, grid, threads):
         return Part.Face(b)
     from DNurbsWorkbench.geometry.fit import fit_surface
     options = {"c": "gcv"} if method == "dnurbs_gcv" else {}
-    face, report = fit_surface(points, poles=poles, degree=degree, threads=threads, **options)
+    if threads:  # 0: fit_surface's default
+        options["threads"] = threads
+    face, report = fit_surface(points, poles=poles, degree=degree, **options)
     _fit.last_report = {k: report[k] for k in ("c", "iterations", "relaxations", "converged", "equilibrium_shift")
                         if k in report}
     if report.get("gcv"):
@@ -118,21 +129,25 @@ def _warm_up(method, threads):
 
 
 def worker(case_name, method, repeat, threads, out_path):
+    cpus = os.environ.get("DNURBS_BENCH_CPUS")
+    if cpus:  # before any library starts its threads
+        os.sched_setaffinity(0, {int(c) for c in cpus.split(",")})
     _setup_paths()
     points, poles, degree, grid = cases()[case_name]
     _warm_up(method, threads)
     out = {"case": case_name, "method": method, "points": len(points)}
-    times = []
+    times, cpu = [], []
     face = None
     try:
         for _ in range(repeat):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             face = _fit(method, points, poles, degree, grid, threads)
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)  # all of the process's threads
     except Exception as exc:  # the peer refused: that is a result too
         out["refused"] = "%s: %s" % (type(exc).__name__, exc)
         return out
-    out["time_s"] = min(times)
+    out["time_s"], out["cpu_s"] = min(times), min(cpu)
     s = face.Surface
     out["net"] = [s.NbUPoles, s.NbVPoles]
     out["degree"] = [s.UDegree, s.VDegree]
@@ -211,7 +226,8 @@ def thin_plate_energy(model):
     return 0.5 * float(np.sum(P * (Ks @ P)))
 
 
-def run_one(case_name, method, repeat, threads):
+def run_one(case_name, method, repeat, threads, measured=True):
+    """One (case, method) in a subprocess; measured=False: its time only."""
     with tempfile.TemporaryDirectory() as tmp:
         out_path = os.path.join(tmp, "result.brep")
         cmd = [sys.executable, os.path.abspath(__file__), "--worker", case_name, method, str(repeat), str(threads),
@@ -229,7 +245,9 @@ def run_one(case_name, method, repeat, threads):
                     "refused": "crashed (exit %d): %s" % (proc.returncode, " | ".join(tail))}
         with open(res_path) as f:
             out = json.load(f)
-        if "brep" in out:
+        if "brep" in out and not measured:
+            out.pop("brep")
+        elif "brep" in out:
             import Part
             shape = Part.Shape()
             shape.read(out.pop("brep"))
@@ -238,24 +256,47 @@ def run_one(case_name, method, repeat, threads):
 
 
 def markdown(rows):
-    lines = ["| case | method | net | rms | max | thin-plate energy | time (s) | note |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| case | method | net | rms | max | thin-plate energy | time (s) | CPU (s) | note |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         if "refused" in r:
-            lines.append("| %s | %s | | | | | | refused: %s |" % (r["case"], r["method"], r["refused"][:90]))
+            lines.append("| %s | %s | | | | | | | refused: %s |" % (r["case"], r["method"], r["refused"][:90]))
             continue
-        note = ""
+        notes = []
         if r.get("c") is not None:
-            note = "c = %.3g" % r["c"]
+            notes.append("c = %.3g" % r["c"])
             if "gcv" in r:
-                note += ", edf %.1f" % r["gcv"]["edf"]
-        lines.append("| %s | %s | %dx%d deg %d,%d | %.3g | %.3g | %.4g | %.3f | %s |" % (
+                notes.append("edf %.1f" % r["gcv"]["edf"])
+        if len(r.get("times_s", ())) > 1:
+            notes.append("median of %d rounds, %.3g-%.3g s" % (len(r["times_s"]), min(r["times_s"]), max(r["times_s"])))
+        note = ", ".join(notes)
+        lines.append("| %s | %s | %dx%d deg %d,%d | %.3g | %.3g | %.4g | %.3f | %.3f | %s |" % (
             r["case"], r["method"], r["net"][0], r["net"][1], r["degree"][0], r["degree"][1], r["rms"], r["max"],
-            r["thin_plate"], r["time_s"], note))
+            r["thin_plate"], r["time_s"], r["cpu_s"], note))
     return "\n".join(lines)
 
 
+TIMED = ("approxSurface", "dnurbs")  # the pair whose speed ratio the issue sets a target for
+
+
+def timing_rounds(rows, case_name, rounds, repeat, threads):
+    """Rounds 2..R of the timed pair for one case, each method back to back;
+    every row gets times_s (all rounds) and time_s (their median)."""
+    import statistics
+    timed = [r for r in rows if r["case"] == case_name and r["method"] in TIMED and "refused" not in r]
+    for r in timed:
+        r["times_s"], r["cpus_s"] = [r["time_s"]], [r["cpu_s"]]
+    for _ in range(rounds - 1):
+        for r in timed:
+            again = run_one(case_name, r["method"], repeat, threads, measured=False)
+            r["times_s"].append(again.get("time_s", float("nan")))
+            r["cpus_s"].append(again.get("cpu_s", float("nan")))
+    for r in timed:
+        r["time_s"], r["cpu_s"] = statistics.median(r["times_s"]), statistics.median(r["cpus_s"])
+
+
 def summary(rows):
+    import statistics
     by = {(r["case"], r["method"]): r for r in rows}
     out = {}
     for case in sorted({r["case"] for r in rows}):
@@ -263,7 +304,10 @@ def summary(rows):
         entry = {}
         if a and d and "refused" not in a and "refused" not in d:
             entry["rms_ratio_dnurbs_to_approxSurface"] = d["rms"] / a["rms"] if a["rms"] > 0 else None
-            entry["speedup_vs_approxSurface"] = a["time_s"] / d["time_s"]
+            for rounds_key, key, label in (("times_s", "time_s", "speedup"), ("cpus_s", "cpu_s", "cpu_speedup")):
+                ratios = [ta / td for ta, td in zip(a.get(rounds_key) or [a[key]], d.get(rounds_key) or [d[key]])]
+                entry[label + "_vs_approxSurface"] = statistics.median(ratios)
+                entry[label + "_rounds"] = ratios
         elif a and "refused" in a:
             entry["approxSurface"] = "refused"
         out[case] = entry
@@ -278,11 +322,16 @@ def main(argv):
             json.dump(out, f)
         return 0
     _setup_paths()
-    repeat, threads, names = 1, 1, []
+    repeat, rounds, threads, names, cpus = 3, 3, 0, [], None
     it = iter(argv)
     for a in it:
         if a == "--repeat":
             repeat = int(next(it))
+        elif a == "--rounds":
+            rounds = max(1, int(next(it)))
+        elif a == "--cpus":
+            cpus = next(it)
+            os.environ["DNURBS_BENCH_CPUS"] = cpus  # inherited by the workers
         elif a == "--threads":
             threads = int(next(it))
         else:
@@ -299,12 +348,18 @@ def main(argv):
                 continue
             rows.append(run_one(name, method, repeat, threads))
             print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
-    result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "threads": threads,
+        timing_rounds(rows, name, rounds, repeat, threads)
+    result = {"rows": rows, "summary": summary(rows), "repeat": repeat, "rounds": rounds,
+              "threads": threads or "fit_surface default (%d CPUs)" % len(os.sched_getaffinity(0)),
+              "cpus": cpus or "all",
               "machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}}
     os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
-    with open(os.path.join(ROOT, "bench", "results", "fit_vs_peers.json"), "w") as f:
+    # Other configurations than the default get their own files, so that runs can be compared.
+    stem = "fit_vs_peers" + ("" if not threads else "_threads%d" % threads) + \
+        ("" if not cpus else "_cpus" + cpus.replace(",", "-"))
+    with open(os.path.join(ROOT, "bench", "results", stem + ".json"), "w") as f:
         json.dump(result, f, indent=1)
-    with open(os.path.join(ROOT, "bench", "results", "fit_vs_peers.md"), "w") as f:
+    with open(os.path.join(ROOT, "bench", "results", stem + ".md"), "w") as f:
         f.write(markdown(rows) + "\n\n```\n" + json.dumps(result["summary"], indent=1) + "\n```\n")
     print(json.dumps(result))
     return 0

@@ -42,6 +42,7 @@ class SpringFit:
         self.relaxations = 0
         self.history = []  # total energy after each relaxation + projection
         self.distances = distances
+        self.projection = None  # closest points of the current model, once computed
 
     @property
     def model(self):
@@ -52,6 +53,7 @@ class SpringFit:
         if not rep["converged"]:
             raise FitError("the fit did not reach equilibrium (residual %g)" % rep["residual"])
         self.relaxations += 1
+        self.projection = None  # the surface moved
 
     def run(self, max_rounds, tolerance, size, follow=True):
         """Relax, re-project (update_springs), repeat until the data's
@@ -62,7 +64,7 @@ class SpringFit:
             if not follow:
                 return True
             proj = closest_points(self.model, self.points, previous=self.params, threads=self.threads)
-            self.params = proj["params"]
+            self.params, self.projection = proj["params"], proj
             self.sim.update_springs(self.handle, params=self.params)
             energy = self.energy_at(proj["distance"])
             settled = self.distances is not None and shape_settled(self.distances, proj["distance"], tolerance, size)
@@ -74,11 +76,13 @@ class SpringFit:
         return False
 
     def energy_at(self, distances):
-        P = self.sim.p.reshape(-1, 4)[:, :3]
-        return 0.5 * float(np.sum(P * (self.K @ P))) + 0.5 * self.c * float(np.sum(distances ** 2))
+        return self.deformation_energy() + 0.5 * self.c * float(np.sum(distances ** 2))
 
     def deformation_energy(self):
-        return float(self.sim.energy()["potential"])
+        """U of eq. (15) at the current poles: ½ Σ_x P_xᵀ K P_x at frozen weights
+        (equal to the Simulation's potential energy, without its spring sums)."""
+        P = self.sim.p.reshape(-1, 4)[:, :3]
+        return 0.5 * float(np.sum(P * (self.K @ P)))
 
 
 def approximate(sheet, points, material, c, max_iterations, tolerance, follow, threads, gcv_options):
@@ -91,6 +95,7 @@ def approximate(sheet, points, material, c, max_iterations, tolerance, follow, t
     """
     params = sheet.params if sheet.params is not None else \
         closest_points(sheet.model, points, threads=threads)["params"]
+    nearest = sheet.nearest or sheet.params is None
     K = scalar_stiffness(sheet.model, material)
     model, gcv, steps, converged = sheet.model, None, 0, True
     start_distances = None
@@ -105,8 +110,10 @@ def approximate(sheet, points, material, c, max_iterations, tolerance, follow, t
             loose = gcv is not None and not settled and rounds < gcv_options.get("rounds", 6)
             model, proj, its, converged, _ = gauss_newton(model, params, points, K, c, max_iterations,
                                                           max(tolerance, 1e-4) if loose else tolerance,
-                                                          size, threads)
-            params, steps, start_distances = proj["params"], steps + its, proj["distance"]
+                                                          size, threads, nearest)
+            # Later rounds search the whole surface again from these params, as the first would
+            # without nearest points.
+            params, steps, start_distances, nearest = proj["params"], steps + its, proj["distance"], False
             if gcv is None or settled or rounds >= gcv_options.get("rounds", 6):
                 break
             # The correspondences depend on c and the best c on them: alternate until c settles.
