@@ -123,6 +123,10 @@ KroneckerOperator::KroneckerOperator(const Patch& patch) : mat_(patch.material) 
 // two fused passes: along v (rows of X) into three temporaries, then along
 // u. Each control point's [x y z w] is one 4-lane vector; the matrices of a
 // direction share their band pattern.
+// Below this many control points a product takes tens of microseconds, less
+// than waking a passive OpenMP team: stay on one thread.
+static constexpr int kParallelPoints = 8192;
+
 void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     const Terms& T = terms(a, b, c);
     const int n = 4 * nu_ * nv_;
@@ -134,7 +138,7 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
     const int wv = int(v_.M.band.cols()), wu = int(u_.M.band.cols());
     const double* X = x.data();
     double* Y = y.data();
-#pragma omp parallel num_threads(threads_)
+#pragma omp parallel num_threads(threads_) if (threads_ > 1 && nu_ * nv_ >= kParallelPoints)
     {
 #pragma omp for schedule(static)
         for (int i = 0; i < nu_; ++i)
