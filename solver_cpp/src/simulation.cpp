@@ -92,6 +92,8 @@ void Simulation::reduce_constraints() {
 
 // Where each coordinate lives in q, if it is a free coordinate of its own.
 void Simulation::index_reduction() {
+    // Diagonal preconditioner of GᵀAG: Σ_i G_ij² A_ii, built every solve.
+    G_squared_t_ = red_.G.transpose().cwiseAbs2();
     weight_slot_.assign(size_t(ndof_ / 4), -1);
     std::vector<int> column_of(size_t(ndof_), -1);
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) column_of[size_t(red_.free_dofs[j])] = int(j);
@@ -430,7 +432,7 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     A_full(p_guess, Ap);
     Eigen::VectorXd rhs = G.transpose() * (r - Ap);
     mask(rhs);
-    Eigen::VectorXd dq = G.transpose().cwiseAbs2() * diag;
+    Eigen::VectorXd dq = G_squared_t_ * diag;
     // Block Jacobi: a control point's x, y, z and w are strongly coupled
     // through its weight column of J (the P blocks).
     std::vector<Eigen::Matrix4d> blocks;

@@ -168,6 +168,7 @@ private:
     std::vector<std::array<int, 4>> point_slots_;  // (ncp total) q columns of x, y, z, w, or -1
     std::vector<bool> gauge_free_;
     std::vector<char> held_;
+    SparseMatrix G_squared_t_;  // (nq, ndof) Gᵀ with squared entries (index_reduction)
 public:
     double guess_factor_ = 1.0;  // CG warm start q + f (q - q⁻) (experiment)
 private:  // (M) q coordinates held during one solve   // per patch: all weights free, the scale gauge is ours to fix
