@@ -15,7 +15,7 @@ from PySide2 import QtWidgets
 
 from ..features.ffd import AXES, FACES, RIGIDITIES, TENSIONS
 from .sculpt_panel import python_literal
-from .number_table import append_row, read_rows, remove_selected_rows
+from .number_table import add_table_with_buttons, append_row, read_rows, remove_selected_rows
 from .transaction_panel import BasePanel, BasePicker
 
 TITLE = "Free-form deformation"
@@ -93,14 +93,8 @@ class FFDTaskPanel(BasePanel):
         self.springs.setHorizontalHeaderLabels(SPRING_COLUMNS)
         for p, t, k in zip(self.obj.SpringPoint, self.obj.SpringTarget, self.obj.SpringStiffness):
             self.add_spring_row(p, t, k)
-        buttons = QtWidgets.QHBoxLayout()
-        add, remove = QtWidgets.QPushButton("Add spring"), QtWidgets.QPushButton("Remove")
-        add.clicked.connect(self.add_default_spring)
-        remove.clicked.connect(self.remove_selected_springs)
-        buttons.addWidget(add)
-        buttons.addWidget(remove)
-        layout.addWidget(self.springs)
-        layout.addLayout(buttons)
+        add_table_with_buttons(layout, self.springs, self.add_default_spring,
+                               self.remove_selected_springs)
         return box
 
     def _material_box(self):

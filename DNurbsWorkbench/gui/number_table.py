@@ -9,6 +9,18 @@ a number"), which the panel shows instead of writing anything.
 from PySide2 import QtWidgets
 
 
+def add_table_with_buttons(layout, table, on_add, on_remove, add_text="Add spring"):
+    """Put ``table`` in ``layout`` with an add and a remove button under it."""
+    buttons = QtWidgets.QHBoxLayout()
+    add, remove = QtWidgets.QPushButton(add_text), QtWidgets.QPushButton("Remove")
+    add.clicked.connect(on_add)
+    remove.clicked.connect(on_remove)
+    buttons.addWidget(add)
+    buttons.addWidget(remove)
+    layout.addWidget(table)
+    layout.addLayout(buttons)
+
+
 def append_row(table, values, start=0):
     """Add a row holding ``values`` (numbers) from column ``start`` on; its index."""
     row = table.rowCount()

@@ -10,7 +10,7 @@ import FreeCAD
 from PySide2 import QtWidgets
 
 from ..features.sculpt import BOUNDARY_CHOICES, linked_geometry
-from .number_table import append_row, read_rows, remove_selected_rows
+from .number_table import add_table_with_buttons, append_row, read_rows, remove_selected_rows
 from .transaction_panel import TransactionPanel
 
 MATERIAL_FIELDS = (
@@ -86,14 +86,8 @@ class SculptPanel(TransactionPanel):
             v = self.obj.SpringV[k] if self.is_surface else 0.0
             self.add_spring_row(self.obj.SpringU[k], v, (target.x, target.y, target.z),
                                 self.obj.SpringStiffness[k])
-        buttons = QtWidgets.QHBoxLayout()
-        add, remove = QtWidgets.QPushButton("Add spring"), QtWidgets.QPushButton("Remove")
-        add.clicked.connect(self.add_default_spring)
-        remove.clicked.connect(self.remove_selected_springs)
-        buttons.addWidget(add)
-        buttons.addWidget(remove)
-        layout.addWidget(self.springs)
-        layout.addLayout(buttons)
+        add_table_with_buttons(layout, self.springs, self.add_default_spring,
+                               self.remove_selected_springs)
         return box
 
     # --- springs ---------------------------------------------------------------------

@@ -12,7 +12,7 @@ from PySide2 import QtWidgets
 
 from ..features.sweep import FRAMES
 from .sculpt_panel import python_literal
-from .number_table import append_row, read_rows, remove_selected_rows
+from .number_table import add_table_with_buttons, append_row, read_rows, remove_selected_rows
 from .transaction_panel import TransactionPanel
 
 ROLES = ("Profile", "Trajectory")
@@ -108,14 +108,8 @@ class CrossSectionPanel(TransactionPanel):
             us, targets, ks = (getattr(obj, role + "Spring" + s) for s in ("U", "Target", "Stiffness"))
             for u, target, k in zip(us, targets, ks):
                 self.add_spring_row(role.lower(), u, 0.0, target, k)
-        buttons = QtWidgets.QHBoxLayout()
-        add, remove = QtWidgets.QPushButton("Add surface spring"), QtWidgets.QPushButton("Remove")
-        add.clicked.connect(self.add_default_spring)
-        remove.clicked.connect(self.remove_selected_springs)
-        buttons.addWidget(add)
-        buttons.addWidget(remove)
-        layout.addWidget(self.springs)
-        layout.addLayout(buttons)
+        add_table_with_buttons(layout, self.springs, self.add_default_spring,
+                               self.remove_selected_springs, "Add surface spring")
         return box
 
     # --- springs ---------------------------------------------------------------------
