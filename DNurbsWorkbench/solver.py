@@ -567,19 +567,25 @@ class Constraints:
         self._hold_weights((k, cp) for cp in cps)
         return self
 
-    def tangent(self, side, surface, model=0, samples=None):
-        """G1 along `side`: the cross derivative lies in the tangent plane of
-        `surface` (Part surface or face, or dn.solver.Surface) at each boundary
-        sample (Greville sites by default). Use with the boundary on it."""
+    def _boundary_samples(self, side, model, samples):
+        """(model index, model, parameter pairs) of the samples along `side`
+        (Greville sites by default, else the given values along it)."""
         from . import _constraint_rows as cr
         k = self._model_index(model)
         m = self.models[k]
         cr.check_side(m, side)
         ts = cr.greville(m, cr.along(side)) if samples is None else np.asarray(samples, float)
         edge = cr.edge_value(m, side)
+        return k, m, [cr.params_on(side, t, edge) for t in ts]
+
+    def tangent(self, side, surface, model=0, samples=None):
+        """G1 along `side`: the cross derivative lies in the tangent plane of
+        `surface` (Part surface or face, or dn.solver.Surface) at each boundary
+        sample (Greville sites by default). Use with the boundary on it."""
+        from . import _constraint_rows as cr
+        k, m, params = self._boundary_samples(side, model, samples)
         rows, b, cps = [], [], set()
-        for t in ts:
-            prm = cr.params_on(side, t, edge)
+        for prm in params:
             n, _ = _surface_frame(surface, m.evaluate(*prm))
             r, _v, cp = cr.derivative_rows(m, self._offsets[k], prm, cr.cross_term(side, 1))
             rows.append(cr.dotted_row(r, n))
@@ -596,14 +602,9 @@ class Constraints:
         derivative s_c: exact when the first two rows are held (or re-apply
         after relaxing)."""
         from . import _constraint_rows as cr
-        k = self._model_index(model)
-        m = self.models[k]
-        cr.check_side(m, side)
-        ts = cr.greville(m, cr.along(side)) if samples is None else np.asarray(samples, float)
-        edge = cr.edge_value(m, side)
+        k, m, params = self._boundary_samples(side, model, samples)
         rows, b, cps = [], [], set()
-        for t in ts:
-            prm = cr.params_on(side, t, edge)
+        for prm in params:
             n, second = _surface_frame(surface, m.evaluate(*prm))
             _r1, sc, _ = cr.derivative_rows(m, self._offsets[k], prm, cr.cross_term(side, 1))
             r2, _v2, cp = cr.derivative_rows(m, self._offsets[k], prm, cr.cross_term(side, 2))
