@@ -12,7 +12,6 @@ Imported as a module (DNurbsWorkbench.demo) it runs nothing: call build() or ren
 """
 
 import os
-import sys
 
 import FreeCAD
 
@@ -106,19 +105,9 @@ def show_springs(doc, sculpt):
 
 
 def main():
+    from DNurbsWorkbench.script_run import run_and_exit
     out_dir = output_dir()
-    try:
-        lines = render(out_dir) if FreeCAD.GuiUp else build(out_dir)
-    except Exception as error:  # the message, not a traceback: make shows it and stops
-        print(f"demo: failed: {error}", file=sys.stderr, flush=True)
-        code = 1
-    else:
-        print("\n".join("demo: " + line for line in lines), flush=True)
-        code = 0
-    if FreeCAD.GuiUp:
-        sys.stdout.flush()
-        os._exit(code)  # the window would otherwise stay open
-    sys.exit(code)  # freecadcmd reports a script's exit status only through SystemExit
+    run_and_exit("demo", lambda: render(out_dir) if FreeCAD.GuiUp else build(out_dir))
 
 
 # FreeCAD runs a script file under its base name ("demo"), never as "__main__".

@@ -14,7 +14,6 @@ DNURBS_EXAMPLE_OUT sets the output folder (default out/trim_fig1).
 """
 
 import os
-import sys
 
 import FreeCAD
 
@@ -86,21 +85,12 @@ def render(docs, out_dir):
 
 
 def main():
-    out_dir = output_dir()
-    try:
-        docs, lines = build(out_dir)
-        if FreeCAD.GuiUp:
-            lines += render(docs, out_dir)
-    except Exception as error:  # the message, not a traceback
-        print(f"trim_fig1: failed: {error}", file=sys.stderr, flush=True)
-        code = 1
-    else:
-        print("\n".join("trim_fig1: " + line for line in lines), flush=True)
-        code = 0
-    if FreeCAD.GuiUp:
-        sys.stdout.flush()
-        os._exit(code)
-    sys.exit(code)
+    from DNurbsWorkbench.script_run import run_and_exit
+
+    def job():
+        docs, lines = build(output_dir())
+        return lines + render(docs, output_dir()) if FreeCAD.GuiUp else lines
+    run_and_exit("trim_fig1", job)
 
 
 main()

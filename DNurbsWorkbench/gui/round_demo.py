@@ -13,7 +13,6 @@ as a top-level script, so it imports the package absolutely.)
 """
 
 import os
-import sys
 
 import FreeCAD
 
@@ -153,19 +152,9 @@ def render(out_dir):
 
 
 def main():
+    from DNurbsWorkbench.script_run import run_and_exit
     out_dir = output_dir()
-    try:
-        lines = render(out_dir) if FreeCAD.GuiUp else build(out_dir)
-    except Exception as error:  # the message, not a traceback: make shows it and stops
-        print("demo: failed: %s" % error, file=sys.stderr, flush=True)
-        code = 1
-    else:
-        print("\n".join("demo: " + line for line in lines), flush=True)
-        code = 0
-    if FreeCAD.GuiUp:
-        sys.stdout.flush()
-        os._exit(code)
-    sys.exit(code)
+    run_and_exit("demo", lambda: render(out_dir) if FreeCAD.GuiUp else build(out_dir))
 
 
 # FreeCAD runs a script file under its base name ("round_demo"), never as "__main__".
