@@ -3,15 +3,13 @@
 deformation through its command, edit it in the task panel (springs added by
 clicking the shape), undo, cancel, render the 3D view."""
 
-import os
 import unittest
 from unittest import mock
 
 import FreeCAD
 import FreeCADGui
 
-from tests.support.gui import CommandTestMixin, ink_fraction, process_events
-from tests.support.paths import scratch_dir
+from tests.support.gui import CommandTestMixin, isometric_view_ink, process_events
 
 COMMAND = "DNurbs_FFD"
 
@@ -86,12 +84,7 @@ class TestCreate(FFDCommandTestCase):
         panel.add_default_spring()
         panel.held["zmin"].setChecked(True)
         panel.accept()
-        view = FreeCADGui.ActiveDocument.ActiveView
-        view.viewIsometric()
-        view.fitAll()
-        path = os.path.join(scratch_dir("view-"), "ffd.png")
-        view.saveImage(path, 400, 300, "White")
-        self.assertGreater(ink_fraction(path), 0.05)
+        self.assertGreater(isometric_view_ink("ffd"), 0.05)
 
 
 class TestRefusals(FFDCommandTestCase):

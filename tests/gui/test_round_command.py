@@ -2,15 +2,13 @@
 """gui/round_command.py and gui/round_panel.py in the FreeCAD window: round a box edge
 through the command, pick another edge in the panel, preview, OK / Cancel, undo."""
 
-import os
 import unittest
 from unittest import mock
 
 import FreeCAD
 import FreeCADGui
 
-from tests.support.gui import CommandTestMixin, ink_fraction, process_events
-from tests.support.paths import scratch_dir
+from tests.support.gui import CommandTestMixin, isometric_view_ink, process_events
 
 COMMAND = "DNurbs_Round"
 
@@ -91,12 +89,7 @@ class TestRoundCommand(RoundCommandTestCase):
     def test_the_3d_view_shows_the_rounded_box(self):
         obj = self.run_command()
         obj.ViewObject.Proxy.panel.accept()
-        view = FreeCADGui.ActiveDocument.ActiveView
-        view.viewIsometric()
-        view.fitAll()
-        path = os.path.join(scratch_dir("view-"), "round.png")
-        view.saveImage(path, 400, 300, "White")
-        self.assertGreater(ink_fraction(path), 0.05)
+        self.assertGreater(isometric_view_ink("round"), 0.05)
 
     def test_selection_that_does_not_fit(self):
         FreeCADGui.Selection.addSelection(self.doc.Name, "Box", "Face1")

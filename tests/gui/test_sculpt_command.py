@@ -2,7 +2,6 @@
 """gui/sculpt_command.py and gui/sculpt_panel.py in the FreeCAD window: create a D-NURBS
 surface through its command, edit it in the task panel, undo, render the 3D view."""
 
-import os
 import unittest
 from unittest import mock
 
@@ -10,8 +9,7 @@ import FreeCADGui
 
 from DNurbsWorkbench import samples
 
-from tests.support.gui import CommandTestMixin, ink_fraction, process_events
-from tests.support.paths import scratch_dir
+from tests.support.gui import CommandTestMixin, isometric_view_ink, process_events
 
 COMMAND = "DNurbs_SculptFeature"
 
@@ -70,12 +68,7 @@ class TestCreate(SculptCommandTestCase):
     def test_the_3d_view_shows_the_surface(self):
         obj = self.run_command_on()
         obj.ViewObject.Proxy.panel.accept()
-        view = FreeCADGui.ActiveDocument.ActiveView
-        view.viewIsometric()
-        view.fitAll()
-        path = os.path.join(scratch_dir("view-"), "sculpt.png")
-        view.saveImage(path, 400, 300, "White")
-        self.assertGreater(ink_fraction(path), 0.05)
+        self.assertGreater(isometric_view_ink("sculpt"), 0.05)
 
 
 class TestRefusals(SculptCommandTestCase):

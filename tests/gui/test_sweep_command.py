@@ -12,8 +12,7 @@ import Part
 
 from DNurbsWorkbench.gui import commands
 
-from tests.support.gui import CommandTestMixin, ink_fraction, process_events
-from tests.support.paths import scratch_dir
+from tests.support.gui import CommandTestMixin, isometric_view_ink, process_events
 
 V = FreeCAD.Vector
 
@@ -124,12 +123,7 @@ class TestSweepCommand(CrossSectionCommandTestCase):
         self.assertTrue(panel.accept())
         self.assertEqual(obj.Frame, "Translate")
         self.assertEqual(obj.ViewObject.Proxy.claimChildren(), [self.profile, self.trajectory])
-        view = FreeCADGui.ActiveDocument.ActiveView
-        view.viewIsometric()
-        view.fitAll()
-        path = os.path.join(scratch_dir("view-"), "sweep.png")
-        view.saveImage(path, 400, 300, "White")
-        self.assertGreater(ink_fraction(path), 0.05)
+        self.assertGreater(isometric_view_ink("sweep"), 0.05)
 
     def test_double_click_edits_in_its_own_transaction(self):
         self.run_command("DNurbs_Sweep", ("Profile", ""), ("Trajectory", ""))

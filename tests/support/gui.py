@@ -35,6 +35,23 @@ def ink_fraction(png_path):
     return inked / float(image.width() * image.height())
 
 
+def isometric_view_ink(name):
+    """Ink fraction of the active 3D view, isometric and fitted, saved as name.png
+    (400 x 300) in a scratch folder: is the shape actually drawn?"""
+    import os
+
+    import FreeCADGui
+
+    from .paths import scratch_dir
+
+    view = FreeCADGui.ActiveDocument.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    path = os.path.join(scratch_dir("view-"), name + ".png")
+    view.saveImage(path, 400, 300, "White")
+    return ink_fraction(path)
+
+
 def close_panel():
     """Close the open task panel, if any, and let Qt finish closing it."""
     if FreeCADGui.Control.activeDialog():
