@@ -12,20 +12,6 @@ void Blocks::set_zero(int nloc, bool weights) {
     Q.setZero(m, m);
 }
 
-void Blocks::add_scaled(const Blocks& o, double c) {
-    if (S.size() == 0) {
-        S = c * o.S;
-        for (int x = 0; x < 3; ++x) P[x] = c * o.P[x];
-        Q = c * o.Q;
-        return;
-    }
-    S += c * o.S;
-    if (o.has_weights()) {
-        for (int x = 0; x < 3; ++x) P[x] += c * o.P[x];
-        Q += c * o.Q;
-    }
-}
-
 void Blocks::apply(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y, double scale) const {
     if (scale == 0.0 || S.size() == 0) return;
     // Small products: lazy evaluation avoids the GEMM machinery's overhead.

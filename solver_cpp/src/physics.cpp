@@ -38,7 +38,6 @@ Physics::~Physics() = default;
 void Physics::set_threads(int n) {
     require(n >= 1 && n <= 256, "threads: must be between 1 and 256");
     threads_ = n;
-    scratch_.assign(size_t(n), Eigen::VectorXd());
     if (kron_) kron_->set_threads(n);
     for (auto& g : assembled_)
         for (AssembledOperator* op : {&g.M, &g.D, &g.K, &g.M_prev, &g.D_prev, &g.K_prev, &g.combined})

@@ -18,7 +18,6 @@ struct Blocks {
     Eigen::MatrixXd S, P[3], Q;
     bool has_weights() const { return Q.size() > 0; }
     void set_zero(int nloc, bool weights);
-    void add_scaled(const Blocks& other, double c);   // this += c * other
     // y_loc += scale * this * x_loc; x_loc, y_loc are (nloc, 4) [x y z w] rows.
     void apply(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y, double scale = 1.0) const;
     // this = Σ coeffs[t] * terms[t], reusing this object's storage.

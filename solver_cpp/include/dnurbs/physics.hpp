@@ -133,7 +133,6 @@ private:
     bool loads_valid_ = false;
     std::unique_ptr<KroneckerOperator> kron_;  // frozen separable fast path
     std::array<double, 3> kron_abc_{{0, 0, 0}};
-    mutable std::vector<Eigen::VectorXd> scratch_;
 };
 
 }  // namespace dnurbs
