@@ -28,6 +28,8 @@ def _extension(blend):
     """Arc length by which to extend the blend beyond each open end of the chain
     (negative where it stops short of the end, at a corner patch's section)."""
     chain = blend.chain
+    if chain.span is not None:
+        return [-chain.span[0], chain.span[1] - chain.length]
     out = []
     for which, (end, link) in enumerate(zip(chain.ends, (chain.links[0], chain.links[-1]))):
         if end.kind == "corner":
@@ -164,6 +166,18 @@ def _joint_pairs(blend, face, cut_at_start, cut_at_end):
     return out, first
 
 
+def _between_corners(blend):
+    """The part of a blend built past its corner sections (Chain.span) that runs
+    between them, None when they coincide.  The segment keeps the parametrization,
+    so its boundaries are the corners' sections exactly."""
+    lo, hi = (end.s_cut for end in blend.chain.ends)
+    if not hi > lo:
+        return None
+    surface = blend.surface.copy()
+    surface.segment(lo, hi, 0.0, 1.0)
+    return surface
+
+
 def build_faces(blend, extra_cuts=()):
     """Trim the blend at the chain ends, cut it at the joints: one face per link.
 
@@ -171,6 +185,10 @@ def build_faces(blend, extra_cuts=()):
     blend), ``keep`` pointing into the part to keep.
     """
     chain, surface = blend.chain, blend.surface
+    if chain.span is not None:
+        surface = _between_corners(blend)
+        if surface is None:
+            return              # built only for the corners to continue (no face)
     face = Part.Face(surface)
     if blend.flipped:
         face.reverse()

@@ -55,9 +55,12 @@ class Link:
 
 @dataclass
 class Chain:
+    """span : (s_lo, s_hi) for a blend built only to continue its corners from (a
+    crossing of no length at an apex, apex_plan.py): it gets no face."""
     links: list
     closed: bool
     ends: list          # [EdgeEnd at s = 0, EdgeEnd at s = length] (open chains)
+    span: tuple = None
 
     @property
     def length(self):
@@ -178,7 +181,8 @@ class ChainSource:
         self.fullness = fullness
         self.continuity = continuity
         for link in chain.links:
-            link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name)
+            if link.spine is None:          # a crossing's spine comes made (apex_plan.py)
+                link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name)
             link.surfaces = [OrientedSurface(f) for f in link.faces]
         sides = {link.spine.side for link in chain.links}
         if len(sides) != 1:

@@ -89,6 +89,13 @@ def _fits(edge, faces, radius, probes, spine=None):
     return True
 
 
+def crossing_fits(link, s_lo, s_hi):
+    """True when the ball along a crossing (apex_plan.py: its curve bounds neither
+    face) touches both faces inside them from section s_lo to s_hi."""
+    probes = [link.t_of(s) for s in np.linspace(s_lo, s_hi, 9)]
+    return _fits(link.edge, link.faces, link.spine.radius, probes, link.spine)
+
+
 def radius_limit(link, radius, span=None):
     """Raise RadiusTooLarge when the ball leaves the faces; bisect for the limit.
 

@@ -10,8 +10,9 @@ corners replaced by the blend's end curves, and the result is validated before
 it is returned.
 
 Where selected edges meet at a vertex (vertex_plan.py): three of one kind get a
-corner patch (corner_patch.py); mixed kinds are rounded in two passes
-(stages.py); anything else is refused naming the vertex.
+corner patch (corner_patch.py); four or more of one kind, all the vertex's
+edges, get several corner patches joined by blends (apex_plan.py); mixed kinds
+are rounded in two passes (stages.py); anything else is refused naming the vertex.
 """
 
 from dataclasses import dataclass, field
@@ -20,6 +21,7 @@ import time
 import Part
 
 from ._blas import one_blas_thread
+from .apex_plan import Crossing, split_apex
 from .assembly import assemble, check_overlaps, explain_shared
 from .blend_faces import build_faces, build_surface
 from .blend_patch import Tolerances
@@ -49,6 +51,7 @@ class ChainBlend:
     net: object = None
     relax: dict = field(default_factory=dict)
     contacts: list = field(default_factory=list)  # (Part.Edge, face, keep (3,))
+    rows: str = None                              # continuity of its rows, if not the pass's
 
     @property
     def name(self):
@@ -165,17 +168,40 @@ class _Plan:
                 _not_along(link, forbidden)
                 check_edge_shape(link)
         self.chains = chains
-        self.blends = []
-        for chain in chains:
-            blend = ChainBlend(chain)
-            blend.vb = section_basis(settings.poles_across)
-            blend.source = ChainSource(chain, settings.radius, settings.fullness,
-                                       settings.continuity)
-            self.blends.append(blend)
+        self.blends = [self._blend_of(chain) for chain in chains]
         self.meetings = meetings(solid, chains)
         for meeting in self.meetings:
             classify(solid, chains, meeting)
         self.sequence = [m for m in self.meetings if m.kind == "sequence"]
+        if not self.sequence:
+            self._split_apexes()
+
+    def _blend_of(self, chain):
+        st = self.settings
+        blend = ChainBlend(chain)
+        blend.vb = section_basis(st.poles_across)
+        blend.source = ChainSource(chain, st.radius, st.fullness, st.continuity)
+        return blend
+
+    def _split_apexes(self):
+        """Replace each apex by its corners; its crossings join the chains."""
+        out = []
+        for meeting in self.meetings:
+            if meeting.kind != "apex":
+                out.append(meeting)
+                continue
+            count = len(self.chains)
+            out += split_apex(self.solid, meeting, self.chains, self.settings.radius,
+                              self.settings.continuity)
+            self.blends += [self._blend_of(c) for c in self.chains[count:]]
+        if len(out) != len(self.meetings) and self.settings.continuity == "G1":
+            # an apex's corners meet at other than right angles: there a G1 corner patch
+            # exists only where the blends have the same normal curvature across their
+            # contacts (its twist poles are fixed by both sides), which G2 rows give them
+            # (the faces' own); corners elsewhere in the pass meet these blends
+            for blend in self.blends:
+                blend.rows = blend.source.continuity = "G2"
+        self.meetings = out
 
     def round(self):
         """(solid, report) of this pass; RoundError when it cannot be done."""
@@ -184,12 +210,14 @@ class _Plan:
         for meeting in self.meetings:
             setup_corner(meeting, chains, st.radius)
         for chain in chains:
+            if isinstance(chain, Crossing):
+                continue                # checked when the apex was split
             for link in chain.links:
                 radius_limit(link, st.radius, _covered_span(chain, link))
         for blend in blends:
             try:
-                build_surface(blend, st.continuity, st.tolerances, st.shortcuts, st.method,
-                              Shape(st.tension))
+                build_surface(blend, blend.rows or st.continuity, st.tolerances, st.shortcuts,
+                              st.method, Shape(st.tension))
             except Part.OCCError as exc:
                 raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
                                  blend.name) from None

@@ -24,9 +24,13 @@ class Spine:
 
     ``contact(t)`` returns the BallContact in section t (memoised; the nearest
     solved section seeds Newton's method, so callers may ask in any order).
+
+    side : +1 / -1 for a curve that bounds neither face (where the surfaces of two
+    faces that share only a vertex cross, apex_plan.py): the edge's shape is then
+    not read from the faces, and ``shape`` is None.
     """
 
-    def __init__(self, edge, face1, face2, radius, name="Edge"):
+    def __init__(self, edge, face1, face2, radius, name="Edge", side=None):
         self.edge = edge
         self.curve = edge.Curve
         self.first, self.last = edge.ParameterRange
@@ -35,9 +39,11 @@ class Spine:
         self.face1, self.face2 = face1, face2
         self.radius = float(radius)
         self.name = name
-        mid = 0.5 * (self.first + self.last)
-        self.shape = edge_shape(edge, face1, face2, mid)
-        self.side = 1.0 if self.shape.convex else -1.0
+        if side is None:
+            self.shape = edge_shape(edge, face1, face2, 0.5 * (self.first + self.last))
+            self.side = 1.0 if self.shape.convex else -1.0
+        else:
+            self.shape, self.side = None, float(side)
         self._params = []
         self._solutions = []
 
@@ -61,12 +67,25 @@ class Spine:
 
     def _first_guess(self, t):
         """(u1, v1, u2, v2) from the planar-wedge formula at the nearest edge point."""
+        if self.shape is None:
+            return self._crossing_guess(t)
         tc = min(max(t, self.first), self.last)
         shape = edge_shape(self.edge, self.face1, self.face2, tc)
         offset = self.radius / math.tan(0.5 * shape.angle)
         origin, _ = self.plane(t)
         q1 = origin + offset * shape.m1
         q2 = origin + offset * shape.m2
+        return np.r_[self.s1.parameter(q1), self.s2.parameter(q2)]
+
+    def _crossing_guess(self, t):
+        """(u1, v1, u2, v2) for a curve on both surfaces: the ball between the tangent
+        planes there, centre x from the curve point with x . n_i = -side r."""
+        origin, _ = self.plane(t)
+        n1 = self.s1.normal(*self.s1.parameter(origin))
+        n2 = self.s2.normal(*self.s2.parameter(origin))
+        x = -self.side * self.radius * (n1 + n2) / (1.0 + float(n1.dot(n2)))
+        q1 = origin + x + self.side * self.radius * n1
+        q2 = origin + x + self.side * self.radius * n2
         return np.r_[self.s1.parameter(q1), self.s2.parameter(q2)]
 
     def contact(self, t):

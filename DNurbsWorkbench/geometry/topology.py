@@ -96,9 +96,10 @@ class EdgeEnd:
 def edge_ends(shape, name, edge, faces):
     """EdgeEnd for each end of an open ``edge`` between ``faces`` ([] for a closed edge).
 
-    Only trihedral ends are handled: exactly three edges and three faces at the
-    vertex, the third face transverse to the edge.  Anything else is refused with
-    a message naming the vertex.
+    An end runs into its end face only where the vertex is trihedral: exactly
+    three edges and three faces, the third face transverse to the edge.  At other
+    vertices the end has no ``face`` and a ``refusal``, raised unless every edge
+    there is rounded (an apex, apex_plan.py).
     """
     if edge.isClosed():
         return []
@@ -108,11 +109,14 @@ def edge_ends(shape, name, edge, faces):
         vfaces = distinct(shape.ancestorsOfType(vertex, Part.Face))
         vedges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
         others = [f for f in vfaces if not any(f.isSame(g) for g in faces)]
-        if len(vfaces) != 3 or len(vedges) != 3 or len(others) != 1:
-            raise RoundError("%d faces and %d edges meet at this end of %s; only ends where "
-                             "exactly three faces meet can be rounded so far"
-                             % (len(vfaces), len(vedges), name), vname)
         param = edge.parameterAt(vertex)
+        if len(vfaces) != 3 or len(vedges) != 3 or len(others) != 1:
+            refusal = RoundError("%d faces and %d edges meet at this end of %s; an end runs "
+                                 "into a face only where exactly three faces meet (round "
+                                 "every edge here for a vertex blend)"
+                                 % (len(vfaces), len(vedges), name), vname)
+            ends.append(EdgeEnd(vertex, vname, None, param, refusal=refusal))
+            continue
         end = EdgeEnd(vertex, vname, others[0], param)
         for face in faces:
             if _reentrant(face, edge, vertex, vedges):

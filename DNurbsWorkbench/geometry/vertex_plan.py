@@ -87,13 +87,26 @@ def meetings(shape, chains):
             raise RoundError("the selected edges %s and %s meet here, where one of them runs "
                              "on tangentially; only edges that end here can be blended "
                              "together" % (a, b), name)
+    for m in found.values():
+        end = chains[m.ends[0].index].ends[m.ends[0].which]
+        if len(m.ends) == 1 and end.refusal is not None and end.face is None:
+            raise end.refusal
     out = [m for m in found.values() if len(m.ends) >= 2]
     for m in out:
         faces = distinct(shape.ancestorsOfType(m.vertex, Part.Face))
         edges = distinct(shape.ancestorsOfType(m.vertex, Part.Edge))
-        if len(faces) != 3 or len(edges) != 3:
+        if len(faces) < 3 or len(edges) != len(faces):
             raise RoundError("%d edges and %d faces meet here; rounded edges can meet only "
-                             "where three faces meet" % (len(edges), len(faces)), m.name)
+                             "where as many faces as edges meet" % (len(edges), len(faces)),
+                             m.name)
+        if len(faces) > 3 and len(m.ends) != len(edges):
+            selected = [_end_link(chains[e.index], e.which).edge for e in m.ends]
+            missing = ["Edge%d" % (element_index(shape, e, "Edges") + 1) for e in edges
+                       if not any(e.isSame(s) for s in selected)]
+            raise RoundError("%d faces meet here and %d of its %d edges are rounded; a vertex "
+                             "where more than three faces meet is rounded only with all its "
+                             "edges (select %s too)" % (len(faces), len(m.ends), len(edges),
+                                                        ", ".join(missing)), m.name)
         if len({e.index for e in m.ends}) != len(m.ends):
             raise RoundError("both ends of the chain through %s meet here; round it together "
                              "with another edge or split it" % chains[m.ends[0].index].name,
@@ -117,6 +130,17 @@ def classify(shape, chains, meeting):
     edges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
     names = [chains[e.index].name for e in meeting.ends]
     kinds = [_end_link(chains[e.index], e.which).spine.side > 0 for e in meeting.ends]
+    if len(meeting.faces) > 3:
+        if len(set(kinds)) != 1:
+            raise RoundError("%d rounded edges meet here, convex (%s) and concave (%s); a "
+                             "vertex where more than three faces meet is rounded only with "
+                             "edges of one kind" % (
+                                 len(kinds), ", ".join(n for n, k in zip(names, kinds) if k),
+                                 ", ".join(n for n, k in zip(names, kinds) if not k)),
+                             meeting.name)
+        meeting.kind = "apex"
+        meeting.convex = kinds[0]
+        return
     if len(meeting.ends) == 2:
         other = [e for e in edges if not any(e.isSame(s) for s in selected)][0]
         index = element_index(shape, other, "Edges")
@@ -147,8 +171,8 @@ def classify(shape, chains, meeting):
 
 
 def setup_corner(meeting, chains, radius):
-    if meeting.kind != "corner":
-        return
+    if meeting.kind != "corner" or meeting.ball is not None:
+        return                  # an apex's corners come with their balls (apex_plan.py)
     _setup_corner(meeting, chains, radius)
 
 
@@ -160,17 +184,24 @@ def _setup_corner(meeting, chains, radius):
     """
     side = 1.0 if meeting.convex else -1.0
     surfaces = [OrientedSurface(f) for f in meeting.faces]
-    guesses = []
+    guesses = corner_guesses(meeting, chains)
+    try:
+        meeting.ball = corner_ball(surfaces, radius, side, guesses)
+    except ArithmeticError as exc:
+        raise RoundError("the corner cannot be rounded (%s)" % exc, meeting.name) from None
+    cut_ends(meeting, chains)
+
+
+def corner_guesses(meeting, chains):
+    """(u, v) on each of ``meeting.faces`` near the vertex to start a corner ball from:
+    the vertex's projection, bettered by the contacts of the chains' balls there."""
     point = vec(meeting.vertex.Point)
-    for f, s in zip(meeting.faces, surfaces):
-        guesses.append(s.parameter(point))
-    # a better start: each face's contact from a chain's ball at the vertex
+    guesses = [OrientedSurface(f).parameter(point) for f in meeting.faces]
     for e in meeting.ends:
         chain = chains[e.index]
         link = _end_link(chain, e.which)
-        end = chain.ends[e.which]
         try:
-            ball = link.spine.contact(end.param)
+            ball = link.spine.contact(chain.ends[e.which].param)
         except ArithmeticError:
             continue
         for k, f in enumerate(meeting.faces):
@@ -178,15 +209,21 @@ def _setup_corner(meeting, chains, radius):
                 guesses[k] = tuple(ball.uv1)
             elif f.isSame(link.faces[1]):
                 guesses[k] = tuple(ball.uv2)
-    try:
-        meeting.ball = corner_ball(surfaces, radius, side, guesses)
-    except ArithmeticError as exc:
-        raise RoundError("the corner cannot be rounded (%s)" % exc, meeting.name) from None
+    return guesses
+
+
+def cut_ends(meeting, chains, overlap_check=True):
+    """Cut each chain end of a corner at its section through ``meeting.ball``: kind
+    "corner" and ``s_cut`` on the end (a crossing's end comes with its guess there).
+    ``overlap_check``: refuse chains whose two corner sections cross (an apex's
+    crossings may have no length: apex_plan checks them)."""
     for e in meeting.ends:
         chain = chains[e.index]
         link = _end_link(chain, e.which)
         end = chain.ends[e.which]
         s_vertex = 0.0 if e.which == 0 else chain.length
+        if end.s_cut is not None:
+            s_vertex = end.s_cut
         try:
             s_cut = section_through(link, meeting.ball.centre, s_vertex)
         except ArithmeticError as exc:
@@ -199,7 +236,7 @@ def _setup_corner(meeting, chains, radius):
             raise RoundError("the rolling ball of %s does not reach the corner ball" % link.name,
                              meeting.name)
         end.kind, end.s_cut = "corner", float(s_cut)
-    for chain in {e.index for e in meeting.ends}:
+    for chain in {e.index for e in meeting.ends} if overlap_check else ():
         c = chains[chain]
         if not c.closed and c.ends[0].s_cut is not None and c.ends[1].s_cut is not None \
                 and c.ends[0].s_cut >= c.ends[1].s_cut:

@@ -319,6 +319,58 @@ def vertex_cases():
     return out
 
 
+def pyramid(base, top):
+    """The pyramid over the polygon ``base`` ((x, y) pairs at z = 0) with apex ``top``."""
+    wire = Part.makePolygon([V(x, y, 0) for x, y in base] + [V(*base[0], 0)])
+    return Part.makeLoft([wire, Part.Vertex(top)], True, True)
+
+
+def regular_polygon(n, radius):
+    """(x, y) corners of a regular n-gon, an edge parallel to the x axis."""
+    return [(radius * math.cos(2 * math.pi * (k + 0.5) / n - math.pi / 2),
+             radius * math.sin(2 * math.pi * (k + 0.5) / n - math.pi / 2)) for k in range(n)]
+
+
+def pyramid_pit():
+    """A 30 x 30 x 15 block with an upside-down square pyramid (base 16 x 16 on the top
+    face, apex 9 mm deep, off the centre) cut from it."""
+    block = Part.makeBox(30, 30, 15, V(-15, -15, -15))
+    base = [(-8, -8), (8, -8), (8, 8), (-8, 8)]
+    wire = Part.makePolygon([V(x, y, 0) for x, y in base] + [V(-8, -8, 0)])
+    pit = Part.makeLoft([wire, Part.Vertex(V(1.5, -1, -9))], True, True)
+    return block.cut(pit).removeSplitter()
+
+
+def apex_cases():
+    """Four or more rounded edges of one kind at a vertex (issue 6): G1 only (the corners
+    there are skewed; G2 is refused, tests/geometry/test_round_errors.py)."""
+    out = []
+    square = pyramid(regular_polygon(4, 10.0), V(0, 0, 12))
+    out.append(Case("pyramid_apex", square, at_vertex(square, V(0, 0, 12)), 0.5,
+                    "a square pyramid's apex: one ball touches all four faces, two corner "
+                    "patches meet along the section of a blend of no length"))
+    offset = pyramid(regular_polygon(4, 10.0), V(2, -1, 12))
+    out.append(Case("pyramid_apex_offset", offset, at_vertex(offset, V(2, -1, 12)), 0.5,
+                    "a square pyramid, apex off the centre: two corner patches joined by a "
+                    "blend between two opposite faces"))
+    oblong = pyramid([(-10, -5), (10, -5), (10, 5), (-10, 5)], V(0, 0, 12))
+    out.append(Case("pyramid_apex_oblong", oblong, at_vertex(oblong, V(0, 0, 12)), 0.5,
+                    "a pyramid over a 20 x 10 rectangle: the blend between its long faces "
+                    "runs along the ridge"))
+    five = pyramid(regular_polygon(5, 10.0), V(1.5, 0.8, 12))
+    out.append(Case("pentagonal_apex", five, at_vertex(five, V(1.5, 0.8, 12)), 0.5,
+                    "a pentagonal pyramid, apex off the centre: three corner patches, two "
+                    "blends between faces that share only the apex"))
+    six = pyramid(regular_polygon(6, 10.0), V(0, 0, 12))
+    out.append(Case("hexagonal_apex", six, at_vertex(six, V(0, 0, 12)), 0.5,
+                    "a regular hexagonal pyramid's apex: four corner patches meeting at "
+                    "sections"))
+    pit = pyramid_pit()
+    out.append(Case("pyramid_pit_bottom", pit, at_vertex(pit, V(1.5, -1, -9)), 0.5,
+                    "the bottom of a pyramidal pit: four concave edges"))
+    return out
+
+
 def every_edge(shape):
     """Names of every edge between two faces (not the seams of closed faces)."""
     def between_two(e):

@@ -103,17 +103,27 @@ class TestRefusals(unittest.TestCase):
         self.assertIn("runs off the blends", str(err))
         self.assertIn(err.element, front + vertical)
 
-    def test_four_edges_at_a_vertex(self):
-        # the apex of a square pyramid: four rounded edges, four faces
-        corners = [V(-10, -10, 0), V(10, -10, 0), V(10, 10, 0), V(-10, 10, 0)]
-        top = V(0, 0, 12)
-        sides = [Part.Face(Part.makePolygon([p, q, top, p]))
-                 for p, q in zip(corners, corners[1:] + corners[:1])]
-        base = Part.Face(Part.makePolygon(corners + corners[:1]))
-        pyramid = Part.Solid(Part.Shell([base] + sides))
-        names = corpus.at_vertex(pyramid, top)
+    def test_apex_in_g2(self):
+        # the apex of a square pyramid: its corners are skewed, G1 only
+        pyramid = corpus.pyramid(corpus.regular_polygon(4, 10.0), V(0, 0, 12))
+        names = corpus.at_vertex(pyramid, V(0, 0, 12))
         self.assertEqual(len(names), 4)
-        err = self.assertRefused("4 faces and 4 edges meet", pyramid, names, 1.0)
+        err = self.assertRefused("4 faces meet here and the blends' contact curves meet at",
+                                 pyramid, names, 0.5, "G2")
+        self.assertIn("rounded in G1 only", str(err))
+        self.assertTrue(err.element.startswith("Vertex"))
+        self.assertTrue(round_edges(pyramid, names, 0.5, "G1").isValid())
+
+    def test_apex_with_edges_left_sharp(self):
+        pyramid = corpus.pyramid(corpus.regular_polygon(4, 10.0), V(0, 0, 12))
+        names = corpus.at_vertex(pyramid, V(0, 0, 12))
+        err = self.assertRefused("4 faces meet here and 3 of its 4 edges are rounded", pyramid,
+                                 names[:3], 0.5, "G1")
+        self.assertIn("select %s too" % names[3], str(err))
+        self.assertTrue(err.element.startswith("Vertex"))
+        # one edge alone runs into the apex, where no end face closes it
+        err = self.assertRefused("4 faces and 4 edges meet at this end", pyramid, names[:1],
+                                 0.5, "G1")
         self.assertIn("exactly three faces", str(err))
         self.assertTrue(err.element.startswith("Vertex"))
 

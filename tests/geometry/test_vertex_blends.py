@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Rounded edges that meet at vertices (issue 6): corner patches, miters and mixed
-vertices rounded pass by pass.  The corpus checks (corpus_checks.py) measure every
+"""Rounded edges that meet at vertices (issue 6): corner patches, miters, mixed
+vertices rounded pass by pass, and apexes (four or more faces).  The corpus checks (corpus_checks.py) measure every
 new seam with the independent checker; corner seams are held to the G2 limits like
 the blends' own."""
 
@@ -29,6 +29,25 @@ class VertexBlends(CorpusChecks, unittest.TestCase):
 
 class VertexBlendsG1(VertexBlends):
     continuity = "G1"
+
+
+class ApexBlendsG1(CorpusChecks, unittest.TestCase):
+    """Four or more rounded edges of one kind at a vertex: n - 2 corner patches joined
+    by blends between faces that share only the vertex (no face where the corner
+    balls coincide).  G1 only: G2 is refused there (test_round_errors.py)."""
+    continuity = "G1"
+    case_source = staticmethod(corpus.apex_cases)
+
+    def test_corners_and_crossings(self):
+        # new faces: a blend per edge, n - 2 corner patches, a blend per diagonal of
+        # the faces' cycle where its two corner balls differ
+        expected = {"pyramid_apex": 4 + 2, "pyramid_apex_offset": 4 + 2 + 1,
+                    "pyramid_apex_oblong": 4 + 2 + 1, "pentagonal_apex": 5 + 3 + 2,
+                    "hexagonal_apex": 6 + 4, "pyramid_pit_bottom": 4 + 2 + 1}
+        for case in self.cases:
+            with self.subTest(case=case.name):
+                new = corpus.new_faces(case.shape, self.result(case))
+                self.assertEqual(len(new), expected[case.name])
 
 
 if __name__ == "__main__":
