@@ -6,8 +6,10 @@
 
 The corpus has two groups: ``edges`` (separate edges and tangent chains, issue 5)
 and ``vertex`` (edges meeting at vertices: corner patches, miters, mixed
-vertices, issue 6; for equal radii at a box corner OCCT builds an exact sphere
-patch, G1 only).
+vertices, apexes of four or more faces, issue 6; for equal radii at a box corner
+OCCT builds an exact sphere patch, G1 only; D-NURBS rounds apexes in G1 only and
+refuses them in G2).  With CASE names only those are run, and their rows replace
+the stored ones in the results (the summaries are made again from all rows).
 
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash), timed
 inside it around the rounding call only (best of N repeats, after a warm-up on
@@ -107,9 +109,9 @@ def worker(case_name, method, repeat):
 
 def all_cases():
     """Both groups of the corpus; each case gets ``group`` ("edges" or "vertex")."""
-    from tests.geometry.corpus import cases, vertex_cases
+    from tests.geometry.corpus import apex_cases, cases, vertex_cases
     out = []
-    for group, source in (("edges", cases), ("vertex", vertex_cases)):
+    for group, source in (("edges", cases), ("vertex", lambda: vertex_cases() + apex_cases())):
         for case in source():
             case.group = group
             out.append(case)
@@ -168,6 +170,17 @@ def summary(rows, group=None):
     return out
 
 
+def _merged(path, rows, order):
+    """The stored rows with those of the cases in ``rows`` replaced, in corpus order."""
+    with open(path) as f:
+        stored = json.load(f)["rows"]
+    fresh = {r["case"] for r in rows}
+    merged = [r for r in stored if r["case"] not in fresh] + rows
+    rank = {name: k for k, name in enumerate(order)}
+    return sorted(merged, key=lambda r: (rank.get(r["case"], len(rank)),
+                                         METHODS.index(r["method"])))
+
+
 def main(argv):
     if argv[:1] == ["--worker"]:
         repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
@@ -187,10 +200,13 @@ def main(argv):
             rows.append(row)
             print("%-16s %-10s %s" % (name, method, "ok" if row.get("success") else
                                       row.get("error", "")[:80]), file=sys.stderr)
+    path = os.path.join(ROOT, "bench", "results", "round_vs_occt.json")
+    if argv and os.path.exists(path):
+        rows = _merged(path, rows, [c.name for c in all_cases()])
     result = {"bench": "round_vs_occt", "rows": rows, "summary": summary(rows),
               "summary_by_group": {g: summary(rows, g) for g in ("edges", "vertex")}}
     os.makedirs(os.path.join(ROOT, "bench", "results"), exist_ok=True)
-    with open(os.path.join(ROOT, "bench", "results", "round_vs_occt.json"), "w") as f:
+    with open(path, "w") as f:
         json.dump(result, f, indent=1)
     with open(os.path.join(ROOT, "bench", "results", "round_vs_occt.md"), "w") as f:
         f.write(markdown(rows) + "\n\n```\n" + json.dumps(

@@ -14,14 +14,13 @@ new edges its diagonals.
 
 The right triangulation is the one whose balls all fit: each ball touches its
 three faces and lies on the material's side of every other face's surface at
-a distance of at least r.  The n-gons met in practice are small (a Catalan
-number of triangulations: 2 for n = 4, 5 for n = 5, 14 for n = 6), so every
-triangulation is tried; where several fit (a regular pyramid: all balls are one)
-the first is kept and its diagonals have no length.
+a distance of at least r.  It is found by dynamic programming over the chords
+of the n-gon (the triangulation whose worst ball reaches least past a face,
+O(n^3) balls tried); where several fit (a regular pyramid: all balls are one)
+the first found is kept and its diagonals have no length.
 """
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -29,7 +28,6 @@ from .corner_ball import corner_ball
 
 # mm, relative to max(1, r): how far a ball may reach past a face's surface
 FIT_TOL = 1e-9
-MAX_FACES = 8       # 132 triangulations; beyond that the search is refused
 
 
 @dataclass
@@ -39,21 +37,21 @@ class ApexCorner:
     ball: object
 
 
-def triangulations(n):
-    """Every triangulation of the polygon 0 .. n-1 as a tuple of triangles (i, j, k)."""
-    return _triangulate(0, n - 1)
-
-
-@lru_cache(maxsize=None)
-def _triangulate(i, j):
-    if j - i < 2:
-        return ((),)
-    out = []
-    for k in range(i + 1, j):
-        for left in _triangulate(i, k):
-            for right in _triangulate(k, j):
-                out.append(left + ((i, k, j),) + right)
-    return tuple(out)
+def best_triangulation(n, cost):
+    """(triangles, worst cost): the triangulation of the polygon 0 .. n-1 whose largest
+    ``cost(triangle)`` is least; triangles (i, j, k) with i < j < k."""
+    best = {}
+    for width in range(2, n):
+        for i in range(n - width):
+            j = i + width
+            options = []
+            for k in range(i + 1, j):
+                left, right = best.get((i, k), ((), 0.0)), best.get((k, j), ((), 0.0))
+                worst = max(cost((i, k, j)), left[1], right[1])
+                options.append((worst, left[0] + ((i, k, j),) + right[0]))
+            worst, triangles = min(options, key=lambda o: o[0])
+            best[(i, j)] = (triangles, worst)
+    return best[(0, n - 1)]
 
 
 def _reach_past(ball, surface, radius, side):
@@ -104,18 +102,12 @@ class ApexBalls:
         """[ApexCorner] of the triangulation whose balls all fit; ArithmeticError when
         none does (the smallest misfit is in the message)."""
         n = len(self.surfaces)
-        best, best_misfit = None, np.inf
-        for triangles in triangulations(n):
-            worst = max(self.misfit(t) for t in triangles)
-            if worst < best_misfit:
-                best, best_misfit = triangles, worst
-            if worst <= FIT_TOL * max(1.0, self.radius):
-                break
-        if best_misfit > FIT_TOL * max(1.0, self.radius):
+        triangles, misfit = best_triangulation(n, self.misfit)
+        if misfit > FIT_TOL * max(1.0, self.radius):
             raise ArithmeticError("no arrangement of balls touching three faces each fits "
                                   "between the %d faces (the best reaches %.2g mm past a face)"
-                                  % (n, best_misfit))
-        return [ApexCorner(t, self.ball(t)) for t in best]
+                                  % (n, misfit))
+        return [ApexCorner(t, self.ball(t)) for t in triangles]
 
 
 def diagonals(corners, n):

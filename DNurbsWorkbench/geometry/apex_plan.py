@@ -22,7 +22,7 @@ patches meet each other along the section, G1 / G2 through that blend.
 import numpy as np
 import FreeCAD
 
-from .apex_balls import MAX_FACES, ApexBalls, diagonals
+from .apex_balls import ApexBalls, diagonals
 from .chain import Chain, Link
 from .errors import RoundError
 from .oriented_surface import OrientedSurface
@@ -146,9 +146,6 @@ def split_apex(shape, meeting, chains, radius, continuity="G1"):
     """
     faces, cycle_ends = face_cycle(shape, meeting, chains)
     n = len(faces)
-    if n > MAX_FACES:
-        raise RoundError("%d faces meet here; vertex blends take at most %d" % (n, MAX_FACES),
-                         meeting.name)
     side = 1.0 if meeting.convex else -1.0
     probe = VertexMeeting(meeting.vertex, meeting.name, meeting.ends, faces=faces)
     balls = ApexBalls([OrientedSurface(f) for f in faces], radius, side,
@@ -243,8 +240,9 @@ def _contact_angles(sub, chains):
 def _refuse_skewed(shape, corners, chains, n, name):
     """G2 corner patches need the blends' contact curves square where they meet: at a
     skewed meeting the faces' cubic terms there cannot agree with both blends (the
-    patch is G2 to each across a different direction).  Round the apex of a pyramid
-    they are always skewed: its faces' corner angles add up to less than 360 degrees."""
+    patch is G2 to each across a different direction: docs/rounding.md).  Round the
+    apex of a pyramid they are skewed: its faces' corner angles add up to less than
+    360 degrees."""
     worst = max((item for c in corners for item in _contact_angles(c, chains)),
                 key=lambda item: abs(item[1] - 90.0))
     if abs(worst[1] - 90.0) > 1e-3:

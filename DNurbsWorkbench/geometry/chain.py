@@ -173,6 +173,8 @@ class ChainSource:
 
     section(s) -> SectionEnds; sides(s) -> (surface 1, surface 2, curvature 1,
     curvature 2) for checking.  ``link`` (index) picks the link at a joint.
+    ``ball_offset``: the G2 rows match the faces' normal curvature across plus this
+    (1/mm; -side / r is the rolling ball's, for an apex's G1 blends, round_edges).
     """
 
     def __init__(self, chain, radius, fullness, continuity):
@@ -189,6 +191,7 @@ class ChainSource:
             raise RoundError("the tangent chain through %s changes from convex to concave"
                              % chain.name, chain.name)
         self.side = sides.pop()
+        self.ball_offset = 0.0
         self._cache = {}
 
     def link_index(self, s, prefer=None):
@@ -202,7 +205,8 @@ class ChainSource:
 
     def curvatures(self, s, link):
         """The normal-curvature functions (uv, point, direction) -> kappa of both faces."""
-        return [_face_curvature(surface) for surface in self.chain.links[link].surfaces]
+        return [_face_curvature(surface, self.ball_offset)
+                for surface in self.chain.links[link].surfaces]
 
     def section(self, s, link=None):
         i = self.link_index(s, link)
@@ -222,7 +226,7 @@ class ChainSource:
         return surfaces[0], surfaces[1], c1, c2
 
 
-def _face_curvature(surface):
+def _face_curvature(surface, offset=0.0):
     def curvature(uv, point, direction):
-        return surface.normal_curvature(uv[0], uv[1], direction)
+        return surface.normal_curvature(uv[0], uv[1], direction) + offset
     return curvature

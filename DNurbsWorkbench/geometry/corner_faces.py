@@ -31,8 +31,12 @@ def _is_plane(face):
     return type(face.Surface).__name__ == "Plane"
 
 
-def _role_order(meeting, blends):
-    """Face indices (a, b, c) and the blend end on each pair of faces."""
+def _role_order(meeting, blends, widest=False):
+    """Face indices (a, b, c) and the blend end on each pair of faces.
+
+    A is a planar face when there is one; with ``widest`` the one of those where the
+    patch's corner is widest (an apex's skewed corners: collapsing a corner of
+    some 130 degrees leaves the patch far rounder than collapsing one of 60)."""
     faces = meeting.faces
     pairs = {}
     for e in meeting.ends:
@@ -45,8 +49,22 @@ def _role_order(meeting, blends):
         pairs[ks] = e
     planes = [k for k, f in enumerate(faces) if _is_plane(f)]
     a = planes[0] if planes else 0
+    if widest:
+        a = max(planes or range(3), key=lambda k: _corner_angle(meeting, blends, pairs, k))
     b, c = [k for k in range(3) if k != a]
     return a, b, c, pairs
+
+
+def _corner_angle(meeting, blends, pairs, k):
+    """Angle (radians) of the corner patch at its contact with face k, between the two
+    end sections leaving that point."""
+    point = meeting.ball.points[k]
+    leaving = []
+    for key, e in pairs.items():
+        if k in key:
+            d = _blend_end(blends[e.index], e.which, point).data([0.0])["Sp"][0]
+            leaving.append(d / norm(d))
+    return float(np.arccos(np.clip(leaving[0].dot(leaving[1]), -1.0, 1.0)))
 
 
 def _blend_end(blend, which, start):
@@ -69,7 +87,11 @@ def _section_angles(ab, ca, bc):
 def build_corner(meeting, blends, continuity, tension):
     """CornerFace for a ``corner`` meeting whose blends are built; RoundError if the
     corner cannot be filled."""
-    a, b, c, pairs = _role_order(meeting, blends)
+    # G1 corners between blends with G2 rows (an apex's, round_edges) are shaped by
+    # their energy and collapse at their widest corner
+    shaped = continuity == "G1" and all(getattr(blends[e.index], "rows", None) == "G2"
+                                        for e in meeting.ends)
+    a, b, c, pairs = _role_order(meeting, blends, widest=shaped)
     ball = meeting.ball
     c_a, c_b = ball.points[a], ball.points[b]
     key = lambda i, j: tuple(sorted((i, j)))
@@ -83,7 +105,7 @@ def build_corner(meeting, blends, continuity, tension):
                              "contacts (%.2g mm)" % norm(end.end - p), meeting.name)
     normal = ball.normals[a]
     plane = (c_a, normal) if _is_plane(meeting.faces[a]) else None
-    patch = CornerPatch(ab, ca, bc, continuity, normal, plane, tension)
+    patch = CornerPatch(ab, ca, bc, continuity, normal, plane, tension, shaped)
     try:
         surface = patch.build()
     except CornerFailure as exc:

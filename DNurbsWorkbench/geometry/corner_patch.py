@@ -38,7 +38,7 @@ import FreeCAD
 import Part
 
 from . import bernstein
-from .patch_energy import Basis1D, relax_grid
+from .patch_energy import Basis1D, patch_energy, relax_grid
 from .vec3 import norm, vec
 
 POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
@@ -189,10 +189,14 @@ class CornerPatch:
     ab, ca start at c_A; bc starts at c_B.  plane : (point, normal) of face A when
     it is planar (the collapsed corner then holds curvature continuity too), else
     None.  ``surface`` is the Part.BSplineSurface once ``build`` has run.
+    shaped : (G1) the sides' blends have third rows too (an apex's corners): of
+    the reparametrizations that make the rows agree, the one of least energy.
     """
 
-    def __init__(self, ab, ca, bc, continuity, corner_normal, plane=None, tension=0.0):
+    def __init__(self, ab, ca, bc, continuity, corner_normal, plane=None, tension=0.0,
+                 shaped=False):
         self.continuity = continuity
+        self.shaped = shaped
         self.bu = corner_basis([ab, ca], continuity)
         self.bv = corner_basis([bc], continuity)
         m = POLY_DEGREE[continuity]
@@ -333,17 +337,24 @@ class CornerPatch:
         if worst > BLOCK_TOL:
             raise CornerFailure("the rows of the blends cannot be matched at the corner "
                                 "(%.2g mm)" % worst)
-        polys = self._unpack(x)
-        for side, p in zip(self.sides, polys):
-            if bernstein.evaluate(p[0], np.linspace(0.02, 1.0, 50)).min() <= 0:
-                raise CornerFailure("the corner patch would fold back on itself")
+        if self._folds(x):
+            raise CornerFailure("the corner patch would fold back on itself")
         self.x = x
         self.mismatch = worst
         return self._rows(x)
 
     # -- the net
     def build(self):
-        ab, ca, bc = self.solve_rows()
+        self.solve_rows()
+        if self.shaped and self.continuity == "G1":
+            self._shape_rows()
+        self.poles = self._net(self.x)
+        self.surface = self._part_surface()
+        return self.surface
+
+    def _net(self, x):
+        """The relaxed net (nu, nv, 3) for the reparametrization unknowns ``x``."""
+        ab, ca, bc = self._rows(x)
         nu, nv = self.bu.count, self.bv.count
         r = len(ab)
         poles = np.zeros((nu, nv, 3))
@@ -368,21 +379,57 @@ class CornerPatch:
         # the free poles need no start: the equilibrium is one linear solve of the
         # held ones (patch_energy.relax_grid)
         planes = []
-        rings = (1, 2) if (self.continuity == "G2" and self.plane is not None) else (1,)
-        for i in rings:
+        for i in self._flat_rings():
             for j in range(nv):
                 if not fixed[i, j]:
                     planes.append((i * nv + j, self.normal_a, float(self.normal_a.dot(self.c_a))))
-        # the corner's sizes set the densities; rounded to 10 digits so that equal
-        # corners (a box's eight) share one factorization (patch_energy's cache)
+        self.fixed = fixed
+        return relax_grid(self.bu, self.bv, *self._densities(), poles, fixed, planes)
+
+    def _flat_rings(self):
+        """Rings round the collapsed corner held in face A's plane: the first for G1
+        (tangent plane), the second too for G2 (flat point)."""
+        if self.plane is None:
+            return ()
+        return (1, 2) if self.continuity == "G2" else (1,)
+
+    def _densities(self):
+        """(tension, rigidity) of eq. (15) made isotropic for the corner's size; rounded
+        to 10 digits so that equal corners (a box's eight) share one factorization
+        (patch_energy's cache)."""
         wu = float("%.10g" % self.scale)
         wv = float("%.10g" % max(norm(self.sides[2].end.end - self.sides[2].end.start), 1e-9))
-        self.poles = relax_grid(self.bu, self.bv, (self.tension / wu ** 2, self.tension / wv ** 2),
-                                (1.0 / wu ** 4, 2.0 / (wu * wv) ** 2, 1.0 / wv ** 4),
-                                poles, fixed, planes)
-        self.fixed = fixed
-        self.surface = self._part_surface()
-        return self.surface
+        return ((self.tension / wu ** 2, self.tension / wv ** 2),
+                (1.0 / wu ** 4, 2.0 / (wu * wv) ** 2, 1.0 / wv ** 4))
+
+    def _shape_rows(self):
+        """Of the G1 reparametrizations that make the corner blocks agree (those rows
+        are linear in x, so they form x + N y), take the one whose relaxed patch has
+        the least energy (eq. 15): the relaxed net is affine in x, so the energy is a
+        quadratic in y.  Kept unless it would fold the patch."""
+        J = self._mismatch(self.x, jacobian=True)[1]
+        _, sv, vt = np.linalg.svd(J)
+        rank = int((sv > 1e-9 * sv[0]).sum())
+        N = vt[rank:].T
+        if N.shape[1] == 0:
+            return
+        base = self._net(self.x)
+        columns = [self._net(self.x + N[:, k]) - base for k in range(N.shape[1])]
+        tension, rigidity = self._densities()
+        H = np.array([[patch_energy(self.bu, self.bv, tension, rigidity, a, b)
+                       for b in columns] for a in columns])
+        g = np.array([patch_energy(self.bu, self.bv, tension, rigidity, a, base)
+                      for a in columns])
+        y = np.linalg.lstsq(H, -g, rcond=1e-12)[0]
+        x = self.x + N @ y
+        worst = float(np.abs(self._mismatch(x)).max()) * self.scale
+        if worst > BLOCK_TOL or self._folds(x):
+            return
+        self.x, self.mismatch = x, worst
+
+    def _folds(self, x):
+        return any(bernstein.evaluate(p[0], np.linspace(0.02, 1.0, 50)).min() <= 0
+                   for p in self._unpack(x))
 
     def _part_surface(self):
         uk, um = self.bu.occ()

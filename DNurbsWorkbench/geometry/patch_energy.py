@@ -216,3 +216,13 @@ def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
         grid = out[:, c].reshape(nu, nv)
         grid[np.ix_(rows, cols)] = solution.reshape(rows.size, cols.size)
     return (out @ frame).reshape(poles.shape)
+
+
+def patch_energy(basis_u, basis_v, tension, rigidity, a, b):
+    """The bilinear form of eq. (15) between nets ``a`` and ``b`` (nu, nv, 3):
+    sum over x, y, z of a^T K b, by the Kronecker terms (K is never formed)."""
+    total = 0.0
+    for k, A, B in _terms(basis_u, basis_v, tuple(tension), tuple(rigidity)):
+        for c in range(3):
+            total += k * float(np.sum(a[:, :, c] * (A @ b[:, :, c] @ B.T)))
+    return total

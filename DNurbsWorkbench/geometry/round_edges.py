@@ -196,11 +196,15 @@ class _Plan:
             self.blends += [self._blend_of(c) for c in self.chains[count:]]
         if len(out) != len(self.meetings) and self.settings.continuity == "G1":
             # an apex's corners meet at other than right angles: there a G1 corner patch
-            # exists only where the blends have the same normal curvature across their
-            # contacts (its twist poles are fixed by both sides), which G2 rows give them
-            # (the faces' own); corners elsewhere in the pass meet these blends
+            # exists only where the blends' second fundamental forms agree at its
+            # corners (its twist poles are fixed by both sides), and the blends' own G1
+            # curvatures across differ.  Third rows held to the faces' curvature plus
+            # the rolling ball's (r dk = 1 at the contacts, as Part Fillet's) make
+            # them agree and keep the corners round; corners elsewhere in the pass
+            # meet these blends too
             for blend in self.blends:
                 blend.rows = blend.source.continuity = "G2"
+                blend.source.ball_offset = -blend.source.side / self.settings.radius
         self.meetings = out
 
     def round(self):

@@ -3,7 +3,7 @@
 
 Every open chain has two ends.  An end whose vertex no other selected chain
 reaches runs into its end face (issue 5).  Where chains meet, the vertex must
-be trihedral (three faces, three edges) and is handled by kind:
+have as many faces as edges; it is handled by kind:
 
 * ``corner``: all three edges rounded and of one kind (all convex or all
   concave).  The three blends stop at their sections through the ball that
@@ -18,6 +18,10 @@ be trihedral (three faces, three edges) and is handled by kind:
   differs from the other two is rounded first; its blend ends on the face the
   other two share, which turns them into one tangent chain running over the
   blend's end, rounded next (round_edges.py).
+* ``apex``: four or more faces, every edge rounded and all of one kind: split
+  into corners joined by blends between faces that share only the vertex
+  (apex_plan.py).  A vertex of four or more faces with an edge left sharp is
+  refused (an end can run into a face only where three faces meet).
 * anything else is refused with a message naming the vertex.
 """
 

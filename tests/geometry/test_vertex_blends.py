@@ -6,6 +6,8 @@ the blends' own."""
 
 import unittest
 
+import numpy as np
+
 from tests.geometry import corpus
 from tests.geometry.corpus_checks import CorpusChecks
 
@@ -48,6 +50,29 @@ class ApexBlendsG1(CorpusChecks, unittest.TestCase):
             with self.subTest(case=case.name):
                 new = corpus.new_faces(case.shape, self.result(case))
                 self.assertEqual(len(new), expected[case.name])
+
+    def test_corner_patches_stay_round(self):
+        # the skewed corners' patches bend no more sharply than a few times the ball
+        # (a cube corner's G1 patch: 2.4 / r; collapsed at a narrow corner, or with
+        # the blends' own G1 curvatures, they reached 19-200 / r)
+        for case in self.cases:
+            with self.subTest(case=case.name):
+                new = corpus.new_faces(case.shape, self.result(case))
+                corners = [f for f in new if f.Surface.UDegree == 7]
+                self.assertTrue(corners)
+                for face in corners:
+                    self.assertLess(_largest_curvature(face) * case.radius, 10.0)
+
+
+def _largest_curvature(face, count=21):
+    """Largest |principal curvature| on a grid (off the collapsed side u = 0)."""
+    u0, u1, v0, v1 = face.ParameterRange
+    worst = 0.0
+    for u in np.linspace(u0 + 0.02 * (u1 - u0), u1, count):
+        for v in np.linspace(v0, v1, count):
+            for which in ("Max", "Min"):
+                worst = max(worst, abs(face.Surface.curvature(u, v, which)))
+    return worst
 
 
 if __name__ == "__main__":
