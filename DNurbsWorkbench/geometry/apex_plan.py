@@ -39,10 +39,11 @@ MIN_LENGTH = 1e-5
 
 
 class Crossing(Chain):
-    """The chain of a diagonal (crossing.faces are the two faces, in cycle order)."""
+    """The chain of a diagonal: one link along the crossing curve, between the two
+    faces (its ends are the two corners' sections)."""
 
 
-def face_cycle(shape, meeting, chains):
+def face_cycle(meeting, chains):
     """(faces, ends): the faces round the vertex in order and, for each i, the
     ChainEnd whose edge lies between faces i and i + 1 (mod n)."""
     pairs = [(e, _end_link(chains[e.index], e.which).faces) for e in meeting.ends]
@@ -106,7 +107,8 @@ def _crossing(shape, meeting, faces, balls, radius, side):
     speed = norm(vec(curve.getD1(t0)[1]))
     along = [float((b.centre - vec(vertex.Point)).dot(tangent)) for b in balls]
     half = (max(abs(a) for a in along) + 3.0 * radius + 1.0) / speed
-    edge = curve.toShape(t0 - half, t0 + half)
+    edge = curve.toShape(max(t0 - half, curve.FirstParameter),
+                         min(t0 + half, curve.LastParameter))
     link = Link(meeting.name, edge, along[1] < along[0], list(faces))
     link.s0, link.s1 = 0.0, edge.Length
     link.spine = Spine(edge, faces[0], faces[1], radius, meeting.name, side=side)
@@ -144,7 +146,7 @@ def split_apex(shape, meeting, chains, radius, continuity="G1"):
     the vertex where the balls do not fit, a crossing cannot be built or (G2) the
     corners are skewed.
     """
-    faces, cycle_ends = face_cycle(shape, meeting, chains)
+    faces, cycle_ends = face_cycle(meeting, chains)
     n = len(faces)
     side = 1.0 if meeting.convex else -1.0
     probe = VertexMeeting(meeting.vertex, meeting.name, meeting.ends, faces=faces)
@@ -210,6 +212,9 @@ def _check_length(crossing, radius, name):
     crossing.span = (lo - 0.5 * radius, hi + 0.5 * radius)
     if hi == lo:
         return
+    if hi < lo:
+        raise RoundError("the corner balls here lie the wrong way round along the blend "
+                         "between them", name)
     if hi - lo < MIN_LENGTH:
         raise RoundError("the corner balls here lie %.2g mm apart: nearly, but not exactly, one "
                          "ball touches all faces; the blend between them would be too small a "

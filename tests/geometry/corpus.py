@@ -365,6 +365,9 @@ def apex_cases():
     out.append(Case("hexagonal_apex", six, at_vertex(six, V(0, 0, 12)), 0.5,
                     "a regular hexagonal pyramid's apex: four corner patches meeting at "
                     "sections"))
+    out.append(Case("pyramid_all_edges", square, every_edge(square), 0.5,
+                    "every edge of a square pyramid: the apex and four trihedral corners "
+                    "at its base, all blends with the apex's rows"))
     pit = pyramid_pit()
     out.append(Case("pyramid_pit_bottom", pit, at_vertex(pit, V(1.5, -1, -9)), 0.5,
                     "the bottom of a pyramidal pit: four concave edges"))

@@ -127,6 +127,14 @@ class TestRefusals(unittest.TestCase):
         self.assertIn("exactly three faces", str(err))
         self.assertTrue(err.element.startswith("Vertex"))
 
+    def test_apex_of_mixed_kinds(self):
+        # a pyramid over a dart: the edge up from the dart's reflex corner is concave
+        dart = corpus.pyramid([(-10, -10), (0, -3), (10, -10), (0, 10)], V(0, 0, 12))
+        names = corpus.at_vertex(dart, V(0, 0, 12))
+        err = self.assertRefused("4 rounded edges meet here, convex", dart, names, 0.5, "G1")
+        self.assertIn("rounded only with edges of one kind", str(err))
+        self.assertTrue(err.element.startswith("Vertex"))
+
     def test_bad_arguments(self):
         self.assertRefused("the shape has no Edge99", self.box, ["Edge99"], 2.0)
         self.assertRefused("not an edge name", self.box, ["Face1"], 2.0)

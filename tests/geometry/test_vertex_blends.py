@@ -45,7 +45,8 @@ class ApexBlendsG1(CorpusChecks, unittest.TestCase):
         # the faces' cycle where its two corner balls differ
         expected = {"pyramid_apex": 4 + 2, "pyramid_apex_offset": 4 + 2 + 1,
                     "pyramid_apex_oblong": 4 + 2 + 1, "pentagonal_apex": 5 + 3 + 2,
-                    "hexagonal_apex": 6 + 4, "pyramid_pit_bottom": 4 + 2 + 1}
+                    "hexagonal_apex": 6 + 4, "pyramid_all_edges": 8 + 2 + 4,
+                    "pyramid_pit_bottom": 4 + 2 + 1}
         for case in self.cases:
             with self.subTest(case=case.name):
                 new = corpus.new_faces(case.shape, self.result(case))
