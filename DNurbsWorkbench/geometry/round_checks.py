@@ -12,6 +12,7 @@ import Part
 from .contact import ContactFailure
 from .edge_kind import edge_shape
 from .errors import RadiusTooLarge, RoundError
+from .oriented_surface import OrientedSurface
 from .spine import Spine
 
 CONTINUITIES = ("G1", "G2")
@@ -64,8 +65,20 @@ def _flat(surf):
     return type(surf.surface).__name__ == "Plane"
 
 
-def _fits(edge, faces, radius, probes, spine=None):
+def _beyond(point, face):
+    """True when ``point`` lies outside the solid across ``face``'s surface."""
+    surface = OrientedSurface(face)
+    u, v = surface.parameter(point)
+    return float((point - surface.value(u, v)).dot(surface.normal(u, v))) > 0.0
+
+
+def _fits(edge, faces, radius, probes, spine=None, end_faces=()):
     """True when the rolling ball of ``radius`` touches both faces inside them.
+
+    A contact past one of ``end_faces`` (the faces that cut the blend at its ends)
+    is not held to it: that part of the blend is cut off.  Near an end face meeting
+    the edge obliquely (a pyramid's base) the section's contact leaves the face
+    there before the cut does.
 
     Also where a face curves round the ball (a hole's wall, a convex cylinder
     seen from inside the material) the ball must be smaller than the face's
@@ -79,7 +92,8 @@ def _fits(edge, faces, radius, probes, spine=None):
             ball = spine.contact(t)
             for face, surf, p, uv in ((faces[0], spine.s1, ball.p1, ball.uv1),
                                       (faces[1], spine.s2, ball.p2, ball.uv2)):
-                if not _inside(face, surf, p, uv):
+                if not _inside(face, surf, p, uv) and \
+                        not any(_beyond(p, end) for end in end_faces):
                     return False
                 if not _flat(surf) and min(1.0 + spine.side * radius * k
                                            for k in surf.principal_curvatures(*uv)) < 1e-6:
@@ -96,11 +110,12 @@ def crossing_fits(link, s_lo, s_hi):
     return _fits(link.edge, link.faces, link.spine.radius, probes, link.spine)
 
 
-def radius_limit(link, radius, span=None):
+def radius_limit(link, radius, span=None, end_faces=()):
     """Raise RadiusTooLarge when the ball leaves the faces; bisect for the limit.
 
     span : (t0, t1), the part of the edge (curve parameters) the blend covers when
     it stops short of an end (at a corner patch); default the whole edge.
+    end_faces : the faces the blend runs into at this edge's ends (see _fits).
     """
     a, b = link.edge.ParameterRange
     first, last = span if span is not None else (a, b)
@@ -111,12 +126,12 @@ def radius_limit(link, radius, span=None):
     hi = 0.02 if abs(last - b) < 1e-12 * max(1.0, abs(b)) or span is None else 0.0
     probes = first + (last - first) * np.linspace(lo, 1.0 - hi, 9)
     # the chain's own spine: its solved sections seed the blend's sampling later
-    if _fits(link.edge, link.faces, radius, probes, link.spine):
+    if _fits(link.edge, link.faces, radius, probes, link.spine, end_faces):
         return
     lo, hi = 0.0, radius
     for _ in range(14):
         mid = 0.5 * (lo + hi)
-        if _fits(link.edge, link.faces, mid, probes):
+        if _fits(link.edge, link.faces, mid, probes, None, end_faces):
             lo = mid
         else:
             hi = mid

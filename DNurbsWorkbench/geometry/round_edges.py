@@ -217,7 +217,8 @@ class _Plan:
             if isinstance(chain, Crossing):
                 continue                # checked when the apex was split
             for link in chain.links:
-                radius_limit(link, st.radius, _covered_span(chain, link))
+                radius_limit(link, st.radius, _covered_span(chain, link),
+                             _end_faces(chain, link))
         for blend in blends:
             try:
                 build_surface(blend, blend.rows or st.continuity, st.tolerances, st.shortcuts,
@@ -269,6 +270,14 @@ class _Plan:
                 extra[e.index].append((cut.edge, keep_direction(blend, e.which, cut.edge)))
             touch.append(cut.point_t)
         return extra, touch
+
+
+def _end_faces(chain, link):
+    """The faces ``link``'s blend runs into at the chain's open ends."""
+    if chain.closed:
+        return []
+    return [end.face for end, tip in zip(chain.ends, (chain.links[0], chain.links[-1]))
+            if tip is link and end.kind == "face" and end.face is not None]
 
 
 def _not_along(link, forbidden):

@@ -346,30 +346,30 @@ def apex_cases():
     there are skewed; G2 is refused, tests/geometry/test_round_errors.py)."""
     out = []
     square = pyramid(regular_polygon(4, 10.0), V(0, 0, 12))
-    out.append(Case("pyramid_apex", square, at_vertex(square, V(0, 0, 12)), 0.5,
+    out.append(Case("pyramid_apex", square, at_vertex(square, V(0, 0, 12)), 1.5,
                     "a square pyramid's apex: one ball touches all four faces, two corner "
                     "patches meet along the section of a blend of no length"))
     offset = pyramid(regular_polygon(4, 10.0), V(2, -1, 12))
-    out.append(Case("pyramid_apex_offset", offset, at_vertex(offset, V(2, -1, 12)), 0.5,
+    out.append(Case("pyramid_apex_offset", offset, at_vertex(offset, V(2, -1, 12)), 1.5,
                     "a square pyramid, apex off the centre: two corner patches joined by a "
                     "blend between two opposite faces"))
     oblong = pyramid([(-10, -5), (10, -5), (10, 5), (-10, 5)], V(0, 0, 12))
-    out.append(Case("pyramid_apex_oblong", oblong, at_vertex(oblong, V(0, 0, 12)), 0.5,
+    out.append(Case("pyramid_apex_oblong", oblong, at_vertex(oblong, V(0, 0, 12)), 0.75,
                     "a pyramid over a 20 x 10 rectangle: the blend between its long faces "
                     "runs along the ridge"))
     five = pyramid(regular_polygon(5, 10.0), V(1.5, 0.8, 12))
-    out.append(Case("pentagonal_apex", five, at_vertex(five, V(1.5, 0.8, 12)), 0.5,
+    out.append(Case("pentagonal_apex", five, at_vertex(five, V(1.5, 0.8, 12)), 1.5,
                     "a pentagonal pyramid, apex off the centre: three corner patches, two "
                     "blends between faces that share only the apex"))
     six = pyramid(regular_polygon(6, 10.0), V(0, 0, 12))
-    out.append(Case("hexagonal_apex", six, at_vertex(six, V(0, 0, 12)), 0.5,
+    out.append(Case("hexagonal_apex", six, at_vertex(six, V(0, 0, 12)), 1.5,
                     "a regular hexagonal pyramid's apex: four corner patches meeting at "
                     "sections"))
-    out.append(Case("pyramid_all_edges", square, every_edge(square), 0.5,
+    out.append(Case("pyramid_all_edges", square, every_edge(square), 1.0,
                     "every edge of a square pyramid: the apex and four trihedral corners "
                     "at its base, all blends with the apex's rows"))
     pit = pyramid_pit()
-    out.append(Case("pyramid_pit_bottom", pit, at_vertex(pit, V(1.5, -1, -9)), 0.5,
+    out.append(Case("pyramid_pit_bottom", pit, at_vertex(pit, V(1.5, -1, -9)), 1.5,
                     "the bottom of a pyramidal pit: four concave edges"))
     return out
 

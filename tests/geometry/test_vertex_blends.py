@@ -7,6 +7,7 @@ the blends' own."""
 import unittest
 
 import numpy as np
+from scipy.spatial import ConvexHull, HalfspaceIntersection
 
 from tests.geometry import corpus
 from tests.geometry.corpus_checks import CorpusChecks
@@ -63,6 +64,44 @@ class ApexBlendsG1(CorpusChecks, unittest.TestCase):
                 self.assertTrue(corners)
                 for face in corners:
                     self.assertLess(_largest_curvature(face) * case.radius, 10.0)
+
+
+    def test_every_edge_near_the_rolling_ball(self):
+        # rounding every edge of a convex solid by a rolling ball leaves the union of
+        # the balls inside it: the solid shrunk by r, grown by r again, whose volume
+        # the Steiner formula gives exactly (independent of any fillet code)
+        case = [c for c in self.cases if c.name == "pyramid_all_edges"][0]
+        ideal = case.shape.Volume - _opening_volume(case.shape, case.radius)
+        ours = case.shape.Volume - self.result(case).Volume
+        self.assertGreater(ours / ideal, 0.97)
+        self.assertLess(ours / ideal, 1.08)
+
+
+def _opening_volume(shape, radius):
+    """Volume of the union of the balls of ``radius`` inside the convex polyhedron
+    ``shape``: Steiner's formula V + A r + M r^2 + 4/3 pi r^3 for the shrunk polyhedron
+    E (M: half the sum over E's edges of length x exterior angle)."""
+    halfspaces = []
+    for face in shape.Faces:
+        u0, u1, v0, v1 = face.ParameterRange
+        n = np.array(tuple(face.normalAt(0.5 * (u0 + u1), 0.5 * (v0 + v1))))
+        halfspaces.append(np.r_[n, radius - n.dot(np.array(tuple(face.CenterOfMass)))])
+    inside = np.array(tuple(shape.Solids[0].CenterOfMass))
+    corners = HalfspaceIntersection(np.array(halfspaces), inside).intersections
+    hull = ConvexHull(corners)
+    planes = {}
+    for simplex, equation in zip(hull.simplices, np.round(hull.equations, 9)):
+        planes.setdefault(tuple(equation), set()).update(simplex)
+    keys = list(planes)
+    mean = 0.0
+    for i, a in enumerate(keys):
+        for b in keys[i + 1:]:
+            common = list(planes[a] & planes[b])
+            if len(common) >= 2:
+                length = max(np.linalg.norm(corners[p] - corners[q])
+                             for p in common for q in common)
+                mean += 0.5 * length * np.arccos(np.clip(np.dot(a[:3], b[:3]), -1.0, 1.0))
+    return hull.volume + hull.area * radius + mean * radius ** 2 + 4.0 / 3.0 * np.pi * radius ** 3
 
 
 def _largest_curvature(face, count=21):
