@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "dnurbs/errors.hpp"
 #include "dnurbs/quadrature.hpp"
 
 namespace dnurbs {
@@ -126,16 +127,19 @@ KroneckerOperator::KroneckerOperator(const Patch& patch) : mat_(patch.material) 
 // Below this many control points a product takes tens of microseconds, less
 // than waking a passive OpenMP team: stay on one thread.
 static constexpr int kParallelPoints = 8192;
+static constexpr int kMaxBand = 2 * KnotVector::kMaxDegree + 1;  // width of a 1-D Gram matrix
+static constexpr int kBlock = 32;  // row entries summed in registers at a time
 
 void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     const Terms& T = terms(a, b, c);
     const int n = 4 * nu_ * nv_;
-    if (scratch_.size() != 3 * n) scratch_.resize(3 * n);
+    if (scratch_.size() != size_t(3 * n)) scratch_.resize(size_t(3 * n));
     double* t1 = scratch_.data();
     double* t2 = t1 + n;
     double* t3 = t2 + n;
     const bool second = T.has_rv, cross = T.c12 != 0.0;
     const int wv = int(v_.M.band.cols()), wu = int(u_.M.band.cols());
+    require(wu <= kMaxBand, "kronecker: 1-D band wider than the degree allows");
     const double* X = x.data();
     double* Y = y.data();
 #pragma omp parallel num_threads(threads_) if (threads_ > 1 && nu_ * nv_ >= kParallelPoints)
@@ -143,34 +147,48 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
 #pragma omp for schedule(static)
         for (int i = 0; i < nu_; ++i)
             for (int j = 0; j < nv_; ++j) {
-                double a1[4] = {0, 0, 0, 0}, a2[4] = {0, 0, 0, 0}, a3[4] = {0, 0, 0, 0};
+                // A point's [x y z w] as one vector register.
+                Eigen::Vector4d a1 = Eigen::Vector4d::Zero(), a2 = a1, a3 = a1;
                 for (int k = 0; k < wv; ++k) {
-                    const double* xs = X + 4 * (i * nv_ + v_.M.col(j, k));
-                    const double m = v_.M.band(j, k), r = T.Rv.band(j, k), q = v_.K1.band(j, k);
-                    for (int l = 0; l < 4; ++l) {
-                        a1[l] += m * xs[l];
-                        a2[l] += r * xs[l];
-                        a3[l] += q * xs[l];
-                    }
+                    const Eigen::Map<const Eigen::Vector4d> xs(X + 4 * (i * nv_ + v_.M.col(j, k)));
+                    a1 += v_.M.band(j, k) * xs;
+                    a2 += T.Rv.band(j, k) * xs;
+                    a3 += v_.K1.band(j, k) * xs;
                 }
                 const int o = 4 * (i * nv_ + j);
-                for (int l = 0; l < 4; ++l) {
-                    t1[o + l] = a1[l];
-                    t2[o + l] = a2[l];
-                    t3[o + l] = a3[l];
-                }
+                Eigen::Map<Eigen::Vector4d>(t1 + o) = a1;
+                Eigen::Map<Eigen::Vector4d>(t2 + o) = a2;
+                Eigen::Map<Eigen::Vector4d>(t3 + o) = a3;
             }
 #pragma omp for schedule(static)
         for (int i = 0; i < nu_; ++i) {
             double* yr = Y + 4 * (i * nv_);
+            const double* s[3][kMaxBand];
+            double l[3][kMaxBand];
             for (int k = 0; k < wu; ++k) {
                 const int row = 4 * (u_.M.col(i, k) * nv_);
-                const double l1 = T.Lu.band(i, k), l2 = second ? u_.M.band(i, k) : 0.0,
-                             l3 = cross ? T.c12 * u_.K1.band(i, k) : 0.0;
-                const double *s1 = t1 + row, *s2 = t2 + row, *s3 = t3 + row;
-                for (int j = 0; j < 4 * nv_; ++j) yr[j] += l1 * s1[j] + l2 * s2[j] + l3 * s3[j];
+                l[0][k] = T.Lu.band(i, k), l[1][k] = second ? u_.M.band(i, k) : 0.0;
+                l[2][k] = cross ? T.c12 * u_.K1.band(i, k) : 0.0;
+                s[0][k] = t1 + row, s[1][k] = t2 + row, s[2][k] = t3 + row;
             }
-            for (int j = 3; j < 4 * nv_; j += 4) yr[j] = 0.0;  // weights are frozen
+            // Blocks of the row summed over the band in registers: y is read
+            // and written once, not once per band entry.
+            const int len = 4 * nv_;
+            for (int j0 = 0; j0 < len; j0 += kBlock) {
+                double acc[kBlock] = {};
+                if (j0 + kBlock <= len) {
+                    for (int k = 0; k < wu; ++k)
+                        for (int j = 0; j < kBlock; ++j)
+                            acc[j] += l[0][k] * s[0][k][j0 + j] + l[1][k] * s[1][k][j0 + j] + l[2][k] * s[2][k][j0 + j];
+                    for (int j = 0; j < kBlock; ++j) yr[j0 + j] += acc[j];
+                } else {
+                    for (int k = 0; k < wu; ++k)
+                        for (int j = 0; j < len - j0; ++j)
+                            acc[j] += l[0][k] * s[0][k][j0 + j] + l[1][k] * s[1][k][j0 + j] + l[2][k] * s[2][k][j0 + j];
+                    for (int j = 0; j < len - j0; ++j) yr[j0 + j] += acc[j];
+                }
+            }
+            for (int j = 3; j < len; j += 4) yr[j] = 0.0;  // weights are frozen
         }
     }
 }

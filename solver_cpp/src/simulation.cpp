@@ -94,6 +94,13 @@ void Simulation::reduce_constraints() {
 void Simulation::index_reduction() {
     // Diagonal preconditioner of GᵀAG: Σ_i G_ij² A_ii, built every solve.
     G_squared_t_ = red_.G.transpose().cwiseAbs2();
+    selection_.clear();
+    bool select = red_.G.nonZeros() == red_.G.cols() && red_.free_dofs.size() == size_t(red_.G.cols());
+    for (int j = 0; select && j < red_.G.cols(); ++j) {
+        SparseMatrix::InnerIterator it(red_.G, j);
+        select = it && it.row() == red_.free_dofs[size_t(j)] && it.value() == 1.0;
+    }
+    if (select) selection_.assign(red_.free_dofs.begin(), red_.free_dofs.end());
     weight_slot_.assign(size_t(ndof_ / 4), -1);
     std::vector<int> column_of(size_t(ndof_), -1);
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) column_of[size_t(red_.free_dofs[j])] = int(j);
@@ -120,6 +127,25 @@ void Simulation::index_reduction() {
         for (int i = 0; i < patches_[k].model.ncp(); ++i) all = all && weight_slot_[size_t(patches_[k].offset / 4 + i)] >= 0;
         gauge_free_[k] = all;
     }
+}
+
+void Simulation::expand(const Eigen::VectorXd& q, Eigen::VectorXd& p) const {
+    if (selection_.empty()) {
+        p.noalias() = red_.G * q;
+        return;
+    }
+    // Coordinates outside the selection stay 0: only the first use clears.
+    if (p.size() != ndof_) p.setZero(ndof_);
+    for (size_t j = 0; j < selection_.size(); ++j) p[selection_[j]] = q[Eigen::Index(j)];
+}
+
+void Simulation::restrict_to_q(const Eigen::VectorXd& y, Eigen::VectorXd& q) const {
+    if (selection_.empty()) {
+        q.noalias() = red_.G.transpose() * y;
+        return;
+    }
+    q.resize(Eigen::Index(selection_.size()));
+    for (size_t j = 0; j < selection_.size(); ++j) q[Eigen::Index(j)] = y[selection_[j]];
 }
 
 Eigen::VectorXd Simulation::q_of(const Eigen::VectorXd& p) const {
@@ -410,7 +436,7 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
             for (int i = 3; i < ndof_; i += 4) y[i] += (eps_w + wpen) * x[i];
     };
     const SparseMatrix& G = red_.G;
-    Eigen::VectorXd tmp_p(ndof_), tmp_y(ndof_);
+    Eigen::VectorXd tmp_p, tmp_y(ndof_);
     // Coordinates held at their value (weights resting on the positivity
     // bound) are removed from the solve: the iteration stays where they are 0.
     const bool masked = held_.size() == size_t(q.size()) &&
@@ -421,16 +447,18 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
                 if (held_[size_t(j)]) v[j] = 0.0;
     };
     auto A_q = [&](const Eigen::VectorXd& xq, Eigen::VectorXd& yq) {
-        tmp_p.noalias() = G * xq;
+        expand(xq, tmp_p);
         A_full(tmp_p, tmp_y);
-        yq.noalias() = G.transpose() * tmp_y;
+        restrict_to_q(tmp_y, yq);
         mask(yq);
     };
     // Solve for the correction δ of the guess q: one product gives the
     // initial residual Gᵀ(r - A (G q + q0)).
-    Eigen::VectorXd p_guess = G * q + red_.q0, Ap(ndof_);
+    Eigen::VectorXd p_guess, Ap(ndof_), rhs;
+    expand(q, p_guess);
+    p_guess += red_.q0;
     A_full(p_guess, Ap);
-    Eigen::VectorXd rhs = G.transpose() * (r - Ap);
+    restrict_to_q(r - Ap, rhs);
     mask(rhs);
     Eigen::VectorXd dq = G_squared_t_ * diag;
     // Block Jacobi: a control point's x, y, z and w are strongly coupled
@@ -464,7 +492,9 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     };
     Eigen::VectorXd delta = Eigen::VectorXd::Zero(q.size());
     // Below round-off of the full right-hand side there is nothing to solve.
-    const double floor = 1e-15 * (G.transpose() * r).norm();
+    Eigen::VectorXd Gt_r;
+    restrict_to_q(r, Gt_r);
+    const double floor = 1e-15 * Gt_r.norm();
     CGReport rep = preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
     iterations = rep.iterations;
     q += delta;
@@ -521,15 +551,10 @@ double Simulation::step_once(StepReport& rep) {
     Eigen::VectorXd r(ndof_), y(ndof_);
     const bool ex = set_.extrapolate;
     double a = 0, b = 0, c = 0;
-    auto cross = [&]() {
-        if (!set_.frozen) {
-            Eigen::VectorXd cr = physics_->cross(ex && set_.scheme == Scheme::Implicit);
-            for (int i = 3; i < ndof_; i += 4) cr[i] += weight_mass_ * pm[i];
-            return cr;
-        }
-        Eigen::VectorXd mp(ndof_);
-        physics_->apply(1, 0, 0, pm, mp, false);
-        return mp;
+    auto cross = [&]() {  // dynamic weights: ∫μ Jᵀ s⁻ (frozen: M p⁻, folded into the products)
+        Eigen::VectorXd cr = physics_->cross(ex && set_.scheme == Scheme::Implicit);
+        for (int i = 3; i < ndof_; i += 4) cr[i] += weight_mass_ * pm[i];
+        return cr;
     };
     Eigen::VectorXd qm = q_of(pm), q = q_of(p_);
     Eigen::VectorXd guess;
@@ -542,9 +567,13 @@ double Simulation::step_once(StepReport& rep) {
             // frozen weights (cross = M p⁻) this is eq. (29) exactly; the
             // paper's own form keeps only part of J̇ ṗ and drifts in energy.
             apply_system(8, 0, 0, p_, r, ex);
-            const bool dyn = !set_.frozen;
-            apply_system(dyn ? 4.0 : -3.0, 2 * h, 0, pm, y, ex);
-            r += y - (dyn ? 8.0 : 1.0) * cross() + c * F;
+            if (set_.frozen) {  // cross = M p⁻: one product with (-3 - 1) M
+                apply_system(-4.0, 2 * h, 0, pm, y, ex);
+                r += y + c * F;
+            } else {
+                apply_system(4.0, 2 * h, 0, pm, y, ex);
+                r += y - 8.0 * cross() + c * F;
+            }
             guess = 2 * q - qm;
             break;
         }
@@ -552,9 +581,13 @@ double Simulation::step_once(StepReport& rep) {
             a = 1;
             // As for eq. (29): s⁺ ≈ J p⁺ + (s⁻ - J p⁻) keeps J̇ ṗ whole.
             apply_system(2, -h, -h * h, p_, r, false);
-            const bool dyn = !set_.frozen;
-            apply_system(dyn ? 1.0 : 0.0, h, 0, pm, y, false);
-            r += y - (dyn ? 2.0 : 1.0) * cross() + h * h * F;
+            if (set_.frozen) {  // cross = M p⁻: one product with -M
+                apply_system(-1.0, h, 0, pm, y, false);
+                r += y + h * h * F;
+            } else {
+                apply_system(1.0, h, 0, pm, y, false);
+                r += y - 2.0 * cross() + h * h * F;
+            }
             y.setZero(ndof_);
             apply_springs(terms_, patches_, 1.0, p_, y);
             r -= h * h * y;

@@ -166,12 +166,15 @@ private:
     bool weight_terms_ready_ = false;
     std::vector<int> weight_slot_;   // (ncp total) column of q holding each weight, or -1
     std::vector<std::array<int, 4>> point_slots_;  // (ncp total) q columns of x, y, z, w, or -1
-    std::vector<bool> gauge_free_;
-    std::vector<char> held_;
+    std::vector<bool> gauge_free_;  // per patch: all weights free, the scale gauge is ours to fix
+    std::vector<char> held_;        // (nq) q coordinates held during one solve
     SparseMatrix G_squared_t_;  // (nq, ndof) Gᵀ with squared entries (index_reduction)
-public:
-    double guess_factor_ = 1.0;  // CG warm start q + f (q - q⁻) (experiment)
-private:  // (M) q coordinates held during one solve   // per patch: all weights free, the scale gauge is ours to fix
+    // (nq) the coordinate each column of G selects when G is a 0/1 selection
+    // (only coordinates fixed, none tied to others), else empty: G q and Gᵀ y
+    // are then a scatter and a gather instead of sparse products.
+    std::vector<int> selection_;
+    void expand(const Eigen::VectorXd& q, Eigen::VectorXd& p) const;    // p = G q (p: ndof)
+    void restrict_to_q(const Eigen::VectorXd& y, Eigen::VectorXd& q) const;  // q = Gᵀ y
     int ndof_ = 0;
     bool fresh_ = true;  // no history: p(t - Δt) = p(t)
 };
