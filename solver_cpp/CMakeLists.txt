@@ -24,7 +24,8 @@ target_compile_definitions(dnurbs_core PUBLIC EIGEN_DONT_PARALLELIZE)
 set_target_properties(dnurbs_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(dnurbs_core PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
 if(DNURBS_NATIVE)
-    target_compile_options(dnurbs_core PUBLIC -march=native)
+    # Wide vectors where the CPU has them (GCC defaults to 256 bits with AVX-512).
+    target_compile_options(dnurbs_core PUBLIC -march=native -mprefer-vector-width=512)
 endif()
 
 # Trimming (§7.2) uses CGAL's exact predicates: its own object library keeps CGAL's

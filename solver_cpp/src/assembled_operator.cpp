@@ -5,6 +5,9 @@
 
 namespace dnurbs {
 
+// Below this many control points a product is too short to share between threads.
+static constexpr int kParallelPoints = 512;
+
 namespace {
 
 // Greedy colouring of elements by shared control points: elements of one
@@ -120,7 +123,7 @@ void AssembledOperator::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int 
     double* ys = y.data() + offset;
     const double* v = values_.data();
     const int* col = pat.col.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (pat.ncp > 2048 && threads_ > 1)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (pat.ncp > kParallelPoints && threads_ > 1)
     for (int i = 0; i < pat.ncp; ++i) {
         double acc[4] = {0, 0, 0, 0};
         const int end = pat.row_ptr[size_t(i) + 1];

@@ -2,6 +2,9 @@
 #include "dnurbs/element_matrices.hpp"
 
 #include <cmath>
+#include <vector>
+
+#include "dnurbs/gram_kernel.hpp"
 
 namespace dnurbs {
 
@@ -96,6 +99,55 @@ void accumulate(Stack& st, bool weights, Blocks& B) {
     symmetrize(B.Q);
 }
 
+// The same sums for the common local sizes, straight from the Jacobians of
+// all quadrature points (kept per thread): columns by pointer and weight.
+struct Columns {
+    std::vector<const double*> r, w, wx;  // (T) position columns (n), weight columns (3n), one x block
+    std::vector<double> c;                // (T) quadrature weight x density
+    void clear() { r.clear(), w.clear(), c.clear(); }
+    void push(const LocalJacobian& J, int term, double cw, bool weights) {
+        const int n = int(J.R.rows());
+        r.push_back(J.R.data() + term * n);
+        if (weights) w.push_back(J.Wc.data() + 3 * term * n);
+        c.push_back(cw);
+    }
+};
+
+template <int N>
+void accumulate_columns(Columns& col, bool weights, Blocks& B) {
+    const int T = int(col.c.size());
+    B.S.setZero(N, N);
+    weighted_gram_lower<N>(col.r.data(), col.c.data(), T, B.S.data());
+    symmetrize_from_lower<N>(B.S.data());
+    if (!weights) {
+        for (auto& P1 : B.P) P1.resize(0, 0);
+        B.Q.resize(0, 0);
+        return;
+    }
+    B.Q.setZero(N, N);
+    col.wx.resize(size_t(T));
+    for (int x = 0; x < 3; ++x) {
+        for (int t = 0; t < T; ++t) col.wx[size_t(t)] = col.w[size_t(t)] + x * N;
+        B.P[x].setZero(N, N);
+        weighted_gram<N>(col.r.data(), col.wx.data(), col.c.data(), T, B.P[x].data());
+        weighted_gram_lower<N>(col.wx.data(), col.c.data(), T, B.Q.data());
+    }
+    symmetrize_from_lower<N>(B.Q.data());
+}
+
+// Local sizes with a compiled kernel: bicubic and biquadratic surfaces,
+// cubic curves, biquintic surfaces (rounding blends).
+bool columns_kernel(int n) { return n == 16 || n == 9 || n == 4 || n == 36; }
+
+void accumulate_columns(Columns& col, int n, bool weights, Blocks& B) {
+    switch (n) {
+        case 16: return accumulate_columns<16>(col, weights, B);
+        case 9: return accumulate_columns<9>(col, weights, B);
+        case 4: return accumulate_columns<4>(col, weights, B);
+        case 36: return accumulate_columns<36>(col, weights, B);
+    }
+}
+
 double density(const Element& el, const Material& m, int dim, int q, int kind) {
     return el.density.size() ? el.density(q, kind) : m.value(dim, kind);
 }
@@ -115,10 +167,17 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
     const bool need_d = req.damping && !out.damping_scales_mass;
 
     thread_local Stack sm, sd, sk;
-    thread_local LocalJacobian J;
-    if (req.mass) sm.reset(n, nqp, wts);
-    if (need_d) sd.reset(n, nqp, wts);
-    if (req.stiffness) sk.reset(n, nqp * (nt - 1), wts);
+    thread_local Columns cm, cd, ck;
+    thread_local std::vector<LocalJacobian> Js;
+    const bool kernel = columns_kernel(n);
+    if (kernel) {
+        cm.clear(), cd.clear(), ck.clear();
+        if (Js.size() < size_t(nqp)) Js.resize(size_t(nqp));
+    } else {
+        if (req.mass) sm.reset(n, nqp, wts);
+        if (need_d) sd.reset(n, nqp, wts);
+        if (req.stiffness) sk.reset(n, nqp * (nt - 1), wts);
+    }
     // `out` may hold an earlier state's results (buffers reused): clear what
     // this request does not produce.
     if (req.s_prev) out.cross.setZero(n, 4); else out.cross.resize(0, 0);
@@ -128,16 +187,24 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
     const int order = req.stiffness ? 2 : (req.pressure != 0.0 ? 1 : 0);
     for (int q = 0; q < nqp; ++q) {
         const double w = el.qw[q];
+        LocalJacobian& J = Js.size() > size_t(q) ? Js[size_t(q)] : (Js.resize(size_t(q) + 1), Js[size_t(q)]);
         model.local_jacobian(el.basis[size_t(q)], p, order, J);
         out.s_now.row(q) = J.s.row(0);
         if (w == 0.0) continue;
         const double mu = density(el, mat, D, q, 0);
-        if (req.mass) sm.push(J, 0, std::sqrt(w * mu), wts);
-        if (need_d) sd.push(J, 0, std::sqrt(w * density(el, mat, D, q, 1)), wts);
+        // Kernel columns carry w·c; stacked columns are scaled by its root.
+        auto take = [&](Stack& st, Columns& cols, int term, double wc) {
+            if (kernel)
+                cols.push(J, term, wc, wts);
+            else
+                st.push(J, term, std::sqrt(wc), wts);
+        };
+        if (req.mass) take(sm, cm, 0, w * mu);
+        if (need_d) take(sd, cd, 0, w * density(el, mat, D, q, 1));
         if (req.stiffness)
             for (int k = 1; k < nt; ++k) {
                 double c = density(el, mat, D, q, k + 1);
-                if (c > 0) sk.push(J, k, std::sqrt(w * c), wts);
+                if (c > 0) take(sk, ck, k, w * c);
             }
         auto add_load = [&](Eigen::MatrixXd& acc, const Eigen::Vector3d& f, double scale) {
             acc.leftCols<3>().noalias() += (scale * J.R.col(0)) * f.transpose();
@@ -150,6 +217,12 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
             Eigen::Vector3d su = J.s.row(1), sv = J.s.row(2);
             add_load(out.force, su.cross(sv), w * req.pressure);
         }
+    }
+    if (kernel) {
+        if (req.mass) accumulate_columns(cm, n, wts, out.M);
+        if (need_d) accumulate_columns(cd, n, wts, out.D);
+        if (req.stiffness) accumulate_columns(ck, n, wts, out.K);
+        return;
     }
     if (req.mass) accumulate(sm, wts, out.M);
     if (need_d) accumulate(sd, wts, out.D);

@@ -29,10 +29,17 @@ bool Model::surface_order2_layout() {
     return ok;
 }
 
-void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, LocalJacobian& out) const {
-    const int pu = bases_[0].degree(), pv = bases_[1].degree();
-    const int nv = bases_[1].count();
-    const int nl = (pu + 1) * (pv + 1);
+namespace {
+
+// PU, PV: the degrees when known at compile time (the common ones: loops of
+// fixed length vectorize), or -1 to read them from the bases.
+template <int PU, int PV>
+void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasis& b, const Eigen::VectorXd& p,
+                     LocalJacobian& out) {
+    const int pu = PU >= 0 ? PU : bu.degree(), pv = PV >= 0 ? PV : bv.degree();
+    const int nv = bv.count();
+    constexpr int kNl = PU >= 0 && PV >= 0 ? (PU + 1) * (PV + 1) : -1;
+    const int nl = kNl > 0 ? kNl : (pu + 1) * (pv + 1);
     out.nterms = kTerms;
     out.cp.resize(size_t(nl));
     if (out.R.rows() != nl || out.R.cols() != kTerms) out.R.resize(nl, kTerms);
@@ -49,10 +56,10 @@ void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, Loca
     const auto& dv = b.ders[1];
     int l = 0;
     for (int a = 0; a <= pu; ++a) {
-        const int row = bases_[0].pole_of(b.span[0] - pu + a) * nv;
+        const int row = bu.pole_of(b.span[0] - pu + a) * nv;
         const double u0 = du(0, a), u1 = du(1, a), u2 = du(2, a);
         for (int c = 0; c <= pv; ++c, ++l) {
-            const int g = row + bases_[1].pole_of(b.span[1] - pv + c);
+            const int g = row + bv.pole_of(b.span[1] - pv + c);
             out.cp[size_t(l)] = g;
             const double* q = pp + 4 * g;
             const double wi = q[3];
@@ -118,6 +125,19 @@ void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, Loca
             C5[i] = (R5[i] * d - 2.0 * R2[i] * s2 - R0[i] * s5) * iw;
         }
     }
+}
+
+}  // namespace
+
+void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, LocalJacobian& out) const {
+    const KnotVector &bu = bases_[0], &bv = bases_[1];
+    const int pu = bu.degree(), pv = bv.degree();
+    if (pu == 3 && pv == 3) return order2_jacobian<3, 3>(bu, bv, b, p, out);
+    if (pu == 2 && pv == 2) return order2_jacobian<2, 2>(bu, bv, b, p, out);
+    if (pu == 3 && pv == 2) return order2_jacobian<3, 2>(bu, bv, b, p, out);
+    if (pu == 2 && pv == 3) return order2_jacobian<2, 3>(bu, bv, b, p, out);
+    if (pu == 5 && pv == 5) return order2_jacobian<5, 5>(bu, bv, b, p, out);
+    order2_jacobian<-1, -1>(bu, bv, b, p, out);
 }
 
 }  // namespace dnurbs

@@ -66,7 +66,8 @@ private:
     std::shared_ptr<const PairPattern> pattern_;
     int stride_ = 1, threads_ = 1;
     bool weights_ = false;
-    std::vector<double> values_;  // (pairs * stride_)
+    // (pairs * stride_); 64-byte aligned so that a pair's 8 values are one cache line.
+    std::vector<double, Eigen::aligned_allocator<double>> values_;
 };
 
 template <class TermsOf>
