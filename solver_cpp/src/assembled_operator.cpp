@@ -128,14 +128,21 @@ void AssembledOperator::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int 
         double acc[4] = {0, 0, 0, 0};
         const int end = pat.row_ptr[size_t(i) + 1];
         if (weights_) {
+            // Per pair z = [S, P(i,j), P(j,i), Q]: positions S x + x_w P(i,j)
+            // (lanes 0-2 of a1 + a2), the weight row P(j,i)·x + Q x_w (the
+            // lane sum of a3), three 4-wide multiply-adds.
+            using V4 = Eigen::Array4d;
+            V4 a1 = V4::Zero(), a2 = V4::Zero(), a3 = V4::Zero();
             for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
                 const double* xj = xs + 4 * col[k];
                 const double* z = v + kStrideWeights * size_t(k);
-                acc[0] += z[0] * xj[0] + z[1] * xj[3];
-                acc[1] += z[0] * xj[1] + z[2] * xj[3];
-                acc[2] += z[0] * xj[2] + z[3] * xj[3];
-                acc[3] += z[4] * xj[0] + z[5] * xj[1] + z[6] * xj[2] + z[7] * xj[3];
+                const Eigen::Map<const V4> xv(xj);
+                a1 += z[0] * xv;
+                a2 += xj[3] * Eigen::Map<const V4>(z + 1);
+                a3 += Eigen::Map<const V4>(z + 4) * xv;
             }
+            const V4 pos = a1 + a2;
+            acc[0] = pos[0], acc[1] = pos[1], acc[2] = pos[2], acc[3] = a3.sum();
         } else {
             for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
                 const double* xj = xs + 4 * col[k];

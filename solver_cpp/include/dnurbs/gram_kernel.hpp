@@ -18,9 +18,11 @@ void weighted_gram(const double* const* a, const double* const* b, const double*
     for (int j0 = 0; j0 + kCols <= N; j0 += kCols) {
         Eigen::Matrix<double, N, kCols> acc = Eigen::Matrix<double, N, kCols>::Zero();
         for (int t = 0; t < T; ++t) {
-            const Eigen::Map<const Col> at(a[t]);
+            // The weight goes on a (once per column), b's entries are
+            // broadcast from memory into the multiply-adds.
+            const Col at = c[t] * Eigen::Map<const Col>(a[t]);
             const double* bt = b[t] + j0;
-            for (int jj = 0; jj < kCols; ++jj) acc.col(jj).noalias() += (c[t] * bt[jj]) * at;
+            for (int jj = 0; jj < kCols; ++jj) acc.col(jj).noalias() += bt[jj] * at;
         }
         out.template middleCols<kCols>(j0) += acc;
     }
@@ -29,9 +31,9 @@ void weighted_gram(const double* const* a, const double* const* b, const double*
         constexpr int j0 = N - kRest;
         Eigen::Matrix<double, N, kRest> acc = Eigen::Matrix<double, N, kRest>::Zero();
         for (int t = 0; t < T; ++t) {
-            const Eigen::Map<const Col> at(a[t]);
+            const Col at = c[t] * Eigen::Map<const Col>(a[t]);
             const double* bt = b[t] + j0;
-            for (int jj = 0; jj < kRest; ++jj) acc.col(jj).noalias() += (c[t] * bt[jj]) * at;
+            for (int jj = 0; jj < kRest; ++jj) acc.col(jj).noalias() += bt[jj] * at;
         }
         out.template middleCols<kRest>(j0) += acc;
     }
@@ -47,8 +49,9 @@ void symmetric_gram_block(const double* const* a, const double* c, int T, double
     constexpr int kRows = N - J0;
     Eigen::Matrix<double, kRows, kCols> acc = Eigen::Matrix<double, kRows, kCols>::Zero();
     for (int t = 0; t < T; ++t) {
-        const Eigen::Map<const Eigen::Matrix<double, kRows, 1>> at(a[t] + J0);
-        for (int jj = 0; jj < kCols; ++jj) acc.col(jj).noalias() += (c[t] * a[t][J0 + jj]) * at;
+        const Eigen::Matrix<double, kRows, 1> at = c[t] * Eigen::Map<const Eigen::Matrix<double, kRows, 1>>(a[t] + J0);
+        const double* bt = a[t] + J0;
+        for (int jj = 0; jj < kCols; ++jj) acc.col(jj).noalias() += bt[jj] * at;
     }
     Eigen::Map<Eigen::Matrix<double, N, N>>(C).template block<kRows, kCols>(J0, J0) += acc;
     if constexpr (J0 + kCols < N) symmetric_gram_block<N, J0 + kCols>(a, c, T, C);
