@@ -2,6 +2,7 @@
 #include "dnurbs/assembled_operator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace dnurbs {
 
@@ -10,25 +11,39 @@ static constexpr int kParallelPoints = 512;
 
 namespace {
 
-// Greedy colouring of elements by shared control points: elements of one
-// colour write disjoint pairs, so each colour assembles in parallel.
-std::vector<std::vector<int>> colour_elements(const std::vector<const std::vector<int>*>& cps, int ncp) {
+// Elements in runs of neighbours (consecutive in the patch's order, about
+// √n long: an element row of a square patch), runs coloured greedily by
+// shared control points. Runs of one colour write disjoint pairs and go to
+// threads whole; within a run consecutive elements share most of their
+// pairs, which are then still in cache (single elements coloured apart
+// would sweep the whole pattern once per colour).
+std::vector<std::vector<std::vector<int>>> colour_runs(const std::vector<const std::vector<int>*>& cps, int ncp) {
+    const int ne = int(cps.size());
+    const int len = std::max(1, int(std::lround(std::sqrt(double(ne)))));
+    std::vector<std::vector<int>> runs;
+    for (int e = 0; e < ne; e += len) {
+        runs.emplace_back();
+        for (int f = e; f < std::min(ne, e + len); ++f) runs.back().push_back(f);
+    }
     std::vector<std::vector<int>> of_point(static_cast<size_t>(ncp));
-    for (size_t e = 0; e < cps.size(); ++e)
-        for (int i : *cps[e]) of_point[size_t(i)].push_back(int(e));
-    std::vector<int> colour(cps.size(), -1);
-    std::vector<std::vector<int>> groups;
+    for (size_t r = 0; r < runs.size(); ++r)
+        for (int e : runs[r])
+            for (int i : *cps[size_t(e)])
+                if (of_point[size_t(i)].empty() || of_point[size_t(i)].back() != int(r)) of_point[size_t(i)].push_back(int(r));
+    std::vector<int> colour(runs.size(), -1);
+    std::vector<std::vector<std::vector<int>>> groups;
     std::vector<char> taken;
-    for (size_t e = 0; e < cps.size(); ++e) {
+    for (size_t r = 0; r < runs.size(); ++r) {
         taken.assign(groups.size() + 1, 0);
-        for (int i : *cps[e])
-            for (int f : of_point[size_t(i)])
-                if (colour[size_t(f)] >= 0) taken[size_t(colour[size_t(f)])] = 1;
+        for (int e : runs[r])
+            for (int i : *cps[size_t(e)])
+                for (int q : of_point[size_t(i)])
+                    if (colour[size_t(q)] >= 0) taken[size_t(colour[size_t(q)])] = 1;
         int c = 0;
         while (taken[size_t(c)]) ++c;
-        colour[e] = c;
+        colour[r] = c;
         if (c == int(groups.size())) groups.emplace_back();
-        groups[size_t(c)].push_back(int(e));
+        groups[size_t(c)].push_back(std::move(runs[r]));
     }
     return groups;
 }
@@ -65,7 +80,7 @@ PairPattern::PairPattern(const std::vector<const std::vector<int>*>& cps, int n)
                 s[size_t(a * nl + b)] = int(std::lower_bound(first, last, c[size_t(b)]) - col.data());
         }
     }
-    colours = colour_elements(cps, ncp);
+    colours = colour_runs(cps, ncp);
 }
 
 AssembledOperator::AssembledOperator(std::shared_ptr<const PairPattern> pattern, bool weights)

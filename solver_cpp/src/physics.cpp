@@ -76,12 +76,12 @@ template <class F>
 void Physics::for_elements_by_colour(F&& f) const {
     std::exception_ptr error;
     for (size_t k = 0; k < patches_.size() && !error; ++k)
-        for (const std::vector<int>& group : assembled_[k].pattern->colours) {
-            const int n = int(group.size());
-#pragma omp parallel for schedule(dynamic, 2) num_threads(threads_) if (n > 4 && threads_ > 1)
+        for (const std::vector<std::vector<int>>& runs : assembled_[k].pattern->colours) {
+            const int n = int(runs.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) if (n > 1 && threads_ > 1)
             for (int g = 0; g < n; ++g) {
                 try {
-                    f(int(k), group[size_t(g)], omp_get_thread_num());
+                    for (int e : runs[size_t(g)]) f(int(k), e, omp_get_thread_num());
                 } catch (...) {
 #pragma omp critical(dnurbs_element_error)
                     if (!error) error = std::current_exception();

@@ -52,6 +52,7 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
     // Homogeneous derivatives w_i B_δ,i (B the tensor products), their sums W_δ.
     alignas(64) double w[kMaxLocal], inv_w[kMaxLocal], P[3][kMaxLocal];
     double Wd[kTerms] = {0, 0, 0, 0, 0, 0};
+    double Hd[kTerms][3] = {};  // derivatives of the homogeneous point Σ w B p
     const auto& du = b.ders[0];
     const auto& dv = b.ders[1];
     int l = 0;
@@ -71,6 +72,7 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
             for (int k = 0; k < kTerms; ++k) {
                 R[k * nl + l] = wb[k];
                 Wd[k] += wb[k];
+                for (int x = 0; x < 3; ++x) Hd[k][x] += wb[k] * q[x];
             }
         }
     }
@@ -96,15 +98,19 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
         R0[i] = r0, R1[i] = r1, R2[i] = r2;
         inv_w[i] = 1.0 / w[i];
     }
-    // s_δ = Σ R_δ,i p_i.
+    // s_δ by the same Leibniz rule from the homogeneous sums (no reductions
+    // over the local points).
     double s[kTerms][3];
-    for (int k = 0; k < kTerms; ++k) {
-        const double* Rk = R + k * nl;
-        double sx = 0, sy = 0, sz = 0;
-        for (int i = 0; i < nl; ++i) sx += Rk[i] * P[0][i], sy += Rk[i] * P[1][i], sz += Rk[i] * P[2][i];
-        s[k][0] = sx, s[k][1] = sy, s[k][2] = sz;
-        out.s(k, 0) = sx, out.s(k, 1) = sy, out.s(k, 2) = sz;
+    for (int x = 0; x < 3; ++x) {
+        s[0][x] = Hd[0][x] * iW;
+        s[1][x] = (Hd[1][x] - Wd[1] * s[0][x]) * iW;
+        s[2][x] = (Hd[2][x] - Wd[2] * s[0][x]) * iW;
+        s[3][x] = (Hd[3][x] - 2.0 * Wd[1] * s[1][x] - Wd[3] * s[0][x]) * iW;
+        s[4][x] = (Hd[4][x] - Wd[1] * s[2][x] - Wd[2] * s[1][x] - Wd[4] * s[0][x]) * iW;
+        s[5][x] = (Hd[5][x] - 2.0 * Wd[2] * s[2][x] - Wd[5] * s[0][x]) * iW;
     }
+    for (int k = 0; k < kTerms; ++k)
+        for (int x = 0; x < 3; ++x) out.s(k, x) = s[k][x];
     // Weight columns ∂^δ [(R_i / w_i)(p_i - s)] (§4.1): the same Leibniz
     // pattern with the s derivatives in place of W's.
     for (int x = 0; x < 3; ++x) {

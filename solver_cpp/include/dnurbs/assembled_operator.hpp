@@ -23,7 +23,9 @@ struct PairPattern {
     int ncp = 0;
     std::vector<int> row_ptr, col, diag;      // CSR over control points; diag[i]: pair (i, i) or -1
     std::vector<std::vector<int>> slot;       // [element] (nloc * nloc) pair index, a * nloc + b
-    std::vector<std::vector<int>> colours;    // elements grouped so no two in a group share a point
+    // colour -> runs -> elements: runs of one colour share no point; a run is
+    // assembled in order by one thread.
+    std::vector<std::vector<std::vector<int>>> colours;
     int elements() const { return int(slot.size()); }
     int pairs() const { return int(col.size()); }
 };
@@ -73,16 +75,16 @@ private:
 template <class TermsOf>
 void AssembledOperator::assemble(TermsOf&& terms_of) {
     std::fill(values_.begin(), values_.end(), 0.0);
-    for (const std::vector<int>& group : pattern_->colours) {
-        const int n = int(group.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 8 && threads_ > 1)
-        for (int g = 0; g < n; ++g) {
-            const Blocks* terms[6];
-            double coeffs[6];
-            const int e = group[size_t(g)];
-            const int count = terms_of(e, terms, coeffs);
-            add_element(e, terms, coeffs, count);
-        }
+    for (const std::vector<std::vector<int>>& runs : pattern_->colours) {
+        const int n = int(runs.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) if (n > 1 && threads_ > 1)
+        for (int g = 0; g < n; ++g)
+            for (int e : runs[size_t(g)]) {
+                const Blocks* terms[6];
+                double coeffs[6];
+                const int count = terms_of(e, terms, coeffs);
+                add_element(e, terms, coeffs, count);
+            }
     }
 }
 
