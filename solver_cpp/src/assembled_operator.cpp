@@ -2,30 +2,48 @@
 #include "dnurbs/assembled_operator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace dnurbs {
 
+// Below this many control points a product is too short to share between threads.
+static constexpr int kParallelPoints = 512;
+
 namespace {
 
-// Greedy colouring of elements by shared control points: elements of one
-// colour write disjoint pairs, so each colour assembles in parallel.
-std::vector<std::vector<int>> colour_elements(const std::vector<const std::vector<int>*>& cps, int ncp) {
+// Elements in runs of neighbours (consecutive in the patch's order, about
+// √n long: an element row of a square patch), runs coloured greedily by
+// shared control points. Runs of one colour write disjoint pairs and go to
+// threads whole; within a run consecutive elements share most of their
+// pairs, which are then still in cache (single elements coloured apart
+// would sweep the whole pattern once per colour).
+std::vector<std::vector<std::vector<int>>> colour_runs(const std::vector<const std::vector<int>*>& cps, int ncp) {
+    const int ne = int(cps.size());
+    const int len = std::max(1, int(std::lround(std::sqrt(double(ne)))));
+    std::vector<std::vector<int>> runs;
+    for (int e = 0; e < ne; e += len) {
+        runs.emplace_back();
+        for (int f = e; f < std::min(ne, e + len); ++f) runs.back().push_back(f);
+    }
     std::vector<std::vector<int>> of_point(static_cast<size_t>(ncp));
-    for (size_t e = 0; e < cps.size(); ++e)
-        for (int i : *cps[e]) of_point[size_t(i)].push_back(int(e));
-    std::vector<int> colour(cps.size(), -1);
-    std::vector<std::vector<int>> groups;
+    for (size_t r = 0; r < runs.size(); ++r)
+        for (int e : runs[r])
+            for (int i : *cps[size_t(e)])
+                if (of_point[size_t(i)].empty() || of_point[size_t(i)].back() != int(r)) of_point[size_t(i)].push_back(int(r));
+    std::vector<int> colour(runs.size(), -1);
+    std::vector<std::vector<std::vector<int>>> groups;
     std::vector<char> taken;
-    for (size_t e = 0; e < cps.size(); ++e) {
+    for (size_t r = 0; r < runs.size(); ++r) {
         taken.assign(groups.size() + 1, 0);
-        for (int i : *cps[e])
-            for (int f : of_point[size_t(i)])
-                if (colour[size_t(f)] >= 0) taken[size_t(colour[size_t(f)])] = 1;
+        for (int e : runs[r])
+            for (int i : *cps[size_t(e)])
+                for (int q : of_point[size_t(i)])
+                    if (colour[size_t(q)] >= 0) taken[size_t(colour[size_t(q)])] = 1;
         int c = 0;
         while (taken[size_t(c)]) ++c;
-        colour[e] = c;
+        colour[r] = c;
         if (c == int(groups.size())) groups.emplace_back();
-        groups[size_t(c)].push_back(int(e));
+        groups[size_t(c)].push_back(std::move(runs[r]));
     }
     return groups;
 }
@@ -62,7 +80,7 @@ PairPattern::PairPattern(const std::vector<const std::vector<int>*>& cps, int n)
                 s[size_t(a * nl + b)] = int(std::lower_bound(first, last, c[size_t(b)]) - col.data());
         }
     }
-    colours = colour_elements(cps, ncp);
+    colours = colour_runs(cps, ncp);
 }
 
 AssembledOperator::AssembledOperator(std::shared_ptr<const PairPattern> pattern, bool weights)
@@ -120,19 +138,26 @@ void AssembledOperator::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int 
     double* ys = y.data() + offset;
     const double* v = values_.data();
     const int* col = pat.col.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (pat.ncp > 2048 && threads_ > 1)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (pat.ncp > kParallelPoints && threads_ > 1)
     for (int i = 0; i < pat.ncp; ++i) {
         double acc[4] = {0, 0, 0, 0};
         const int end = pat.row_ptr[size_t(i) + 1];
         if (weights_) {
+            // Per pair z = [S, P(i,j), P(j,i), Q]: positions S x + x_w P(i,j)
+            // (lanes 0-2 of a1 + a2), the weight row P(j,i)·x + Q x_w (the
+            // lane sum of a3), three 4-wide multiply-adds.
+            using V4 = Eigen::Array4d;
+            V4 a1 = V4::Zero(), a2 = V4::Zero(), a3 = V4::Zero();
             for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
                 const double* xj = xs + 4 * col[k];
                 const double* z = v + kStrideWeights * size_t(k);
-                acc[0] += z[0] * xj[0] + z[1] * xj[3];
-                acc[1] += z[0] * xj[1] + z[2] * xj[3];
-                acc[2] += z[0] * xj[2] + z[3] * xj[3];
-                acc[3] += z[4] * xj[0] + z[5] * xj[1] + z[6] * xj[2] + z[7] * xj[3];
+                const Eigen::Map<const V4> xv(xj);
+                a1 += z[0] * xv;
+                a2 += xj[3] * Eigen::Map<const V4>(z + 1);
+                a3 += Eigen::Map<const V4>(z + 4) * xv;
             }
+            const V4 pos = a1 + a2;
+            acc[0] = pos[0], acc[1] = pos[1], acc[2] = pos[2], acc[3] = a3.sum();
         } else {
             for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
                 const double* xj = xs + 4 * col[k];

@@ -29,10 +29,17 @@ bool Model::surface_order2_layout() {
     return ok;
 }
 
-void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, LocalJacobian& out) const {
-    const int pu = bases_[0].degree(), pv = bases_[1].degree();
-    const int nv = bases_[1].count();
-    const int nl = (pu + 1) * (pv + 1);
+namespace {
+
+// PU, PV: the degrees when known at compile time (the common ones: loops of
+// fixed length vectorize), or -1 to read them from the bases.
+template <int PU, int PV>
+void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasis& b, const Eigen::VectorXd& p,
+                     LocalJacobian& out) {
+    const int pu = PU >= 0 ? PU : bu.degree(), pv = PV >= 0 ? PV : bv.degree();
+    const int nv = bv.count();
+    constexpr int kNl = PU >= 0 && PV >= 0 ? (PU + 1) * (PV + 1) : -1;
+    const int nl = kNl > 0 ? kNl : (pu + 1) * (pv + 1);
     out.nterms = kTerms;
     out.cp.resize(size_t(nl));
     if (out.R.rows() != nl || out.R.cols() != kTerms) out.R.resize(nl, kTerms);
@@ -45,14 +52,15 @@ void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, Loca
     // Homogeneous derivatives w_i B_δ,i (B the tensor products), their sums W_δ.
     alignas(64) double w[kMaxLocal], inv_w[kMaxLocal], P[3][kMaxLocal];
     double Wd[kTerms] = {0, 0, 0, 0, 0, 0};
+    double Hd[kTerms][3] = {};  // derivatives of the homogeneous point Σ w B p
     const auto& du = b.ders[0];
     const auto& dv = b.ders[1];
     int l = 0;
     for (int a = 0; a <= pu; ++a) {
-        const int row = bases_[0].pole_of(b.span[0] - pu + a) * nv;
+        const int row = bu.pole_of(b.span[0] - pu + a) * nv;
         const double u0 = du(0, a), u1 = du(1, a), u2 = du(2, a);
         for (int c = 0; c <= pv; ++c, ++l) {
-            const int g = row + bases_[1].pole_of(b.span[1] - pv + c);
+            const int g = row + bv.pole_of(b.span[1] - pv + c);
             out.cp[size_t(l)] = g;
             const double* q = pp + 4 * g;
             const double wi = q[3];
@@ -64,6 +72,7 @@ void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, Loca
             for (int k = 0; k < kTerms; ++k) {
                 R[k * nl + l] = wb[k];
                 Wd[k] += wb[k];
+                for (int x = 0; x < 3; ++x) Hd[k][x] += wb[k] * q[x];
             }
         }
     }
@@ -89,15 +98,19 @@ void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, Loca
         R0[i] = r0, R1[i] = r1, R2[i] = r2;
         inv_w[i] = 1.0 / w[i];
     }
-    // s_δ = Σ R_δ,i p_i.
+    // s_δ by the same Leibniz rule from the homogeneous sums (no reductions
+    // over the local points).
     double s[kTerms][3];
-    for (int k = 0; k < kTerms; ++k) {
-        const double* Rk = R + k * nl;
-        double sx = 0, sy = 0, sz = 0;
-        for (int i = 0; i < nl; ++i) sx += Rk[i] * P[0][i], sy += Rk[i] * P[1][i], sz += Rk[i] * P[2][i];
-        s[k][0] = sx, s[k][1] = sy, s[k][2] = sz;
-        out.s(k, 0) = sx, out.s(k, 1) = sy, out.s(k, 2) = sz;
+    for (int x = 0; x < 3; ++x) {
+        s[0][x] = Hd[0][x] * iW;
+        s[1][x] = (Hd[1][x] - Wd[1] * s[0][x]) * iW;
+        s[2][x] = (Hd[2][x] - Wd[2] * s[0][x]) * iW;
+        s[3][x] = (Hd[3][x] - 2.0 * Wd[1] * s[1][x] - Wd[3] * s[0][x]) * iW;
+        s[4][x] = (Hd[4][x] - Wd[1] * s[2][x] - Wd[2] * s[1][x] - Wd[4] * s[0][x]) * iW;
+        s[5][x] = (Hd[5][x] - 2.0 * Wd[2] * s[2][x] - Wd[5] * s[0][x]) * iW;
     }
+    for (int k = 0; k < kTerms; ++k)
+        for (int x = 0; x < 3; ++x) out.s(k, x) = s[k][x];
     // Weight columns ∂^δ [(R_i / w_i)(p_i - s)] (§4.1): the same Leibniz
     // pattern with the s derivatives in place of W's.
     for (int x = 0; x < 3; ++x) {
@@ -118,6 +131,19 @@ void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, Loca
             C5[i] = (R5[i] * d - 2.0 * R2[i] * s2 - R0[i] * s5) * iw;
         }
     }
+}
+
+}  // namespace
+
+void Model::surface_jacobian(const PointBasis& b, const Eigen::VectorXd& p, LocalJacobian& out) const {
+    const KnotVector &bu = bases_[0], &bv = bases_[1];
+    const int pu = bu.degree(), pv = bv.degree();
+    if (pu == 3 && pv == 3) return order2_jacobian<3, 3>(bu, bv, b, p, out);
+    if (pu == 2 && pv == 2) return order2_jacobian<2, 2>(bu, bv, b, p, out);
+    if (pu == 3 && pv == 2) return order2_jacobian<3, 2>(bu, bv, b, p, out);
+    if (pu == 2 && pv == 3) return order2_jacobian<2, 3>(bu, bv, b, p, out);
+    if (pu == 5 && pv == 5) return order2_jacobian<5, 5>(bu, bv, b, p, out);
+    order2_jacobian<-1, -1>(bu, bv, b, p, out);
 }
 
 }  // namespace dnurbs
