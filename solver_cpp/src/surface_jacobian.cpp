@@ -49,10 +49,11 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
     double* Wc = out.Wc.data();  // column-major: Wc[(3k+x)*nl + i]
     const double* pp = p.data();
 
-    // Homogeneous derivatives w_i B_δ,i (B the tensor products), their sums W_δ.
-    alignas(64) double w[kMaxLocal], inv_w[kMaxLocal], P[3][kMaxLocal];
-    double Wd[kTerms] = {0, 0, 0, 0, 0, 0};
-    double Hd[kTerms][3] = {};  // derivatives of the homogeneous point Σ w B p
+    // Tensor products B_δ,i (into R first), the sums W_δ of w_i B_δ,i.
+    alignas(64) double w[kMaxLocal], P[3][kMaxLocal], rho[kTerms][kMaxLocal];
+    // Derivatives of the homogeneous point Σ w B [p, 1]: four lanes at once.
+    Eigen::Array4d H[kTerms];
+    for (auto& h : H) h.setZero();
     const auto& du = b.ders[0];
     const auto& dv = b.ders[1];
     int l = 0;
@@ -67,21 +68,26 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
             w[l] = wi;
             P[0][l] = q[0], P[1][l] = q[1], P[2][l] = q[2];
             const double v0 = dv(0, c), v1 = dv(1, c), v2 = dv(2, c);
-            const double wb[kTerms] = {wi * u0 * v0, wi * u1 * v0, wi * u0 * v1,
-                                       wi * u2 * v0, wi * u1 * v1, wi * u0 * v2};
+            const double bt[kTerms] = {u0 * v0, u1 * v0, u0 * v1, u2 * v0, u1 * v1, u0 * v2};
+            const Eigen::Array4d hq(wi * q[0], wi * q[1], wi * q[2], wi);
             for (int k = 0; k < kTerms; ++k) {
-                R[k * nl + l] = wb[k];
-                Wd[k] += wb[k];
-                for (int x = 0; x < 3; ++x) Hd[k][x] += wb[k] * q[x];
+                R[k * nl + l] = bt[k];
+                H[k] += bt[k] * hq;
             }
         }
+    }
+    double Wd[kTerms], Hd[kTerms][3];
+    for (int k = 0; k < kTerms; ++k) {
+        Wd[k] = H[k][3];
+        for (int x = 0; x < 3; ++x) Hd[k][x] = H[k][x];
     }
     const double W = Wd[0];
     if (!(W > 0) || !std::isfinite(W))
         throw NumericalError("model: the rational denominator is not positive at this point");
     const double iW = 1.0 / W;
 
-    // Rational derivatives by Leibniz: R_δ W = w B_δ - Σ C R_δ' W_(δ-δ').
+    // Rational derivatives by Leibniz, ρ_δ W = B_δ - Σ C ρ_δ' W_(δ-δ'), for
+    // ρ = R / w: the weight columns need ρ, the positions R = w ρ.
     double* R0 = R;
     double* R1 = R + nl;
     double* R2 = R + 2 * nl;
@@ -92,11 +98,12 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
         const double r0 = R0[i] * iW;
         const double r1 = (R1[i] - r0 * Wd[1]) * iW;
         const double r2 = (R2[i] - r0 * Wd[2]) * iW;
-        R3[i] = (R3[i] - 2.0 * r1 * Wd[1] - r0 * Wd[3]) * iW;
-        R4[i] = (R4[i] - r1 * Wd[2] - r2 * Wd[1] - r0 * Wd[4]) * iW;
-        R5[i] = (R5[i] - 2.0 * r2 * Wd[2] - r0 * Wd[5]) * iW;
-        R0[i] = r0, R1[i] = r1, R2[i] = r2;
-        inv_w[i] = 1.0 / w[i];
+        const double r3 = (R3[i] - 2.0 * r1 * Wd[1] - r0 * Wd[3]) * iW;
+        const double r4 = (R4[i] - r1 * Wd[2] - r2 * Wd[1] - r0 * Wd[4]) * iW;
+        const double r5 = (R5[i] - 2.0 * r2 * Wd[2] - r0 * Wd[5]) * iW;
+        rho[0][i] = r0, rho[1][i] = r1, rho[2][i] = r2, rho[3][i] = r3, rho[4][i] = r4, rho[5][i] = r5;
+        const double wi = w[i];
+        R0[i] = wi * r0, R1[i] = wi * r1, R2[i] = wi * r2, R3[i] = wi * r3, R4[i] = wi * r4, R5[i] = wi * r5;
     }
     // s_δ by the same Leibniz rule from the homogeneous sums (no reductions
     // over the local points).
@@ -111,8 +118,8 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
     }
     for (int k = 0; k < kTerms; ++k)
         for (int x = 0; x < 3; ++x) out.s(k, x) = s[k][x];
-    // Weight columns ∂^δ [(R_i / w_i)(p_i - s)] (§4.1): the same Leibniz
-    // pattern with the s derivatives in place of W's.
+    // Weight columns ∂^δ [ρ_i (p_i - s)] (§4.1): the same Leibniz pattern
+    // with the s derivatives in place of W's.
     for (int x = 0; x < 3; ++x) {
         double* C0 = Wc + (0 + x) * nl;
         double* C1 = Wc + (3 + x) * nl;
@@ -122,13 +129,13 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
         double* C5 = Wc + (15 + x) * nl;
         const double s0 = s[0][x], s1 = s[1][x], s2 = s[2][x], s3 = s[3][x], s4 = s[4][x], s5 = s[5][x];
         for (int i = 0; i < nl; ++i) {
-            const double d = P[x][i] - s0, iw = inv_w[i];
-            C0[i] = R0[i] * d * iw;
-            C1[i] = (R1[i] * d - R0[i] * s1) * iw;
-            C2[i] = (R2[i] * d - R0[i] * s2) * iw;
-            C3[i] = (R3[i] * d - 2.0 * R1[i] * s1 - R0[i] * s3) * iw;
-            C4[i] = (R4[i] * d - R1[i] * s2 - R2[i] * s1 - R0[i] * s4) * iw;
-            C5[i] = (R5[i] * d - 2.0 * R2[i] * s2 - R0[i] * s5) * iw;
+            const double d = P[x][i] - s0;
+            C0[i] = rho[0][i] * d;
+            C1[i] = rho[1][i] * d - rho[0][i] * s1;
+            C2[i] = rho[2][i] * d - rho[0][i] * s2;
+            C3[i] = rho[3][i] * d - 2.0 * rho[1][i] * s1 - rho[0][i] * s3;
+            C4[i] = rho[4][i] * d - rho[1][i] * s2 - rho[2][i] * s1 - rho[0][i] * s4;
+            C5[i] = rho[5][i] * d - 2.0 * rho[2][i] * s2 - rho[0][i] * s5;
         }
     }
 }
