@@ -347,14 +347,30 @@ def _step(system, proj, bound, points, eps, c, max_slide):
     return P_new, moved_s, slid, bound, eps, quadratic
 
 
+# A few points may move up to this many times the rms threshold: the creep at free edges.
+LOCAL_SLACK = 10.0
+
+
 def shape_settled(before, after, tolerance, size):
-    """True when no data point's distance to the surface changed by more than
-    tolerance x (size + 10⁴ rms): the surface, as a set of points, has
-    stopped moving (it may still slide along itself, which changes its
-    parametrization but not its shape), or moves by amounts far below the
-    scatter of the data (1 % of the residuals' rms at the default 1e-6)."""
-    rms = float(np.sqrt(np.mean(after ** 2))) if after.size else 0.0
-    return float(np.max(np.abs(after - before), initial=0.0)) <= tolerance * (size + 1e4 * rms)
+    """True when the data's distances to the surface changed by at most
+    tolerance x (size + 10⁴ rms) in rms over the data, and no single one by
+    more than LOCAL_SLACK times that: the surface, as a set of points, has
+    stopped moving where the data are (1 % of the residuals' rms at the
+    default 1e-6, far below the scatter of noisy data).
+
+    The rms, not the largest change, decides: once the shape has settled the
+    sheet keeps sliding along itself at its free edges (the ill-conditioned
+    parametrization mode), which moves the distances of the few points there
+    by a little per step for hundreds of steps while the rms changes by 10⁻⁴
+    of itself; waiting for the largest change to fall below the threshold
+    spent most of the steps on that creep. The bound on the largest change
+    keeps a region that is still moving (a feature few points hold) going."""
+    if not after.size:
+        return True
+    change = after - before
+    rms = float(np.sqrt(np.mean(after ** 2)))
+    limit = tolerance * (size + 1e4 * rms)
+    return float(np.sqrt(np.mean(change ** 2))) <= limit and float(np.max(np.abs(change))) <= LOCAL_SLACK * limit
 
 
 def _with_poles(model, P):

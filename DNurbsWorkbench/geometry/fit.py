@@ -34,7 +34,7 @@ _OPTIONS = {
     "params": None,           # (n, 2) first correspondences in [0, 1]², instead of projecting
     "follow": True,           # re-estimate correspondences (False: fixed attachments, Fig. 3(c))
     "max_iterations": 200,    # relax / re-project rounds
-    "tolerance": 1e-6,        # rounds end when no distance moves > tolerance x (sheet size + 1e4 rms)
+    "tolerance": 1e-6,        # rounds end when the distances move < tolerance x (sheet size + 1e4 rms) in rms
     "threads": None,          # OpenMP threads of the projections and cell sums (default 1)
     "gcv_trace": "auto",      # "exact", "hutchinson" or "auto"
     "gcv_probes": 32,         # Hutchinson probes

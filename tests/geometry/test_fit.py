@@ -134,7 +134,10 @@ class ApproximateTest(unittest.TestCase):
     def test_result_is_the_spring_equilibrium_at_nearest_points(self):
         data = samples.noisy_scan(800, noise=0.3, seed=5)
         c = 2000.0
-        face, report = fit_surface(data, poles=(8, 8), degree=(3, 3), c=c, tolerance=1e-8)
+        # The tolerance bounds the rms of the last round's distance changes (10x that for
+        # single points): tight enough that the last projection moves the correspondences
+        # of the equilibrium by far less than the bound below.
+        face, report = fit_surface(data, poles=(8, 8), degree=(3, 3), c=c, tolerance=1e-9)
         model = dn.solver.Surface.from_part(face.Surface)
         from DNurbsWorkbench.geometry._fit_frame import plane_sheet
         from DNurbsWorkbench.geometry._fit_spatial import collocation

@@ -14,7 +14,8 @@ import numpy as np
 
 from DNurbsWorkbench.geometry import _fit_samples as samples
 from DNurbsWorkbench.geometry._fit_frame import plane_sheet, thin_plate_material
-from DNurbsWorkbench.geometry._fit_gauss_newton import NormalSystem, Tangents, apply_projector
+from DNurbsWorkbench.geometry._fit_gauss_newton import (LOCAL_SLACK, NormalSystem, Tangents, apply_projector,
+                                                          shape_settled)
 from DNurbsWorkbench.geometry._fit_relax import scalar_stiffness
 from DNurbsWorkbench.geometry._fit_spatial import closest_points, collocation_matrix
 
@@ -151,6 +152,34 @@ class NormalSystemTest(unittest.TestCase):
             K = scalar_stiffness(big.model, thin_plate_material(big.lengths))
             self.assertEqual(NormalSystem(K).banded, banded, net)
 
+
+class ShapeSettledTest(unittest.TestCase):
+    """The stopping rule: the rms of the distances' change decides; single
+    points (the creep at free edges) may move up to LOCAL_SLACK times more."""
+
+    def setUp(self):
+        self.before = np.full(1000, 0.2)  # rms 0.2: limit 1e-6 (100 + 2000) = 2.1e-3
+        self.limit = 1e-6 * (100.0 + 1e4 * 0.2)
+
+    def settled(self, change):
+        return shape_settled(self.before, self.before + change, 1e-6, 100.0)
+
+    def test_a_few_creeping_points_do_not_keep_the_fit_going(self):
+        change = np.zeros(1000)
+        change[:10] = 5.0 * self.limit  # rms 0.5 limit
+        self.assertTrue(self.settled(change))
+
+    def test_every_point_moving_does(self):
+        self.assertFalse(self.settled(np.full(1000, 1.1 * self.limit)))
+        self.assertTrue(self.settled(np.full(1000, 0.9 * self.limit)))
+
+    def test_one_point_moving_far_does(self):
+        change = np.zeros(1000)
+        change[0] = 1.1 * LOCAL_SLACK * self.limit  # rms far below the limit
+        self.assertFalse(self.settled(change))
+
+    def test_no_data(self):
+        self.assertTrue(shape_settled(np.zeros(0), np.zeros(0), 1e-6, 1.0))
 
 
 class NormalSystemOtherDegreesTest(NormalSystemTest):
