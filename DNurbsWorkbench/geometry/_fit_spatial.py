@@ -65,7 +65,7 @@ def cell_sums(cp, R, a, b, v, Qy, ncp, threads=1):
 
     cp, R (n, nloc) collocation rows; a, b (n,); v, Qy (n, 3); threads: cells in parallel."""
     f = np.ascontiguousarray
-    cells, blocks, rhs = _core().cell_sums(np.asfortranarray(cp, dtype=np.int32), np.asfortranarray(R, dtype=float),
+    cells, blocks, rhs = _core().cell_sums(f(cp, dtype=np.int32), f(R, dtype=float),
                                            f(a, dtype=float), f(b, dtype=float), f(v, dtype=float),
                                            f(Qy, dtype=float), int(ncp), threads=int(threads))
     m = 3 * cells.shape[1]

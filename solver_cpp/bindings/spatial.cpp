@@ -31,17 +31,19 @@ ProjectionSettings settings_of(const std::pair<int, int>& samples, int max_itera
     return s;
 }
 
-py::dict projection_dict(const SurfaceProjection& r) {
+// The arrays are moved into numpy (no copy): a 20,000-point bicubic
+// projection returns 7 MB, and copying it was a fifth of a projection's time.
+py::dict projection_dict(SurfaceProjection&& r) {
     py::dict d;
-    d["params"] = r.params;
-    d["foot"] = r.foot;
-    d["distance"] = r.distance;
-    d["du"] = r.du;
-    d["dv"] = r.dv;
-    d["bound"] = r.bound;
-    d["cp"] = r.cp;
-    d["R"] = r.R;
-    d["iterations"] = r.iterations;
+    d["params"] = py::cast(std::move(r.params));
+    d["foot"] = py::cast(std::move(r.foot));
+    d["distance"] = py::cast(std::move(r.distance));
+    d["du"] = py::cast(std::move(r.du));
+    d["dv"] = py::cast(std::move(r.dv));
+    d["bound"] = py::cast(std::move(r.bound));
+    d["cp"] = py::cast(std::move(r.cp));
+    d["R"] = py::cast(std::move(r.R));
+    d["iterations"] = py::cast(std::move(r.iterations));
     d["not_converged"] = r.not_converged;
     return d;
 }
@@ -70,7 +72,7 @@ void register_spatial(py::module_& m) {
             py::gil_scoped_release release;
             r = closest_points(model, points, previous ? &*previous : nullptr, s);
         }
-        return projection_dict(r);
+        return projection_dict(std::move(r));
     }, py::arg("model"), py::arg("points"), py::arg("previous") = py::none(),
        py::arg("samples") = std::make_pair(0, 0), py::arg("max_iterations") = 30, py::arg("tolerance") = 1e-11,
        py::arg("threads") = 1,
@@ -86,7 +88,7 @@ void register_spatial(py::module_& m) {
             py::gil_scoped_release release;
             r = project_points(model, points, start, s);
         }
-        return projection_dict(r);
+        return projection_dict(std::move(r));
     }, py::arg("model"), py::arg("points"), py::arg("start"), py::arg("max_iterations") = 30,
        py::arg("tolerance") = 1e-11, py::arg("threads") = 1, "bounded Newton projection from start (n, 2)");
 
@@ -99,16 +101,16 @@ void register_spatial(py::module_& m) {
 
     m.def("surface_points", [](const Model& model, const RowMatrix2& params) {
         RowMatrix3 points;
-        Eigen::MatrixXi cp;
-        Eigen::MatrixXd R;
+        RowMatrixXi cp;
+        RowMatrixXd R;
         {
             py::gil_scoped_release release;
             surface_points(model, params, points, cp, R);
         }
-        return py::make_tuple(points, cp, R);
+        return py::make_tuple(std::move(points), std::move(cp), std::move(R));
     }, py::arg("model"), py::arg("params"), "(points (n, 3), cp (n, nloc), R (n, nloc)) at params (n, 2)");
     // Eigen::Ref: numpy arrays of the right layout are read in place, not copied.
-    m.def("cell_sums", [](const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref<const Eigen::MatrixXd>& R,
+    m.def("cell_sums", [](const Eigen::Ref<const RowMatrixXi>& cp, const Eigen::Ref<const RowMatrixXd>& R,
                           const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
                           const Eigen::Ref<const RowMatrix3>& v, const Eigen::Ref<const RowMatrix3>& Qy, int ncp,
                           int threads) {
@@ -118,7 +120,7 @@ void register_spatial(py::module_& m) {
             py::gil_scoped_release release;
             r = cell_sums(cp, R, a, b, v, Qy, ncp, threads);
         }
-        return py::make_tuple(r.cp, r.blocks, r.rhs);
+        return py::make_tuple(std::move(r.cp), std::move(r.blocks), std::move(r.rhs));
     }, py::arg("cp"), py::arg("R"), py::arg("a"), py::arg("b"), py::arg("v"), py::arg("Qy"), py::arg("ncp"),
        py::arg("threads") = 1,
        "per-cell sums of the fit's Gauss-Newton step: (cp (ncell, nloc), blocks (ncell, (3 nloc)^2) = "

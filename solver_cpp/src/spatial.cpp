@@ -382,8 +382,8 @@ SurfaceProjection closest_points(const Model& m, const RowMatrix3& points, const
     return project_points(m, points, start, settings);
 }
 
-void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points, Eigen::MatrixXi& cp,
-                    Eigen::MatrixXd& R) {
+void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points, RowMatrixXi& cp,
+                    RowMatrixXd& R) {
     require(m.dim() == 2, "surface points: the model is not a surface");
     require(params.allFinite(), "surface points: parameters must be finite");
     const Domain dom(m);
@@ -471,7 +471,7 @@ struct CellGroups {
     std::vector<int> first_point, start, order;
 };
 
-CellGroups group_by_cell(const Eigen::Ref<const Eigen::MatrixXi>& cp, int ncp) {
+CellGroups group_by_cell(const Eigen::Ref<const RowMatrixXi>& cp, int ncp) {
     const int n = int(cp.rows());
     std::vector<int> slot(static_cast<size_t>(ncp), -1), cell(static_cast<size_t>(n));
     CellGroups g;
@@ -515,7 +515,7 @@ void write_cell(const CellAccumulator& acc, int nloc, double* block, double* rhs
 
 }  // namespace
 
-CellSums cell_sums(const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref<const Eigen::MatrixXd>& R,
+CellSums cell_sums(const Eigen::Ref<const RowMatrixXi>& cp, const Eigen::Ref<const RowMatrixXd>& R,
                    const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
                    const Eigen::Ref<const RowMatrix3>& v, const Eigen::Ref<const RowMatrix3>& Qy, int ncp,
                    int threads) {
@@ -534,7 +534,6 @@ CellSums cell_sums(const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref
     const Accumulate add = accumulator_for(nloc);
     // One cell at a time: its sums stay in the L1 cache while its points are added.
     parallel_for(nc, threads, [&](int c) {
-        std::vector<double> row(static_cast<size_t>(nloc));
         CellAccumulator acc(nloc);
         for (int j = groups.start[size_t(c)]; j < groups.start[size_t(c) + 1]; ++j) {
             const int i = groups.order[size_t(j)];
@@ -542,8 +541,7 @@ CellSums cell_sums(const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref
                                  b[i] * v(i, 0) * v(i, 2),        a[i] + b[i] * v(i, 1) * v(i, 1),
                                  b[i] * v(i, 1) * v(i, 2),        a[i] + b[i] * v(i, 2) * v(i, 2)};
             const double qy[3] = {Qy(i, 0), Qy(i, 1), Qy(i, 2)};
-            for (int l = 0; l < nloc; ++l) row[size_t(l)] = R(i, l);
-            add(acc, row.data(), nloc, q, qy);
+            add(acc, R.data() + Eigen::Index(i) * R.outerStride(), nloc, q, qy);  // the point's row is contiguous
         }
         out.cp.row(c) = cp.row(groups.first_point[size_t(c)]);
         write_cell(acc, nloc, &out.blocks(c, 0), &out.rhs(c, 0));

@@ -13,6 +13,10 @@ namespace dnurbs {
 
 using RowMatrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using RowMatrix2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+// Collocation rows, one point per row: a point's values are written (and the
+// cell sums read) contiguously, and numpy gets them in C order without a copy.
+using RowMatrixXi = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // kd-tree over a fixed point set.
 class PointTree {
@@ -45,8 +49,8 @@ struct SurfaceProjection {
     Eigen::VectorXd distance;    // (n) |d - s(u, v)|
     RowMatrix3 du, dv;           // (n, 3) s_u and s_v there
     Eigen::VectorXi bound;       // (n) 1: u on a bound of the domain, 2: v, 3: both (a corner)
-    Eigen::MatrixXi cp;          // (n, nloc) control points of the collocation row at (u, v)
-    Eigen::MatrixXd R;           // (n, nloc) rational basis values there (frozen weights)
+    RowMatrixXi cp;              // (n, nloc) control points of the collocation row at (u, v)
+    RowMatrixXd R;               // (n, nloc) rational basis values there (frozen weights)
     Eigen::VectorXi iterations;  // (n) Newton iterations used
     int not_converged = 0;       // points whose iteration hit max_iterations
 };
@@ -66,8 +70,8 @@ SurfaceProjection closest_points(const Model& m, const RowMatrix3& points, const
 // Points s(params) (n, 3) and the rational basis values there (frozen
 // weights): cp (n, nloc) control point indices and R (n, nloc) values, one
 // row of the collocation matrix per point.
-void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points, Eigen::MatrixXi& cp,
-                    Eigen::MatrixXd& R);
+void surface_points(const Model& m, const RowMatrix2& params, RowMatrix3& points, RowMatrixXi& cp,
+                    RowMatrixXd& R);
 
 // Per-cell sums of the spring fit's Gauss-Newton step (geometry/_fit_gauss_newton.py):
 // for the data points of each knot-span cell (points sharing the control
@@ -83,7 +87,7 @@ struct CellSums {
 // cp, R (n, nloc): collocation rows (SurfaceProjection::cp, R); a, b (n);
 // v, Qy (n, 3); ncp: number of control points (cp's values lie in [0, ncp));
 // threads: cells are summed in parallel.
-CellSums cell_sums(const Eigen::Ref<const Eigen::MatrixXi>& cp, const Eigen::Ref<const Eigen::MatrixXd>& R,
+CellSums cell_sums(const Eigen::Ref<const RowMatrixXi>& cp, const Eigen::Ref<const RowMatrixXd>& R,
                    const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
                    const Eigen::Ref<const RowMatrix3>& v, const Eigen::Ref<const RowMatrix3>& Qy, int ncp,
                    int threads = 1);
