@@ -153,6 +153,20 @@ class ApproximateTest(unittest.TestCase):
         # ... and the correspondences are the nearest points of that surface
         np.testing.assert_allclose(np.linalg.norm(data - feet, axis=1), occt_distances(face, data), atol=1e-7)
 
+    def test_stopping_early_costs_no_accuracy(self):
+        # The creep at the free edges is not run: a few steps, and a fit run far longer
+        # (tolerance 100x tighter) lowers the rms by less than the rms's own sampling error
+        # (σ / √(2n) for n residuals of deviation σ): the noise decides, not the stopping.
+        data = samples.noisy_scan(3000, noise=0.2, seed=2)
+        face, report = fit_surface(data, poles=(10, 10), degree=(3, 3))
+        self.assertTrue(report["converged"])
+        self.assertLessEqual(report["iterations"], 5)
+        _, longer = fit_surface(data, poles=(10, 10), degree=(3, 3), tolerance=1e-8, max_iterations=60)
+        self.assertGreater(longer["iterations"], 2 * report["iterations"])
+        self.assertLess(report["rms"] - longer["rms"], longer["rms"] / np.sqrt(2 * len(data)))
+        d = occt_distances(face, data[::30])
+        np.testing.assert_allclose(report["distances"][::30], d, atol=1e-6)
+
     def test_fewer_data_than_unknowns(self):
         data = samples.hemisphere_19()
         face, report = fit_surface(data, poles=(7, 7), degree=(2, 2), c=1e6)
