@@ -321,6 +321,9 @@ def main(argv):
         with open(os.environ["DNURBS_BENCH_RESULT"], "w") as f:
             json.dump(out, f)
         return 0
+    if any(a in ("-h", "--help") for a in argv):
+        print(__doc__)
+        return 0
     _setup_paths()
     repeat, rounds, threads, names, cpus = 3, 3, 0, [], None
     it = iter(argv)
@@ -337,6 +340,11 @@ def main(argv):
         else:
             names.append(a)
     all_cases = cases()
+    unknown = [n for n in names if n not in all_cases]
+    if unknown:
+        print("unknown case(s) %s; cases: %s (--help for the options)" % (", ".join(unknown), ", ".join(all_cases)),
+              file=sys.stderr)
+        return 2
     names = names or list(all_cases)
     rows = []
     for name in names:
