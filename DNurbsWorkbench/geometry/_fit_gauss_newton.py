@@ -29,7 +29,6 @@ equilibrium with nearest-point springs (`approximate` in `_fit_relax`).
 
 import numpy as np
 
-from ._blas import one_blas_thread
 from ._fit_input import FitError
 from ._fit_spatial import cell_sums, closest_points, collocation_matrix, project_from
 
@@ -268,15 +267,6 @@ def gauss_newton(model, params, points, K, c, max_iterations, tolerance, size, t
     whole surface is searched from them). Returns (model, projection dict,
     iterations, converged, energy history).
     """
-    # The step's dense and banded algebra is small (a 10x10 bicubic net: a 300 x 300 band
-    # of width 100): OpenBLAS's thread pool only adds its threads' spinning (twice the
-    # CPU time of a 20,000-point fit) and, on a 45x45 net, a third more wall time.
-    with one_blas_thread():
-        return _iterate(model, params, points, K, c, max_iterations, tolerance, size, threads, nearest)
-
-
-def _iterate(model, params, points, K, c, max_iterations, tolerance, size, threads, nearest):
-    """The iteration of gauss_newton."""
     system = NormalSystem(K, threads)
     model = model.copy()
     P = model.poles.reshape(-1, 3)

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from ._blas import one_blas_thread
 from ._fit_frame import check_net, face_sheet, plane_sheet, thin_plate_material, Sheet
 from ._fit_input import FitError, as_points
 from ._fit_relax import approximate, interpolate
@@ -51,6 +52,17 @@ def fit_surface(points, poles=(7, 7), degree=(2, 2), mode="approximate", **optio
     distances (n,), gcv (dict when c="gcv"), and more (docs/fitting.md).
     """
     start = time.perf_counter()
+    # One BLAS thread: the fit's dense algebra is small (a 10x10 bicubic step: a 300 x 300
+    # band of width 100; the plane's SVD and projections of the data), and OpenBLAS's
+    # threads, spinning after each call, took another core: 0.25 s of CPU for a 20,000-point
+    # fit of 0.15 s. Even GCV's largest dense problem (a 1600 x 1600 generalized
+    # eigendecomposition) ran no faster on two threads of this 2-core machine.
+    with one_blas_thread():
+        return _fit(points, poles, degree, mode, options, start)
+
+
+def _fit(points, poles, degree, mode, options, start):
+    """fit_surface once its BLAS threads are set."""
     opts = _options(options)
     if mode not in ("approximate", "interpolate"):
         raise FitError("mode: must be 'approximate' or 'interpolate', got %r" % (mode,))
