@@ -32,7 +32,7 @@ ProjectionSettings settings_of(const std::pair<int, int>& samples, int max_itera
 }
 
 // The arrays are moved into numpy (no copy): a 20,000-point bicubic
-// projection returns 7 MB, and copying it was a fifth of a projection's time.
+// projection returns 7 MB (copying it cost a few % of the projection).
 py::dict projection_dict(SurfaceProjection&& r) {
     py::dict d;
     d["params"] = py::cast(std::move(r.params));
