@@ -134,7 +134,10 @@ class ApproximateTest(unittest.TestCase):
     def test_result_is_the_spring_equilibrium_at_nearest_points(self):
         data = samples.noisy_scan(800, noise=0.3, seed=5)
         c = 2000.0
-        face, report = fit_surface(data, poles=(8, 8), degree=(3, 3), c=c, tolerance=1e-8)
+        # The tolerance bounds the rms of the last round's distance changes (10x that for
+        # single points): tight enough that the last projection moves the correspondences
+        # of the equilibrium by far less than the bound below.
+        face, report = fit_surface(data, poles=(8, 8), degree=(3, 3), c=c, tolerance=1e-9)
         model = dn.solver.Surface.from_part(face.Surface)
         from DNurbsWorkbench.geometry._fit_frame import plane_sheet
         from DNurbsWorkbench.geometry._fit_spatial import collocation
@@ -149,6 +152,20 @@ class ApproximateTest(unittest.TestCase):
         np.testing.assert_allclose(model.poles.reshape(-1, 3), P_ref, atol=1e-6 * scale)
         # ... and the correspondences are the nearest points of that surface
         np.testing.assert_allclose(np.linalg.norm(data - feet, axis=1), occt_distances(face, data), atol=1e-7)
+
+    def test_stopping_early_costs_no_accuracy(self):
+        # The creep at the free edges is not run: a few steps, and a fit run far longer
+        # (tolerance 100x tighter) lowers the rms by less than the rms's own sampling error
+        # (σ / √(2n) for n residuals of deviation σ): the noise decides, not the stopping.
+        data = samples.noisy_scan(3000, noise=0.2, seed=2)
+        face, report = fit_surface(data, poles=(10, 10), degree=(3, 3))
+        self.assertTrue(report["converged"])
+        self.assertLessEqual(report["iterations"], 5)
+        _, longer = fit_surface(data, poles=(10, 10), degree=(3, 3), tolerance=1e-8, max_iterations=60)
+        self.assertGreater(longer["iterations"], 2 * report["iterations"])
+        self.assertLess(report["rms"] - longer["rms"], longer["rms"] / np.sqrt(2 * len(data)))
+        d = occt_distances(face, data[::30])
+        np.testing.assert_allclose(report["distances"][::30], d, atol=1e-6)
 
     def test_fewer_data_than_unknowns(self):
         data = samples.hemisphere_19()
