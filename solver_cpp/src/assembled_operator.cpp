@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include <omp.h>
 
 namespace dnurbs {
 
@@ -54,7 +57,8 @@ PairPattern::PairPattern(const std::vector<const std::vector<int>*>& cps, int n)
     std::vector<std::vector<int>> cols(static_cast<size_t>(ncp));
     for (const std::vector<int>* c : cps)
         for (int i : *c)
-            for (int j : *c) cols[size_t(i)].push_back(j);
+            for (int j : *c)
+                if (i <= j) cols[size_t(i)].push_back(j);
     row_ptr.assign(size_t(ncp) + 1, 0);
     diag.assign(size_t(ncp), -1);
     for (int i = 0; i < ncp; ++i) {
@@ -77,7 +81,9 @@ PairPattern::PairPattern(const std::vector<const std::vector<int>*>& cps, int n)
             const int* first = col.data() + row_ptr[size_t(c[size_t(a)])];
             const int* last = col.data() + row_ptr[size_t(c[size_t(a)]) + 1];
             for (int b = 0; b < nl; ++b)
-                s[size_t(a * nl + b)] = int(std::lower_bound(first, last, c[size_t(b)]) - col.data());
+                s[size_t(a * nl + b)] = c[size_t(a)] > c[size_t(b)]
+                                            ? -1  // held by the transposed pair
+                                            : int(std::lower_bound(first, last, c[size_t(b)]) - col.data());
         }
     }
     colours = colour_runs(cps, ncp);
@@ -101,13 +107,15 @@ void AssembledOperator::add_element(int e, const Blocks* const* terms, const dou
             const int* sa = s.data() + size_t(a) * size_t(n);
             const double* Sa = B.S.data() + size_t(a) * size_t(n);
             if (!w) {
-                for (int b = 0; b < n; ++b) v[sa[b]] += c * Sa[b];
+                for (int b = 0; b < n; ++b)
+                    if (sa[b] >= 0) v[sa[b]] += c * Sa[b];
                 continue;
             }
             const double* Qa = B.Q.data() + size_t(a) * size_t(n);
             const double* Pa[3] = {B.P[0].data() + size_t(a) * size_t(n), B.P[1].data() + size_t(a) * size_t(n),
                                    B.P[2].data() + size_t(a) * size_t(n)};
             for (int b = 0; b < n; ++b) {
+                if (sa[b] < 0) continue;
                 double* z = v + kStrideWeights * size_t(sa[b]);
                 z[0] += c * Sa[b];
                 for (int x = 0; x < 3; ++x) {
@@ -131,42 +139,90 @@ void AssembledOperator::combine(const AssembledOperator* const* ops, const doubl
     }
 }
 
+// Only pairs i <= j are stored: a pair adds its block to row i and, off the
+// diagonal, its transpose to row j. Threads take contiguous rows; a
+// transposed block for a row past a thread's own goes to that thread's
+// buffer (a band of rows beyond its last), summed in afterwards.
 void AssembledOperator::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, int offset, double scale) const {
     if (scale == 0.0) return;
     const PairPattern& pat = *pattern_;
     const double* xs = x.data() + offset;
     double* ys = y.data() + offset;
+    const int nthreads = pat.ncp > kParallelPoints && threads_ > 1 ? threads_ : 1;
+    if (nthreads == 1) {
+        apply_rows(xs, ys, nullptr, 0, pat.ncp, scale);
+        return;
+    }
+    if (spill_.size() != size_t(nthreads)) spill_.assign(size_t(nthreads), std::vector<double>());
+    std::vector<int> first(size_t(nthreads) + 1), last(size_t(nthreads), 0);
+    for (int t = 0; t <= nthreads; ++t) first[size_t(t)] = int(int64_t(pat.ncp) * t / nthreads);
+#pragma omp parallel num_threads(nthreads)
+    {
+        const int t = omp_get_thread_num();
+        const int r0 = first[size_t(t)], r1 = first[size_t(t) + 1];
+        int top = r1;  // one past the last row this thread's pairs reach
+        for (int i = r0; i < r1; ++i)
+            if (pat.row_ptr[size_t(i) + 1] > pat.row_ptr[size_t(i)])
+                top = std::max(top, pat.col[size_t(pat.row_ptr[size_t(i) + 1] - 1)] + 1);
+        last[size_t(t)] = top;
+        std::vector<double>& own = spill_[size_t(t)];
+        if (own.size() != 4 * size_t(pat.ncp)) own.assign(4 * size_t(pat.ncp), 0.0);
+        std::fill(own.begin() + 4 * r1, own.begin() + 4 * top, 0.0);
+        apply_rows(xs, ys, own.data(), r0, r1, scale);
+#pragma omp barrier
+#pragma omp single
+        for (int u = 0; u < nthreads; ++u)
+            for (int k = 4 * first[size_t(u) + 1]; k < 4 * last[size_t(u)]; ++k) ys[k] += spill_[size_t(u)][size_t(k)];
+    }
+}
+
+// Rows r0 .. r1 - 1 of y += scale A x; transposed blocks for rows from r1
+// on go to spill (indexed like y), or to y when spill is null.
+void AssembledOperator::apply_rows(const double* xs, double* y, double* spill, int r0, int r1, double scale) const {
+    const PairPattern& pat = *pattern_;
     const double* v = values_.data();
     const int* col = pat.col.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (pat.ncp > kParallelPoints && threads_ > 1)
-    for (int i = 0; i < pat.ncp; ++i) {
-        double acc[4] = {0, 0, 0, 0};
-        const int end = pat.row_ptr[size_t(i) + 1];
+    using V4 = Eigen::Array4d;
+    auto target = [&](int j) { return spill && j >= r1 ? spill + 4 * j : y + 4 * j; };
+    for (int i = r0; i < r1; ++i) {
+        const int begin = pat.row_ptr[size_t(i)], end = pat.row_ptr[size_t(i) + 1];
+        const Eigen::Map<const V4> xi(xs + 4 * i);
         if (weights_) {
-            // Per pair z = [S, P(i,j), P(j,i), Q]: positions S x + x_w P(i,j)
-            // (lanes 0-2 of a1 + a2), the weight row P(j,i)·x + Q x_w (the
-            // lane sum of a3), three 4-wide multiply-adds.
-            using V4 = Eigen::Array4d;
+            // z = [S, A, B, Q] with A_x = (i_x, j_w), B_x = (i_w, j_x). Row i:
+            // positions S x_j + x_jw A (lanes 0-2 of a1 + a2), weight
+            // B·x_j + Q x_jw (the lane sum of a3). Row j (j > i): positions
+            // S x_i + x_iw B, weight A·x_i + Q x_iw.
             V4 a1 = V4::Zero(), a2 = V4::Zero(), a3 = V4::Zero();
-            for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
-                const double* xj = xs + 4 * col[k];
+            for (int k = begin; k < end; ++k) {
+                const int j = col[k];
                 const double* z = v + kStrideWeights * size_t(k);
-                const Eigen::Map<const V4> xv(xj);
-                a1 += z[0] * xv;
-                a2 += xj[3] * Eigen::Map<const V4>(z + 1);
-                a3 += Eigen::Map<const V4>(z + 4) * xv;
+                const Eigen::Map<const V4> xj(xs + 4 * j);
+                const Eigen::Map<const V4> A(z + 1), B(z + 4);  // lane 3 of A is B_0: unused
+                a1 += z[0] * xj;
+                a2 += xj[3] * A;
+                a3 += B * xj;  // lane 3: Q x_jw
+                if (j == i) continue;
+                V4 t = scale * (z[0] * xi + xi[3] * B);
+                const V4 wv = A * xi;
+                t[3] = scale * (wv[0] + wv[1] + wv[2] + z[7] * xi[3]);
+                Eigen::Map<V4>(target(j)) += t;
             }
             const V4 pos = a1 + a2;
-            acc[0] = pos[0], acc[1] = pos[1], acc[2] = pos[2], acc[3] = a3.sum();
+            y[4 * i] += scale * pos[0], y[4 * i + 1] += scale * pos[1], y[4 * i + 2] += scale * pos[2];
+            y[4 * i + 3] += scale * a3.sum();
         } else {
-            for (int k = pat.row_ptr[size_t(i)]; k < end; ++k) {
-                const double* xj = xs + 4 * col[k];
-                acc[0] += v[k] * xj[0];
-                acc[1] += v[k] * xj[1];
-                acc[2] += v[k] * xj[2];
+            // Positions only: the weight rows stay untouched (frozen).
+            V4 acc = V4::Zero();
+            for (int k = begin; k < end; ++k) {
+                const int j = col[k];
+                acc += v[k] * Eigen::Map<const V4>(xs + 4 * j);
+                if (j == i) continue;
+                double* yj = target(j);
+                const double c = scale * v[k];
+                yj[0] += c * xi[0], yj[1] += c * xi[1], yj[2] += c * xi[2];
             }
+            y[4 * i] += scale * acc[0], y[4 * i + 1] += scale * acc[1], y[4 * i + 2] += scale * acc[2];
         }
-        for (int r = 0; r < 4; ++r) ys[4 * i + r] += scale * acc[r];
     }
 }
 
@@ -176,13 +232,18 @@ void AssembledOperator::triplets(int offset, double c, std::vector<Eigen::Triple
         for (int k = pat.row_ptr[size_t(i)]; k < pat.row_ptr[size_t(i) + 1]; ++k) {
             const int gi = offset + 4 * i, gj = offset + 4 * pat.col[size_t(k)];
             const double* z = values_.data() + size_t(stride_) * size_t(k);
-            for (int x = 0; x < 3; ++x) out.emplace_back(gi + x, gj + x, c * z[0]);
-            if (!weights_) continue;
-            for (int x = 0; x < 3; ++x) {
-                out.emplace_back(gi + x, gj + 3, c * z[1 + x]);
-                out.emplace_back(gi + 3, gj + x, c * z[4 + x]);
+            // The pair's block (i, j) and, off the diagonal, its transpose.
+            const int blocks = gi == gj ? 1 : 2;
+            for (int t = 0; t < blocks; ++t) {
+                const int r = t ? gj : gi, q = t ? gi : gj;
+                for (int x = 0; x < 3; ++x) out.emplace_back(r + x, q + x, c * z[0]);
+                if (!weights_) continue;
+                for (int x = 0; x < 3; ++x) {
+                    out.emplace_back(r + x, q + 3, c * z[(t ? 4 : 1) + x]);
+                    out.emplace_back(r + 3, q + x, c * z[(t ? 1 : 4) + x]);
+                }
+                out.emplace_back(r + 3, q + 3, c * z[7]);
             }
-            out.emplace_back(gi + 3, gj + 3, c * z[7]);
         }
 }
 

@@ -141,6 +141,7 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
     const int wv = int(v_.M.band.cols()), wu = int(u_.M.band.cols());
     require(wu <= kMaxBand, "kronecker: 1-D band wider than the degree allows");
     const double* X = x.data();
+    y.resize(n);
     double* Y = y.data();
 #pragma omp parallel num_threads(threads_) if (threads_ > 1 && nu_ * nv_ >= kParallelPoints)
     {
@@ -171,8 +172,8 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
                 l[2][k] = cross ? T.c12 * u_.K1.band(i, k) : 0.0;
                 s[0][k] = t1 + row, s[1][k] = t2 + row, s[2][k] = t3 + row;
             }
-            // Blocks of the row summed over the band in registers: y is read
-            // and written once, not once per band entry.
+            // Blocks of the row summed over the band in registers: y is
+            // written once, not once per band entry (nor cleared before).
             const int len = 4 * nv_;
             for (int j0 = 0; j0 < len; j0 += kBlock) {
                 double acc[kBlock] = {};
@@ -180,12 +181,12 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
                     for (int k = 0; k < wu; ++k)
                         for (int j = 0; j < kBlock; ++j)
                             acc[j] += l[0][k] * s[0][k][j0 + j] + l[1][k] * s[1][k][j0 + j] + l[2][k] * s[2][k][j0 + j];
-                    for (int j = 0; j < kBlock; ++j) yr[j0 + j] += acc[j];
+                    for (int j = 0; j < kBlock; ++j) yr[j0 + j] = acc[j];
                 } else {
                     for (int k = 0; k < wu; ++k)
                         for (int j = 0; j < len - j0; ++j)
                             acc[j] += l[0][k] * s[0][k][j0 + j] + l[1][k] * s[1][k][j0 + j] + l[2][k] * s[2][k][j0 + j];
-                    for (int j = 0; j < len - j0; ++j) yr[j0 + j] += acc[j];
+                    for (int j = 0; j < len - j0; ++j) yr[j0 + j] = acc[j];
                 }
             }
             for (int j = 3; j < len; j += 4) yr[j] = 0.0;  // weights are frozen

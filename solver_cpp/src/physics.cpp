@@ -354,11 +354,11 @@ int Physics::global_terms(const Assembled& g, double a, double b, double c, bool
 void Physics::apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y,
                     bool extrapolate) const {
     require(have_now_, "simulation: matrices used before they were formed");
-    y.setZero(ndof_);
-    if (kron_) {
+    if (kron_) {  // overwrites y
         kron_->apply(a, b, c, x, y);
         return;
     }
+    y.setZero(ndof_);
     for (size_t k = 0; k < patches_.size(); ++k) {
         const AssembledOperator* ops[6];
         double coeffs[6];
@@ -380,11 +380,11 @@ void Physics::combine(double a, double b, double c, bool extrapolate) {
 }
 
 void Physics::apply_combined(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
-    y.setZero(ndof_);
-    if (kron_) {
+    if (kron_) {  // overwrites y
         kron_->apply(kron_abc_[0], kron_abc_[1], kron_abc_[2], x, y);
         return;
     }
+    y.setZero(ndof_);
     for (size_t k = 0; k < patches_.size(); ++k) assembled_[k].combined.apply(x, y, patches_[k].offset);
 }
 

@@ -495,7 +495,9 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     Eigen::VectorXd Gt_r;
     restrict_to_q(r, Gt_r);
     const double floor = 1e-15 * Gt_r.norm();
-    CGReport rep = preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
+    const bool jacobi = !masked && std::find(use_block.begin(), use_block.end(), 1) == use_block.end();
+    CGReport rep = jacobi ? jacobi_cg(A_q, rhs, inv_d, delta, max_iter, tol, floor)
+                          : preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
     iterations = rep.iterations;
     q += delta;
     residual = rep.residual;

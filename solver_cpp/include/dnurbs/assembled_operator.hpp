@@ -21,8 +21,12 @@ struct PairPattern {
     // cps[e]: element e's control points (patch-local indices).
     PairPattern(const std::vector<const std::vector<int>*>& cps, int ncp);
     int ncp = 0;
-    std::vector<int> row_ptr, col, diag;      // CSR over control points; diag[i]: pair (i, i) or -1
-    std::vector<std::vector<int>> slot;       // [element] (nloc * nloc) pair index, a * nloc + b
+    // CSR over control points, pairs i <= j only (the matrices are symmetric);
+    // diag[i]: pair (i, i) or -1.
+    std::vector<int> row_ptr, col, diag;
+    // [element] (nloc * nloc) pair index of local (a, b), a * nloc + b; -1 where
+    // the pair is stored as (b, a).
+    std::vector<std::vector<int>> slot;
     // colour -> runs -> elements: runs of one colour share no point; a run is
     // assembled in order by one thread.
     std::vector<std::vector<std::vector<int>>> colours;
@@ -60,16 +64,18 @@ public:
     Eigen::Matrix4d point_block(int i) const;
 
 private:
-    // Per pair (i, j), `stride_` values: S(i,j), then with weights
+    // Per pair (i, j), i <= j, `stride_` values: S(i,j), then with weights
     // P[x](i,j) (position x of i, weight of j), P[x](j,i), Q(i,j).
     static constexpr int kStrideWeights = 8;
     void add_element(int e, const Blocks* const* terms, const double* coeffs, int count);
+    void apply_rows(const double* x, double* y, double* spill, int r0, int r1, double scale) const;
 
     std::shared_ptr<const PairPattern> pattern_;
     int stride_ = 1, threads_ = 1;
     bool weights_ = false;
     // (pairs * stride_); 64-byte aligned so that a pair's 8 values are one cache line.
     std::vector<double, Eigen::aligned_allocator<double>> values_;
+    mutable std::vector<std::vector<double>> spill_;  // per thread (4 ncp): blocks for rows past its own
 };
 
 template <class TermsOf>

@@ -55,6 +55,59 @@ CGReport preconditioned_cg(Apply&& A, const Eigen::VectorXd& b, Precond&& precon
     return rep;
 }
 
+// The same iteration with z = inv_d .* r, its vector updates fused into one
+// pass (x, r, z and both reductions) and one for the direction: on large
+// frozen nets the separate passes cost as much as a third of the products.
+template <class Apply>
+CGReport jacobi_cg(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& inv_d, Eigen::VectorXd& x,
+                   int max_iter, double tol, double abs_floor = 0.0) {
+    CGReport rep;
+    const Eigen::Index n = b.size();
+    Eigen::VectorXd r = b;
+    if (!x.isZero(0.0)) {
+        Eigen::VectorXd Ax(n);
+        A(x, Ax);
+        r -= Ax;
+    }
+    const double r0 = r.norm();
+    if (r0 <= abs_floor || !std::isfinite(r0)) {
+        rep.residual = std::isfinite(r0) ? 0.0 : r0;
+        return rep;
+    }
+    Eigen::VectorXd z = inv_d.cwiseProduct(r);
+    Eigen::VectorXd d = z, Ad(n);
+    double rz = r.dot(z);
+    double rn = r0;
+    double* xp = x.data();
+    double* rp = r.data();
+    double* zp = z.data();
+    double* dp = d.data();
+    const double* ip = inv_d.data();
+    while (rep.iterations < max_iter && rn > tol * r0 && rn > abs_floor) {
+        A(d, Ad);
+        const double dAd = d.dot(Ad);
+        if (!(dAd > 0)) break;
+        const double alpha = rz / dAd;
+        const double* ap = Ad.data();
+        double rr = 0.0, rz_new = 0.0;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            xp[i] += alpha * dp[i];
+            rp[i] -= alpha * ap[i];
+            zp[i] = ip[i] * rp[i];
+            rr += rp[i] * rp[i];
+            rz_new += rp[i] * zp[i];
+        }
+        ++rep.iterations;
+        rn = std::sqrt(rr);
+        const double beta = rz_new / rz;
+        for (Eigen::Index i = 0; i < n; ++i) dp[i] = zp[i] + beta * dp[i];
+        rz = rz_new;
+    }
+    rep.residual = rn <= abs_floor ? 0.0 : rn / r0;
+    rep.indefinite = rep.iterations < max_iter && rn > tol * r0 && rn > abs_floor;
+    return rep;
+}
+
 // Jacobi-preconditioned conjugate gradients.
 template <class Apply>
 CGReport conjugate_gradients(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& diag, Eigen::VectorXd& x,

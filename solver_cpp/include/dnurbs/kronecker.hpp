@@ -16,7 +16,8 @@ class KroneckerOperator {
 public:
     static bool applicable(const Patch& patch);
     explicit KroneckerOperator(const Patch& patch);
-    // y = (a M + b D + c K) x on the position components (weights frozen).
+    // y = (a M + b D + c K) x on the position components (weights frozen);
+    // y is overwritten (sized here).
     void apply(double a, double b, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
     Eigen::VectorXd diagonal(double a, double b, double c) const;
 
