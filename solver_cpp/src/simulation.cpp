@@ -100,7 +100,14 @@ void Simulation::index_reduction() {
         SparseMatrix::InnerIterator it(red_.G, j);
         select = it && it.row() == red_.free_dofs[size_t(j)] && it.value() == 1.0;
     }
-    if (select) selection_.assign(red_.free_dofs.begin(), red_.free_dofs.end());
+    unselected_.clear();
+    if (select) {
+        selection_.assign(red_.free_dofs.begin(), red_.free_dofs.end());
+        std::vector<char> in(size_t(ndof_), 0);
+        for (int k : selection_) in[size_t(k)] = 1;
+        for (int k = 0; k < ndof_; ++k)
+            if (!in[size_t(k)]) unselected_.push_back(k);
+    }
     weight_slot_.assign(size_t(ndof_ / 4), -1);
     std::vector<int> column_of(size_t(ndof_), -1);
     for (size_t j = 0; j < red_.free_dofs.size(); ++j) column_of[size_t(red_.free_dofs[j])] = int(j);
@@ -496,8 +503,27 @@ bool Simulation::solve_reduced(double a, double b, double c, const Eigen::Vector
     restrict_to_q(r, Gt_r);
     const double floor = 1e-15 * Gt_r.norm();
     const bool jacobi = !masked && std::find(use_block.begin(), use_block.end(), 1) == use_block.end();
-    CGReport rep = jacobi ? jacobi_cg(A_q, rhs, inv_d, delta, max_iter, tol, floor)
-                          : preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
+    CGReport rep;
+    if (jacobi && !selection_.empty()) {
+        // G only selects: iterate over p itself with the fixed coordinates
+        // held at 0 (the same iterates, without a gather and a scatter
+        // around every product).
+        auto A_p = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+            A_full(x, y);
+            for (int k : unselected_) y[k] = 0.0;
+        };
+        Eigen::VectorXd rhs_p = Eigen::VectorXd::Zero(ndof_), inv_p = Eigen::VectorXd::Zero(ndof_);
+        for (size_t j = 0; j < selection_.size(); ++j) {
+            rhs_p[selection_[j]] = rhs[Eigen::Index(j)];
+            inv_p[selection_[j]] = inv_d[Eigen::Index(j)];
+        }
+        Eigen::VectorXd delta_p = Eigen::VectorXd::Zero(ndof_);
+        rep = jacobi_cg(A_p, rhs_p, inv_p, delta_p, max_iter, tol, floor);
+        restrict_to_q(delta_p, delta);
+    } else {
+        rep = jacobi ? jacobi_cg(A_q, rhs, inv_d, delta, max_iter, tol, floor)
+                     : preconditioned_cg(A_q, rhs, precond, delta, max_iter, tol, floor);
+    }
     iterations = rep.iterations;
     q += delta;
     residual = rep.residual;

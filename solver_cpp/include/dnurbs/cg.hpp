@@ -89,14 +89,30 @@ CGReport jacobi_cg(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& i
         if (!(dAd > 0)) break;
         const double alpha = rz / dAd;
         const double* ap = Ad.data();
-        double rr = 0.0, rz_new = 0.0;
-        for (Eigen::Index i = 0; i < n; ++i) {
+        // Eight partial sums per reduction: lanes of a vector, not one
+        // chain of dependent additions.
+        constexpr int kLanes = 8;
+        double rr_l[kLanes] = {}, rz_l[kLanes] = {};
+        const Eigen::Index n8 = n - n % kLanes;
+        for (Eigen::Index i0 = 0; i0 < n8; i0 += kLanes)
+            for (int l = 0; l < kLanes; ++l) {
+                const Eigen::Index i = i0 + l;
+                xp[i] += alpha * dp[i];
+                const double ri = rp[i] - alpha * ap[i];
+                rp[i] = ri;
+                zp[i] = ip[i] * ri;
+                rr_l[l] += ri * ri;
+                rz_l[l] += ri * zp[i];
+            }
+        for (Eigen::Index i = n8; i < n; ++i) {
             xp[i] += alpha * dp[i];
             rp[i] -= alpha * ap[i];
             zp[i] = ip[i] * rp[i];
-            rr += rp[i] * rp[i];
-            rz_new += rp[i] * zp[i];
+            rr_l[0] += rp[i] * rp[i];
+            rz_l[0] += rp[i] * zp[i];
         }
+        double rr = 0.0, rz_new = 0.0;
+        for (int l = 0; l < kLanes; ++l) rr += rr_l[l], rz_new += rz_l[l];
         ++rep.iterations;
         rn = std::sqrt(rr);
         const double beta = rz_new / rz;

@@ -173,6 +173,7 @@ private:
     // (only coordinates fixed, none tied to others), else empty: G q and Gᵀ y
     // are then a scatter and a gather instead of sparse products.
     std::vector<int> selection_;
+    std::vector<int> unselected_;  // the other coordinates (fixed), when selection_ is set
     void expand(const Eigen::VectorXd& q, Eigen::VectorXd& p) const;    // p = G q (p: ndof)
     void restrict_to_q(const Eigen::VectorXd& y, Eigen::VectorXd& q) const;  // q = Gᵀ y
     int ndof_ = 0;
