@@ -147,7 +147,41 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
     {
 #pragma omp for schedule(static)
         for (int i = 0; i < nu_; ++i)
-            for (int j = 0; j < nv_; ++j) {
+        {
+            using V8 = Eigen::Matrix<double, 8, 1>;
+            // Two neighbouring points at once: their k-th band neighbours
+            // are adjacent, so one 8-wide load serves both.
+            for (size_t q = 0; q < T.pair_j.size(); ++q) {
+                const int j = T.pair_j[q];
+                const double* base = X + 4 * (i * nv_ + v_.M.col(j, 0));
+                const double* cf = T.pair_coef.data() + q * size_t(wv) * 24;
+                // Even and odd band entries in separate sums: six chains of
+                // multiply-adds in flight instead of three.
+                V8 a1 = V8::Zero(), a2 = V8::Zero(), a3 = V8::Zero();
+                V8 b1 = V8::Zero(), b2 = V8::Zero(), b3 = V8::Zero();
+                int k = 0;
+                for (; k + 1 < wv; k += 2) {
+                    const Eigen::Map<const V8> xs(base + 4 * k), xo(base + 4 * k + 4);
+                    a1 += Eigen::Map<const V8>(cf + 24 * k).cwiseProduct(xs);
+                    a2 += Eigen::Map<const V8>(cf + 24 * k + 8).cwiseProduct(xs);
+                    a3 += Eigen::Map<const V8>(cf + 24 * k + 16).cwiseProduct(xs);
+                    b1 += Eigen::Map<const V8>(cf + 24 * k + 24).cwiseProduct(xo);
+                    b2 += Eigen::Map<const V8>(cf + 24 * k + 32).cwiseProduct(xo);
+                    b3 += Eigen::Map<const V8>(cf + 24 * k + 40).cwiseProduct(xo);
+                }
+                if (k < wv) {
+                    const Eigen::Map<const V8> xs(base + 4 * k);
+                    a1 += Eigen::Map<const V8>(cf + 24 * k).cwiseProduct(xs);
+                    a2 += Eigen::Map<const V8>(cf + 24 * k + 8).cwiseProduct(xs);
+                    a3 += Eigen::Map<const V8>(cf + 24 * k + 16).cwiseProduct(xs);
+                }
+                a1 += b1, a2 += b2, a3 += b3;
+                const int o = 4 * (i * nv_ + j);
+                Eigen::Map<V8>(t1 + o) = a1;
+                Eigen::Map<V8>(t2 + o) = a2;
+                Eigen::Map<V8>(t3 + o) = a3;
+            }
+            for (const int j : T.single_j) {
                 // A point's [x y z w] as one vector register.
                 Eigen::Vector4d a1 = Eigen::Vector4d::Zero(), a2 = a1, a3 = a1;
                 for (int k = 0; k < wv; ++k) {
@@ -161,6 +195,7 @@ void KroneckerOperator::apply(double a, double b, double c, const Eigen::VectorX
                 Eigen::Map<Eigen::Vector4d>(t2 + o) = a2;
                 Eigen::Map<Eigen::Vector4d>(t3 + o) = a3;
             }
+        }
 #pragma omp for schedule(static)
         for (int i = 0; i < nu_; ++i) {
             double* yr = Y + 4 * (i * nv_);
@@ -207,10 +242,39 @@ const KroneckerOperator::Terms& KroneckerOperator::terms(double a, double b, dou
         cached_.Rv = v_.K1.combined(c * mat_.alpha[1], v_.K2, c * mat_.beta[2]);
         cached_.has_rv = c * mat_.alpha[1] != 0.0 || c * mat_.beta[2] != 0.0;
         cached_.c12 = c * mat_.beta[1];
+        pair_points(cached_);
         cached_.a = a, cached_.b = b, cached_.c = c;
         cached_.valid = true;
     }
     return cached_;
+}
+
+// Points j, j + 1 whose bands are the same run of columns shifted by one
+// (the interior of every knot vector) go in pairs; their coefficients are
+// laid out per band entry as [Mv(j) x4, Mv(j+1) x4, Rv .., K1v ..].
+void KroneckerOperator::pair_points(Terms& T) const {
+    const int wv = int(v_.M.band.cols());
+    auto regular = [&](int j) {
+        const int c0 = v_.M.col(j, 0);
+        for (int k = 0; k < wv; ++k)
+            if (v_.M.col(j, k) != c0 + k || v_.M.col(j + 1, k) != c0 + 1 + k || T.Rv.col(j, k) != c0 + k ||
+                T.Rv.col(j + 1, k) != c0 + 1 + k || v_.K1.col(j, k) != c0 + k || v_.K1.col(j + 1, k) != c0 + 1 + k)
+                return false;
+        return c0 >= 0 && c0 + wv < nv_;
+    };
+    T.pair_j.clear(), T.single_j.clear(), T.pair_coef.clear();
+    for (int j = 0; j < nv_;) {
+        if (j + 1 < nv_ && regular(j)) {
+            T.pair_j.push_back(j);
+            for (int k = 0; k < wv; ++k)
+                for (const Banded* B : {static_cast<const Banded*>(&v_.M), static_cast<const Banded*>(&T.Rv), static_cast<const Banded*>(&v_.K1)})
+                    for (int h = 0; h < 2; ++h)
+                        for (int l = 0; l < 4; ++l) T.pair_coef.push_back(B->band(j + h, k));
+            j += 2;
+        } else {
+            T.single_j.push_back(j++);
+        }
+    }
 }
 
 Eigen::VectorXd KroneckerOperator::diagonal(double a, double b, double c) const {

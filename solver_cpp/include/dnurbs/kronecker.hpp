@@ -43,7 +43,10 @@ private:
         Banded Lu, Rv;
         double c12 = 0;
         Eigen::VectorXd diag;
+        std::vector<int> pair_j, single_j;  // v points applied in pairs (first of each) or alone
+        std::vector<double> pair_coef;      // (pairs, width, 3 matrices, 8) band values per pair
     };
+    void pair_points(Terms& T) const;
     const Terms& terms(double a, double b, double c) const;
     Direction u_, v_;
     int threads_ = 1;
