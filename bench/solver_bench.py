@@ -12,6 +12,10 @@ with unit densities in mm: the mass term dominates at dt = 0.01, the regime
 the paper's "2 CG iterations" describe); "unit square" squeezes the same net
 into [0, 1]², where stiffness dominates and CG needs its full cap.
 
+Each case (and the peer) is measured in R fresh runs (``--repeat R``, default 3) and the best
+run counts, as timeit does: on this virtual machine the same step's speed drifts by 10-20 %
+over seconds, with nothing else running. Every run's rate is kept in the JSON ("rates").
+
 Prints one JSON document; writes bench/results/solver_bench.json and .png.
 Targets (2 cores): dynamic 32² >= 60 steps/s, 64² >= 15; frozen 100² >= 200.
 """
@@ -97,8 +101,18 @@ def scipy_peer(n, spacing, budget):
     return statistics.median(rates)
 
 
+def repeat_count(argv):
+    if "--repeat" in argv:
+        i = argv.index("--repeat")
+        if i + 1 >= len(argv) or not argv[i + 1].isdigit() or int(argv[i + 1]) < 1:
+            raise SystemExit("solver_bench: --repeat needs a positive whole number")
+        return int(argv[i + 1])
+    return 3
+
+
 def main():
     quick = "--quick" in sys.argv
+    repeat = repeat_count(sys.argv)
     rows = []
     cases = []
     for regime, spacing in (("sheet", 1.0), ("unit square", None)):
@@ -116,20 +130,24 @@ def main():
         if quick and n > 64:
             continue
         sp_ = spacing if spacing else 1.0 / (n - 1)
-        sim, h, size = simulation(n, sp_, weights, threads, quadrature)
-        rate, its = time_steps(sim, h, size, budget=1.5 if n < 64 else 3.0)
+        runs = []
+        for _ in range(repeat):
+            sim, h, size = simulation(n, sp_, weights, threads, quadrature)
+            runs.append(time_steps(sim, h, size, budget=1.5 if n < 64 else 3.0))
+        rate, its = max(runs)
         rows.append({"regime": regime, "n": n, "weights": weights, "threads": threads,
-                     "gauss_points": quadrature or 5,
-                     "steps_per_s": round(rate, 2), "cg_iterations_per_step": round(its, 2)})
+                     "gauss_points": quadrature or 5, "steps_per_s": round(rate, 2),
+                     "rates": [round(r, 2) for r, _ in runs], "cg_iterations_per_step": round(its, 2)})
         print("solver_bench: %-11s %3d^2 %-7s %d thread(s) %d Gauss: %8.1f steps/s, %.1f CG its/step"
               % (regime, n, weights, threads, quadrature or 5, rate, its), file=sys.stderr)
     peers = []
     for regime, spacing in (("sheet", 1.0), ("unit square", None)):
         for n in (32, 64, 100):
             sp_ = spacing if spacing else 1.0 / (n - 1)
-            rate = scipy_peer(n, sp_, budget=2.0)
+            rates = [scipy_peer(n, sp_, budget=2.0) for _ in range(repeat)]
+            rate = max(rates)
             peers.append({"regime": regime, "n": n, "weights": "frozen", "peer": "scipy assembled + cg",
-                          "steps_per_s": round(rate, 2)})
+                          "steps_per_s": round(rate, 2), "rates": [round(r, 2) for r in rates]})
             print("solver_bench: peer %-11s %3d^2: %8.1f steps/s" % (regime, n, rate), file=sys.stderr)
 
     def rate_of(regime, n, weights, gauss=5, threads=2):
@@ -148,7 +166,7 @@ def main():
     ]
     for t in targets:
         t["met"] = t["measured"] is not None and t["measured"] >= t["target"]
-    result = {"bench": "solver", "dt": DT, "cg": {"max_iterations": CG[0], "tolerance": CG[1]},
+    result = {"bench": "solver", "dt": DT, "cg": {"max_iterations": CG[0], "tolerance": CG[1]}, "repeat": repeat,
               "cpu_count": os.cpu_count(), "load_average": os.getloadavg(), "rows": rows, "peers": peers,
               "targets": targets}
     out_dir = os.path.join(HERE, "results")
