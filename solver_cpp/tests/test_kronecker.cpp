@@ -34,3 +34,34 @@ TEST(Kronecker, MatchesElementProducts) {
             if (i % 4 != 3) EXPECT_NEAR(d[i], A.coeff(i, i), 1e-11 * (1 + std::abs(d[i])));
     }
 }
+
+TEST(Kronecker, PairedPointsAndThreadsMatchElementProducts) {
+    // Nets wide enough for the paired interior points (and the single ones
+    // near the ends), above the two-thread threshold on the larger one.
+    for (int nv : {13, 96}) {
+        Model m = test::surface(90, nv, 3, 3, false, /*separable_weights=*/true);
+        std::vector<Patch> patches;
+        Material mat;
+        mat.mu = 0.8;
+        mat.gamma = 0.2;
+        mat.alpha = {{0.4, 1.5, 0}};
+        mat.beta = {{0.6, 0.5, 1.1, 0, 0, 0}};
+        patches.emplace_back(m, mat, std::array<int, 3>{{0, 0, 0}});
+        ASSERT_TRUE(KroneckerOperator::applicable(patches[0]));
+        Physics dyn(patches, /*frozen=*/false);
+        dyn.update(m.p(), Physics::Loads());
+        Eigen::VectorXd x = Eigen::VectorXd::Random(m.ndof());
+        for (int i = 3; i < x.size(); i += 4) x[i] = 0;
+        Eigen::VectorXd ref;
+        dyn.apply(0.4, 1.1, 2.5, x, ref, false);
+        for (int threads : {1, 2}) {
+            KroneckerOperator kron(patches[0]);
+            kron.set_threads(threads);
+            Eigen::VectorXd y;
+            kron.apply(0.4, 1.1, 2.5, x, y);
+            ASSERT_EQ(y.size(), ref.size());
+            for (int i = 0; i < x.size(); ++i)
+                if (i % 4 != 3) ASSERT_NEAR(y[i], ref[i], 1e-11 * (1 + std::abs(ref[i]))) << "nv " << nv << " threads " << threads << " i " << i;
+        }
+    }
+}
