@@ -124,9 +124,11 @@ KroneckerOperator::KroneckerOperator(const Patch& patch) : mat_(patch.material) 
 // two fused passes: along v (rows of X) into three temporaries, then along
 // u. Each control point's [x y z w] is one 4-lane vector; the matrices of a
 // direction share their band pattern.
-// Below this many control points a product takes tens of microseconds, less
-// than waking a passive OpenMP team: stay on one thread.
-static constexpr int kParallelPoints = 8192;
+// Below this many control points one thread is faster: measured on the
+// 2-core build machine, two threads gained nothing up to 200 x 200 (the
+// product streams its temporaries through memory; waking a passive OpenMP
+// team for each of a step's dozen products costs more than it saves).
+static constexpr int kParallelPoints = 65536;
 static constexpr int kMaxBand = 2 * KnotVector::kMaxDegree + 1;  // width of a 1-D Gram matrix
 static constexpr int kBlock = 32;  // row entries summed in registers at a time
 

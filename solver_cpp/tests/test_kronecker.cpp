@@ -35,9 +35,10 @@ TEST(Kronecker, MatchesElementProducts) {
     }
 }
 
-TEST(Kronecker, PairedPointsAndThreadsMatchElementProducts) {
+TEST(Kronecker, PairedPointsMatchElementProducts) {
     // Nets wide enough for the paired interior points (and the single ones
-    // near the ends), above the two-thread threshold on the larger one.
+    // near the ends); below the two-thread threshold, so threads = 2 runs
+    // the one-thread path here (the next test covers two threads).
     for (int nv : {13, 96}) {
         Model m = test::surface(90, nv, 3, 3, false, /*separable_weights=*/true);
         std::vector<Patch> patches;
@@ -64,4 +65,20 @@ TEST(Kronecker, PairedPointsAndThreadsMatchElementProducts) {
                 if (i % 4 != 3) ASSERT_NEAR(y[i], ref[i], 1e-11 * (1 + std::abs(ref[i]))) << "nv " << nv << " threads " << threads << " i " << i;
         }
     }
+}
+
+TEST(Kronecker, TwoThreadsMatchOneOnALargeNet) {
+    // Above the two-thread threshold (65536 points).
+    Model m = test::surface(260, 256, 3, 3, false, /*separable_weights=*/true);
+    std::vector<Patch> patches;
+    patches.emplace_back(m, Material(), std::array<int, 3>{{0, 0, 0}});
+    ASSERT_TRUE(KroneckerOperator::applicable(patches[0]));
+    Eigen::VectorXd x = Eigen::VectorXd::Random(m.ndof());
+    Eigen::VectorXd y[2];
+    for (int t = 0; t < 2; ++t) {
+        KroneckerOperator kron(patches[0]);
+        kron.set_threads(t + 1);
+        kron.apply(0.4, 1.1, 2.5, x, y[t]);
+    }
+    EXPECT_LE((y[1] - y[0]).cwiseAbs().maxCoeff(), 1e-13 * (1 + y[0].cwiseAbs().maxCoeff()));
 }
