@@ -136,7 +136,7 @@ void accumulate_columns(Columns& col, bool weights, Blocks& B) {
 }
 
 // Local sizes with a compiled kernel: bicubic and biquadratic surfaces,
-// cubic curves, biquintic surfaces (rounding blends).
+// cubic curves and bilinear surfaces, biquintic surfaces (rounding blends).
 bool columns_kernel(int n) { return n == 16 || n == 9 || n == 4 || n == 36; }
 
 void accumulate_columns(Columns& col, int n, bool weights, Blocks& B) {
@@ -170,9 +170,10 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
     thread_local Columns cm, cd, ck;
     thread_local std::vector<LocalJacobian> Js;
     const bool kernel = columns_kernel(n);
+    // One Jacobian per quadrature point: the kernel reads their columns in place.
+    if (Js.size() < size_t(nqp)) Js.resize(size_t(nqp));
     if (kernel) {
         cm.clear(), cd.clear(), ck.clear();
-        if (Js.size() < size_t(nqp)) Js.resize(size_t(nqp));
     } else {
         if (req.mass) sm.reset(n, nqp, wts);
         if (need_d) sd.reset(n, nqp, wts);
@@ -187,7 +188,7 @@ void element_matrices(const Model& model, const Element& el, const Eigen::Vector
     const int order = req.stiffness ? 2 : (req.pressure != 0.0 ? 1 : 0);
     for (int q = 0; q < nqp; ++q) {
         const double w = el.qw[q];
-        LocalJacobian& J = Js.size() > size_t(q) ? Js[size_t(q)] : (Js.resize(size_t(q) + 1), Js[size_t(q)]);
+        LocalJacobian& J = Js[size_t(q)];
         model.local_jacobian(el.basis[size_t(q)], p, order, J);
         out.s_now.row(q) = J.s.row(0);
         if (w == 0.0) continue;
