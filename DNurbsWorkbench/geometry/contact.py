@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .newton import NewtonFailure, damped_newton
+from .vec3 import vec
 
 
 @dataclass
@@ -41,20 +42,21 @@ class ContactFailure(ArithmeticError):
 
 
 def _residual_and_jacobian(s1, s2, radius, side, origin, axis, x):
-    p1, n1, (s1u, s1v), (n1u, n1v) = s1.frame(x[0], x[1])
-    p2, n2, (s2u, s2v), (n2u, n2v) = s2.frame(x[2], x[3])
-    c1 = p1 - side * radius * n1
-    c2 = p2 - side * radius * n2
-    residual = np.empty(4)
-    residual[:3] = c1 - c2
-    residual[3] = (c1 - origin).dot(axis)
-    jac = np.zeros((4, 4))
-    jac[:3, 0] = s1u - side * radius * n1u
-    jac[:3, 1] = s1v - side * radius * n1v
-    jac[:3, 2] = -(s2u - side * radius * n2u)
-    jac[:3, 3] = -(s2v - side * radius * n2v)
-    jac[3, 0] = jac[:3, 0].dot(axis)
-    jac[3, 1] = jac[:3, 1].dot(axis)
+    offset = side * radius
+    p1, n1, c1, c1u, c1v = s1.offset_frame(x[0], x[1], offset)
+    p2, n2, c2, c2u, c2v = s2.offset_frame(x[2], x[3], offset)
+    # the residual and Jacobian are filled from floats in one array each: per-vector
+    # numpy arrays cost about a microsecond apiece, this system is solved thousands
+    # of times per rounding
+    ax, ay, az = float(axis[0]), float(axis[1]), float(axis[2])
+    d = c1 - c2
+    residual = np.array((d.x, d.y, d.z, (c1.x - origin[0]) * ax + (c1.y - origin[1]) * ay
+                         + (c1.z - origin[2]) * az))
+    jac = np.array(((c1u.x, c1v.x, -c2u.x, -c2v.x),
+                    (c1u.y, c1v.y, -c2u.y, -c2v.y),
+                    (c1u.z, c1v.z, -c2u.z, -c2v.z),
+                    (c1u.x * ax + c1u.y * ay + c1u.z * az,
+                     c1v.x * ax + c1v.y * ay + c1v.z * az, 0.0, 0.0)))
     return residual, jac, (p1, n1, c1, p2, n2)
 
 
@@ -78,4 +80,5 @@ def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40
                    "left": "contact iteration left the surfaces"}.get(
             exc.reason, "contact iteration did not converge (residual %.3g mm)" % exc.residual)
         raise ContactFailure(message) from None
-    return BallContact(c1, p1, x[:2].copy(), n1, p2, x[2:].copy(), n2), x
+    return BallContact(vec(c1), vec(p1), x[:2].copy(), vec(n1), vec(p2), x[2:].copy(),
+                       vec(n2)), x

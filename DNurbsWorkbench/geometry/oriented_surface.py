@@ -53,6 +53,18 @@ class OrientedSurface:
 
     def frame(self, u, v):
         """Point, unit outward normal n and its derivatives n_u, n_v (Weingarten)."""
+        p, n, su, sv, n_u, n_v = self.frame_vectors(u, v)
+        return (vec(p), vec(n), (vec(su), vec(sv)), (vec(n_u), vec(n_v)))
+
+    def offset_frame(self, u, v, offset):
+        """Point p, unit outward normal n, the offset point c = p - offset n and its
+        derivatives c_u, c_v, all FreeCAD.Vector: the ball contact's Newton steps need
+        only these, and staying in FreeCAD vectors saves a numpy array per vector."""
+        p, n, su, sv, n_u, n_v = self.frame_vectors(u, v)
+        return p, n, p - n * offset, su - n_u * offset, sv - n_v * offset
+
+    def frame_vectors(self, u, v):
+        """(S, n, S_u, S_v, n_u, n_v) as FreeCAD.Vector (see ``frame``)."""
         s = self.surface
         su, sv = s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
         suu, suv, svv = s.getDN(u, v, 2, 0), s.getDN(u, v, 1, 1), s.getDN(u, v, 0, 2)
@@ -63,7 +75,7 @@ class OrientedSurface:
         k = self.sign / length
         n_u = (dcross_u - n * dcross_u.dot(n)) * k
         n_v = (dcross_v - n * dcross_v.dot(n)) * k
-        return (vec(s.value(u, v)), vec(n), (vec(su), vec(sv)), (vec(n_u), vec(n_v)))
+        return s.value(u, v), n, su, sv, n_u, n_v
 
     def normal(self, u, v):
         s = self.surface
