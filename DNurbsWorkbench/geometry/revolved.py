@@ -76,18 +76,25 @@ class RevolvedSource:
         self.ends0 = source.section(0.0, 0)
         # the circle's parameter is its angle about its own axis
         self.sense = 1.0
+        # build_patch asks for the same midpoint sections again on every refinement
+        # pass and after the relaxation: turn each one once
+        self._cache = {}
 
     def link_index(self, s, prefer=None):
         return 0
 
     def section(self, s, link=None):
+        found = self._cache.get(s)
+        if found is not None:
+            return found
         angle = (self.link.t_of(s) - self.t0) * self.sense
         e, c = self.ends0, self.centre
         # one rotation matrix for the six vectors (a section per sample of every rim)
         p1, n1, d1, p2, n2, d2 = np.array((e.p1 - c, e.n1, e.d1, e.p2 - c, e.n2, e.d2)) @ \
             _rotation(self.axis, angle).T
-        return SectionEnds(p1 + c, n1, d1, e.k1, p2 + c, n2, d2, e.k2, e.a1, e.a2,
-                           e.ball_curvature)
+        found = self._cache[s] = SectionEnds(p1 + c, n1, d1, e.k1, p2 + c, n2, d2, e.k2,
+                                             e.a1, e.a2, e.ball_curvature)
+        return found
 
     def sides(self, s, link=None):
         return self.base.sides(s, 0)
