@@ -85,11 +85,14 @@ class _Projector:
         sampled points lie on the surface, so the residual vanishes at the solution
         and the iteration converges quadratically."""
         s = self.surface
-        r = s.value(u, v) - x
+        # the foot point is returned with (u, v): evaluated here already, foot() need
+        # not evaluate it again
+        foot = s.value(u, v)
+        r = foot - x
         dist = r.dot(r)
         scale = 1e-12 * (1.0 + x.Length)
         if dist <= scale * scale:
-            return u, v              # the start is on the surface at x: it is the foot
+            return u, v, foot        # the start is on the surface at x: it is the foot
         for _ in range(30):
             su = s.getDN(u, v, 1, 0)
             sv = s.getDN(u, v, 0, 1)
@@ -101,19 +104,20 @@ class _Projector:
             du, dv = (g * p - f * q) / det, (e * q - f * p) / det
             step = 1.0
             while step > 1e-4:
-                r_new = s.value(u + step * du, v + step * dv) - x
+                foot_new = s.value(u + step * du, v + step * dv)
+                r_new = foot_new - x
                 d_new = r_new.dot(r_new)
                 if d_new < dist:
                     break
                 step *= 0.5
             else:
                 break                                  # no descent left: at the minimum
-            u, v, r, dist = u + step * du, v + step * dv, r_new, d_new
+            u, v, foot, r, dist = u + step * du, v + step * dv, foot_new, r_new, d_new
             if step * (abs(du) * math.sqrt(e) + abs(dv) * math.sqrt(g)) < scale:
-                return u, v
+                return u, v, foot
         # stopped without a tiny step: accept only a point that is (nearly) on the surface
         if math.sqrt(dist) < 1e-9 * (1.0 + x.Length):
-            return u, v
+            return u, v, foot
         raise ArithmeticError("no convergence")
 
     def _nearest_grid_point(self, x, count=16):
@@ -134,7 +138,7 @@ class _Projector:
         """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``
         (``t``: its parameter on the seam edge, for the first start)."""
         x = point
-        uv = None
+        found = None
         starts = []
         # the seam's own curve on the face lands next to the foot point (Newton then
         # confirms it in a step or two); the previous foot point is the next best start
@@ -145,17 +149,18 @@ class _Projector:
             starts.append(self.uv)
         for start in starts:
             try:
-                uv = self._newton(x, *start)
+                found = self._newton(x, *start)
                 break
             except ArithmeticError:
-                uv = None
-        if uv is None:
+                found = None
+        if found is None:
             try:
-                uv = self._newton(x, *self._nearest_grid_point(x))
+                found = self._newton(x, *self._nearest_grid_point(x))
             except ArithmeticError:
                 uv = self.surface.parameter(point)
-        u, v = self.uv = uv
-        foot = self.surface.value(u, v)
+                found = uv[0], uv[1], self.surface.value(*uv)
+        u, v, foot = found
+        self.uv = (u, v)
         normal = self.face.normalAt(u, v)
         normal.normalize()
         return u, v, foot, normal
