@@ -3,8 +3,8 @@
 
 This module deliberately shares no code with the rounding construction: it only
 uses Part's own evaluators (``Surface.parameter``, ``Surface.getDN``,
-``Face.normalAt``) so that it can judge any shape, including OpenCASCADE's own
-fillets.  At each sample point P of the seam edge (tangent t) it projects P onto
+``Face.normalAt`` where S_u x S_v degenerates) so that it can judge any shape,
+including OpenCASCADE's own fillets.  At each sample point P of the seam edge (tangent t) it projects P onto
 both faces and compares
 
 * G0: the distance between the two foot points (mm),
@@ -23,22 +23,29 @@ import Part
 
 __all__ = ["seam_continuity", "shape_seams", "normal_curvature", "new_faces"]
 
+# surfaces whose Surface.parameter is closed-form (a cheap, exact projection)
+_ANALYTIC = ("Plane", "Cylinder", "Cone", "Sphere", "Toroid")
+
 # Normals further apart than 1 degree anywhere: a sharp edge, curvature not compared.
 _SMOOTH_COS = math.cos(math.radians(1.0))
 
 
-def normal_curvature(surface, u, v, direction, normal):
+def normal_curvature(surface, u, v, direction, normal, first_derivatives=None):
     """Normal curvature of ``surface`` at (u, v) in the 3D tangent ``direction``.
 
     ``normal`` (3,) is the oriented unit normal that gives the curvature its sign.
     The direction is expressed in the (S_u, S_v) basis by least squares, then
     kappa = II(w, w) / I(w, w) with the fundamental forms built from getDN.
+    first_derivatives : (S_u, S_v) at (u, v) when the caller has them already.
     (Plain floats and FreeCAD vectors: numpy costs microseconds per 3-vector.)
     """
     d = _vector(direction)
     n = _vector(normal)
-    su = surface.getDN(u, v, 1, 0)
-    sv = surface.getDN(u, v, 0, 1)
+    if first_derivatives is None:
+        su = surface.getDN(u, v, 1, 0)
+        sv = surface.getDN(u, v, 0, 1)
+    else:
+        su, sv = first_derivatives
     e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
     du, dv = su.dot(d), sv.dot(d)
     det = e * g - f * f
@@ -61,7 +68,8 @@ class _Projector:
     Each point starts Newton's method on (S - x) . S_u = (S - x) . S_v = 0 from the
     seam's own curve on the face when it has one (a start only: Newton still finds
     the foot), else from the previous foot point (the seam is sampled in order),
-    else from a coarse grid; OpenCASCADE's projection is the fallback when
+    else from a coarse grid (from OpenCASCADE's projection on an analytic surface,
+    where it is exact and cheap); OpenCASCADE's projection is the fallback when
     Newton does not converge.  Each Surface.parameter call on a large B-spline
     surface costs about a millisecond; a Newton step, a few microseconds.
     """
@@ -69,6 +77,8 @@ class _Projector:
     def __init__(self, face, edge=None):
         self.face = face
         self.surface = face.Surface        # each access copies the geometry
+        self.sign = -1.0 if face.Orientation == "Reversed" else 1.0
+        self.analytic = type(self.surface).__name__ in _ANALYTIC
         self.uv = None
         self.pcurve = None
         if edge is not None:
@@ -135,7 +145,7 @@ class _Projector:
         return best_uv
 
     def foot(self, point, t=None):
-        """(u, v), foot point (3,) and oriented unit normal (3,) of ``point``
+        """(u, v), foot point (3,), oriented unit normal (3,) and (S_u, S_v) of ``point``
         (``t``: its parameter on the seam edge, for the first start)."""
         x = point
         found = None
@@ -155,15 +165,27 @@ class _Projector:
                 found = None
         if found is None:
             try:
-                found = self._newton(x, *self._nearest_grid_point(x))
+                start = (self.surface.parameter(point) if self.analytic
+                         else self._nearest_grid_point(x))
+                found = self._newton(x, *start)
             except ArithmeticError:
                 uv = self.surface.parameter(point)
                 found = uv[0], uv[1], self.surface.value(*uv)
         u, v, foot = found
         self.uv = (u, v)
-        normal = self.face.normalAt(u, v)
-        normal.normalize()
-        return u, v, foot, normal
+        # the face's normal is S_u x S_v turned with the face's orientation, as
+        # Face.normalAt computes it (a quarter of its cost, and the curvature needs S_u,
+        # S_v anyway); where S_u and S_v are nearly parallel (sine below 1e-7, the
+        # threshold of OpenCASCADE's CSLib::Normal there) normalAt's own higher-order
+        # rule decides
+        su, sv = self.surface.getDN(u, v, 1, 0), self.surface.getDN(u, v, 0, 1)
+        normal = su.cross(sv)
+        if normal.Length > 1e-7 * su.Length * sv.Length:
+            normal = normal * (self.sign / normal.Length)
+        else:
+            normal = self.face.normalAt(u, v)
+            normal.normalize()
+        return u, v, foot, normal, (su, sv)
 
 
 def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
@@ -196,8 +218,8 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
         t = first + (last - first) * (k + 0.5) / samples
         point = edge.valueAt(t)
         tangent = edge.tangentAt(t)
-        ua, va, foot_a, n_a = proj_a.foot(point, t)
-        ub, vb, foot_b, n_b = proj_b.foot(point, t)
+        ua, va, foot_a, n_a, d_a = proj_a.foot(point, t)
+        ub, vb, foot_b, n_b, d_b = proj_b.foot(point, t)
         gap = max(gap, foot_a.distanceToPoint(foot_b))
         cos = n_a.dot(n_b)
         angle = max(angle, math.degrees(math.atan2(n_a.cross(n_b).Length, cos)))
@@ -206,8 +228,8 @@ def seam_continuity(edge, face_a, face_b, samples=64, radius=None):
             continue
         across = n_a.cross(tangent)
         across.normalize()
-        ka = normal_curvature(surf_a, ua, va, across, n_a)
-        kb = normal_curvature(surf_b, ub, vb, across, n_b)
+        ka = normal_curvature(surf_a, ua, va, across, n_a, d_a)
+        kb = normal_curvature(surf_b, ub, vb, across, n_b, d_b)
         kappa_a.append(float(ka))
         kappa_b.append(float(kb))
         points.append((point.x, point.y, point.z))
