@@ -43,14 +43,32 @@ class SplineBasis:
         if self.periodic:
             lo, hi = self.domain
             params = lo + np.mod(params - lo, hi - lo)
+        if not sparse:
+            return self._dense(params)
         full = BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True)
         if not self.periodic:
-            return full.tocsr() if sparse else full.toarray()
+            return full.tocsr()
         columns = np.arange(full.shape[1])
         fold = sp.csr_matrix((np.ones(columns.size), (columns, columns % self.count)),
                              shape=(columns.size, self.count))
         out = full @ fold
         return out.tocsr() if sparse else out.toarray()
+
+    def _dense(self, params):
+        """The dense matrix by evaluating a spline whose coefficients are the identity:
+        the same de Boor values as design_matrix (each entry is one basis value times
+        1, plus zeros), without building and converting a sparse matrix, which costs
+        several times more at the sizes the blends use."""
+        columns = len(self.knots) - self.degree - 1
+        full = BSpline.construct_fast(self.knots, np.eye(columns), self.degree,
+                                      extrapolate=True)(params)
+        if not self.periodic:
+            return full
+        # pole i + count is pole i: fold the wrapped columns onto the first ones
+        # (count > degree, so each column receives at most one other)
+        out = full[:, :self.count].copy()
+        out[:, :columns - self.count] += full[:, self.count:]
+        return out
 
     def occ_knots(self):
         """(knots, multiplicities) lists in OpenCASCADE's form."""
