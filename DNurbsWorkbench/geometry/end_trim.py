@@ -15,13 +15,14 @@ import Part
 
 from .oriented_surface import OrientedSurface
 from .spline_interp import interpolate, interpolation_basis
-from .vec3 import vec
 
 
 
 class _Distance:
     """Signed distance to the end face's surface, each foot point found from the
-    previous one (the cut is traced in small steps)."""
+    previous one (the cut is traced in small steps).  Points and normals are
+    FreeCAD vectors: the march evaluates it hundreds of times per cut, and a numpy
+    array per 3-vector costs more than the arithmetic."""
 
     def __init__(self, end):
         self.end = end
@@ -30,24 +31,24 @@ class _Distance:
     def __call__(self, x):
         end = self.end
         u, v = self.uv = end.parameter(x, near=self.uv)
-        foot = end.value(u, v)
-        n = end.normal(u, v)
-        return float((x - foot).dot(n)), n
+        s = end.surface
+        n = end._unit_normal(s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1))[0]
+        return (x - s.value(u, v)).dot(n), n
 
 
 def _root(surface, end, v, t, tol, max_iter=50):
     for _ in range(max_iter):
-        x = vec(surface.value(t, v))
-        g, n = end(x)
+        g, n = end(surface.value(t, v))
         if abs(g) <= tol:
             return t
-        slope = vec(surface.getDN(t, v, 1, 0)).dot(n)
+        slope = surface.getDN(t, v, 1, 0).dot(n)
         if abs(slope) < 1e-12:
             break
         step = g / slope
         # where the surfaces nearly touch (a miter fading out) the slope is tiny:
         # never jump further than the distance itself suggests
-        t -= float(np.clip(step, -10 * abs(g) - 1e-3, 10 * abs(g) + 1e-3))
+        bound = 10 * abs(g) + 1e-3
+        t -= min(max(step, -bound), bound)
     raise ArithmeticError("the blend does not cross the end face")
 
 
@@ -80,7 +81,7 @@ class EndCut:
             worst, new = 0.0, []
             mids = 0.5 * (np.array(vs[:-1]) + np.array(vs[1:]))
             for sm, (t, v) in zip(mids, basis.matrix(mids) @ poles):
-                g, _ = end(vec(surface.value(t, v)))
+                g, _ = end(surface.value(t, v))
                 worst = max(worst, abs(g))
                 if abs(g) > tol:
                     new.append(sm)
