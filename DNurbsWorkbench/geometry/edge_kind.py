@@ -50,7 +50,7 @@ def inward_direction(face, surf, point, tangent, orientation, uv=None):
     return m / norm(m), n
 
 
-def _on_face(face, edge, param):
+def on_face(face, edge, param):
     """(u, v) of the edge's point at ``param`` from its curve on ``face`` (exact, and
     far cheaper than projecting onto a B-spline face), None if it has none."""
     try:
@@ -72,7 +72,7 @@ def edge_shape(edge, face1, face2, param):
     tangent /= norm(tangent)
     s1, s2 = OrientedSurface(face1), OrientedSurface(face2)
     m1, n1 = inward_direction(face1, s1, point, tangent, face_orientation_of(face1, edge),
-                              _on_face(face1, edge, param))
+                              on_face(face1, edge, param))
     m2, n2 = inward_direction(face2, s2, point, tangent, face_orientation_of(face2, edge),
-                              _on_face(face2, edge, param))
+                              on_face(face2, edge, param))
     return EdgeShape(point, tangent, m1, m2, n1, n2, bool(m1.dot(n2) < 0.0), angle(m1, m2))

@@ -143,17 +143,20 @@ def _direction_from(edge, vertex):
 def _reentrant(face, edge, vertex, vedges):
     """True when ``face``'s corner at ``vertex`` (between ``edge`` and its other edge
     there) is wider than 180 degrees: its other edge turns away from the face's side."""
-    from .edge_kind import face_orientation_of, inward_direction
+    from .edge_kind import face_orientation_of, inward_direction, on_face
     from .oriented_surface import OrientedSurface
-    others = [e for e in vedges if not e.isSame(edge) and any(e.isSame(f) for f in face.Edges)]
+    face_edges = face.Edges                 # each access builds the list anew
+    others = [e for e in vedges if not e.isSame(edge) and any(e.isSame(f) for f in face_edges)]
     if len(others) != 1:
         return False
     t = edge.parameterAt(vertex)
     point = np.array(tuple(edge.valueAt(t)))
     tangent = np.array(tuple(edge.tangentAt(t)))
     tangent /= np.linalg.norm(tangent)
+    # the vertex's parameters from the edge's curve on the face: exact, where a
+    # projection onto a B-spline face costs about a millisecond
     inward, _ = inward_direction(face, OrientedSurface(face), point, tangent,
-                                 face_orientation_of(face, edge))
+                                 face_orientation_of(face, edge), on_face(face, edge, t))
     return float(_direction_from(others[0], vertex).dot(inward)) < -1e-6
 
 
