@@ -15,7 +15,7 @@ import numpy as np
 import FreeCAD
 import Part
 
-from .section import hermite_quintic
+from .section import hermite_quintics
 from .spline_interp import compress_knots, interpolate, interpolation_basis
 from .vec3 import vec, cross
 
@@ -48,7 +48,7 @@ class BlendPatch:
 
 def closed_form_net(ends, continuity):
     """Section nets (N, 6, 3) and v knots/mults of the closed-form quintic."""
-    net = np.array([hermite_quintic(e, continuity) for e in ends])
+    net = hermite_quintics(ends, continuity)
     return net, ([0.0, 1.0], [6, 6]), 5
 
 

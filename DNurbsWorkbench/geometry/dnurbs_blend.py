@@ -33,7 +33,7 @@ import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
 from . import blend_equilibrium
-from .section import hermite_quintic
+from .section import hermite_quintics
 from .vec3 import cross, norm
 from .spline_interp import interpolate
 
@@ -106,7 +106,7 @@ def _bezier_to_basis(count):
 
 def section_nets(ends_list, vb, continuity):
     """(N, count, 3) poles of the closed-form quintic sections in the v basis ``vb``."""
-    bezier = np.array([hermite_quintic(e, continuity) for e in ends_list])   # (N, 6, 3)
+    bezier = hermite_quintics(ends_list, continuity)   # (N, 6, 3)
     return np.einsum("jk,nkc->njc", bezier_to_basis(vb), bezier)
 
 

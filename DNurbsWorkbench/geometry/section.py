@@ -77,15 +77,36 @@ def hermite_quintic(ends, continuity):
     G1: end curvatures are the ball's (a near-circular section, like a rolling
     ball fillet).  Tangential second derivatives are zero.
     """
-    k1 = ends.k1 if continuity == "G2" else ends.ball_curvature
-    k2 = ends.k2 if continuity == "G2" else ends.ball_curvature
-    P = np.empty((6, 3))
+    return hermite_quintics([ends], continuity)[0]
+
+
+def hermite_quintics(ends_list, continuity):
+    """(N, 6, 3): ``hermite_quintic`` of every SectionEnds in ``ends_list`` at once
+    (the same arithmetic, element by element, on stacked arrays: the blends build
+    every sample's section again on each refinement pass)."""
+    def rows(name):
+        return np.array([getattr(e, name) for e in ends_list], dtype=float)
+
+    def column(name):
+        return rows(name)[:, None]
+
+    a1, a2 = column("a1"), column("a2")
+    # squared by Python's float power, as hermite_quintic did before (numpy squares
+    # by x * x, which differs from pow in the last bit now and then)
+    a1_sq = np.array([e.a1 ** 2 for e in ends_list], dtype=float)[:, None]
+    a2_sq = np.array([e.a2 ** 2 for e in ends_list], dtype=float)[:, None]
+    if continuity == "G2":
+        k1, k2 = column("k1"), column("k2")
+    else:
+        k1 = k2 = column("ball_curvature")
+    p1, p2 = rows("p1"), rows("p2")
+    P = np.empty((len(ends_list), 6, 3))
     # s_v(0) = 5 (P1 - P0) = a1 d1 ;  s_vv(0) = 20 (P2 - 2 P1 + P0) = k1 a1^2 n1
-    P[0] = ends.p1
-    P[1] = ends.p1 + ends.a1 / 5.0 * ends.d1
-    P[2] = 2.0 * P[1] - P[0] + k1 * ends.a1 ** 2 / 20.0 * ends.n1
+    P[:, 0] = p1
+    P[:, 1] = p1 + a1 / 5.0 * rows("d1")
+    P[:, 2] = 2.0 * P[:, 1] - P[:, 0] + k1 * a1_sq / 20.0 * rows("n1")
     # at v = 1, s_v(1) = 5 (P5 - P4) = -a2 d2 ;  s_vv(1) = 20 (P5 - 2 P4 + P3)
-    P[5] = ends.p2
-    P[4] = ends.p2 + ends.a2 / 5.0 * ends.d2
-    P[3] = 2.0 * P[4] - P[5] + k2 * ends.a2 ** 2 / 20.0 * ends.n2
+    P[:, 5] = p2
+    P[:, 4] = p2 + a2 / 5.0 * rows("d2")
+    P[:, 3] = 2.0 * P[:, 4] - P[:, 5] + k2 * a2_sq / 20.0 * rows("n2")
     return P
