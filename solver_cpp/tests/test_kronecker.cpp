@@ -7,16 +7,29 @@
 
 using namespace dnurbs;
 
+namespace {
+
+Material material(double mu, double gamma, std::array<double, 3> alpha, std::array<double, 6> beta) {
+    Material mat;
+    mat.mu = mu;
+    mat.gamma = gamma;
+    mat.alpha = alpha;
+    mat.beta = beta;
+    return mat;
+}
+
+std::vector<Patch> one_patch(const Model& m, const Material& mat) {
+    std::vector<Patch> patches;
+    patches.emplace_back(m, mat, std::array<int, 3>{{0, 0, 0}});
+    return patches;
+}
+
+}  // namespace
+
 TEST(Kronecker, MatchesElementProducts) {
     for (bool periodic : {false, true}) {
         Model m = test::surface(7, 6, 3, 2, periodic, /*separable_weights=*/true);
-        std::vector<Patch> patches;
-        Material mat;
-        mat.mu = 1.3;
-        mat.gamma = 0.7;
-        mat.alpha = {{0.5, 2.0, 0}};
-        mat.beta = {{0.3, 0.9, 1.7, 0, 0, 0}};
-        patches.emplace_back(m, mat, std::array<int, 3>{{0, 0, 0}});
+        std::vector<Patch> patches = one_patch(m, material(1.3, 0.7, {{0.5, 2.0, 0}}, {{0.3, 0.9, 1.7, 0, 0, 0}}));
         ASSERT_TRUE(KroneckerOperator::applicable(patches[0]));
         KroneckerOperator kron(patches[0]);
         Physics dyn(patches, /*frozen=*/false);  // element path, weights columns ignored below
@@ -41,13 +54,7 @@ TEST(Kronecker, PairedPointsMatchElementProducts) {
     // the one-thread path here (the next test covers two threads).
     for (int nv : {13, 96}) {
         Model m = test::surface(90, nv, 3, 3, false, /*separable_weights=*/true);
-        std::vector<Patch> patches;
-        Material mat;
-        mat.mu = 0.8;
-        mat.gamma = 0.2;
-        mat.alpha = {{0.4, 1.5, 0}};
-        mat.beta = {{0.6, 0.5, 1.1, 0, 0, 0}};
-        patches.emplace_back(m, mat, std::array<int, 3>{{0, 0, 0}});
+        std::vector<Patch> patches = one_patch(m, material(0.8, 0.2, {{0.4, 1.5, 0}}, {{0.6, 0.5, 1.1, 0, 0, 0}}));
         ASSERT_TRUE(KroneckerOperator::applicable(patches[0]));
         Physics dyn(patches, /*frozen=*/false);
         dyn.update(m.p(), Physics::Loads());
@@ -70,8 +77,7 @@ TEST(Kronecker, PairedPointsMatchElementProducts) {
 TEST(Kronecker, TwoThreadsMatchOneOnALargeNet) {
     // Above the two-thread threshold (65536 points).
     Model m = test::surface(260, 256, 3, 3, false, /*separable_weights=*/true);
-    std::vector<Patch> patches;
-    patches.emplace_back(m, Material(), std::array<int, 3>{{0, 0, 0}});
+    std::vector<Patch> patches = one_patch(m, Material());
     ASSERT_TRUE(KroneckerOperator::applicable(patches[0]));
     Eigen::VectorXd x = Eigen::VectorXd::Random(m.ndof());
     Eigen::VectorXd y[2];

@@ -15,22 +15,33 @@ struct CGReport {
     bool indefinite = false;  // stopped on a direction of non-positive curvature
 };
 
+// r = b - A x (no product for a zero start) and r0 = ||r||; false when
+// there is nothing to iterate (r0 below abs_floor, or not finite).
+template <class Apply>
+bool start_residual(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x, double abs_floor,
+                    Eigen::VectorXd& r, double& r0, CGReport& rep) {
+    r = b;
+    if (!x.isZero(0.0)) {
+        Eigen::VectorXd Ax(b.size());
+        A(x, Ax);
+        r -= Ax;
+    }
+    r0 = r.norm();
+    if (r0 <= abs_floor || !std::isfinite(r0)) {
+        rep.residual = std::isfinite(r0) ? 0.0 : r0;
+        return false;
+    }
+    return true;
+}
+
 // precond(r, z): z = P⁻¹ r for a symmetric positive definite P.
 template <class Apply, class Precond>
 CGReport preconditioned_cg(Apply&& A, const Eigen::VectorXd& b, Precond&& precond, Eigen::VectorXd& x,
                            int max_iter, double tol, double abs_floor = 0.0) {
     CGReport rep;
-    Eigen::VectorXd r = b;
-    if (!x.isZero(0.0)) {  // a zero start needs no product
-        Eigen::VectorXd Ax(b.size());
-        A(x, Ax);
-        r -= Ax;
-    }
-    const double r0 = r.norm();
-    if (r0 <= abs_floor || !std::isfinite(r0)) {
-        rep.residual = std::isfinite(r0) ? 0.0 : r0;
-        return rep;
-    }
+    Eigen::VectorXd r;
+    double r0 = 0.0;
+    if (!start_residual(A, b, x, abs_floor, r, r0, rep)) return rep;
     Eigen::VectorXd z(b.size());
     precond(r, z);
     Eigen::VectorXd d = z, Ad(b.size());
@@ -63,17 +74,9 @@ CGReport jacobi_cg(Apply&& A, const Eigen::VectorXd& b, const Eigen::VectorXd& i
                    int max_iter, double tol, double abs_floor = 0.0) {
     CGReport rep;
     const Eigen::Index n = b.size();
-    Eigen::VectorXd r = b;
-    if (!x.isZero(0.0)) {
-        Eigen::VectorXd Ax(n);
-        A(x, Ax);
-        r -= Ax;
-    }
-    const double r0 = r.norm();
-    if (r0 <= abs_floor || !std::isfinite(r0)) {
-        rep.residual = std::isfinite(r0) ? 0.0 : r0;
-        return rep;
-    }
+    Eigen::VectorXd r;
+    double r0 = 0.0;
+    if (!start_residual(A, b, x, abs_floor, r, r0, rep)) return rep;
     Eigen::VectorXd z = inv_d.cwiseProduct(r);
     Eigen::VectorXd d = z, Ad(n);
     double rz = r.dot(z);
