@@ -70,10 +70,7 @@ void Model::local_jacobian(const PointBasis& b, const Eigen::VectorXd& p, int ma
         deg[d] = bases_[size_t(d)].degree();
         n[d] = bases_[size_t(d)].count();
     }
-    out.nterms = nt;
-    out.cp.resize(size_t(nl));
-    if (out.R.rows() != nl || out.R.cols() != nt) out.R.resize(nl, nt);
-    if (out.Wc.rows() != nl || out.Wc.cols() != 3 * nt) out.Wc.resize(nl, 3 * nt);
+    out.shape(nl, nt);
     out.s.setZero(nt, 3);
     double* R = out.R.data();    // column-major: R[k*nl + i]
     double* Wc = out.Wc.data();  // column-major: Wc[(3k+x)*nl + i]

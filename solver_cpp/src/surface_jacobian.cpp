@@ -40,10 +40,7 @@ void order2_jacobian(const KnotVector& bu, const KnotVector& bv, const PointBasi
     const int nv = bv.count();
     constexpr int kNl = PU >= 0 && PV >= 0 ? (PU + 1) * (PV + 1) : -1;
     const int nl = kNl > 0 ? kNl : (pu + 1) * (pv + 1);
-    out.nterms = kTerms;
-    out.cp.resize(size_t(nl));
-    if (out.R.rows() != nl || out.R.cols() != kTerms) out.R.resize(nl, kTerms);
-    if (out.Wc.rows() != nl || out.Wc.cols() != 3 * kTerms) out.Wc.resize(nl, 3 * kTerms);
+    out.shape(nl, kTerms);
     out.s.resize(kTerms, 3);
     double* R = out.R.data();    // column-major: R[k*nl + i]
     double* Wc = out.Wc.data();  // column-major: Wc[(3k+x)*nl + i]

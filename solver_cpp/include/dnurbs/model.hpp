@@ -21,6 +21,14 @@ struct LocalJacobian {
     Eigen::MatrixXd Wc;              // (nloc, 3*nterms): column 3δ+x = x of ∂^δ w_i
     Eigen::Matrix<double, Eigen::Dynamic, 3> s;  // (nterms, 3): ∂^δ s
     int nloc() const { return int(cp.size()); }
+    // Sizes for nl local points and nt terms; storage is kept when they match
+    // (every quadrature point of a step asks for the same).
+    void shape(int nl, int nt) {
+        nterms = nt;
+        cp.resize(size_t(nl));
+        if (R.rows() != nl || R.cols() != nt) R.resize(nl, nt);
+        if (Wc.rows() != nl || Wc.cols() != 3 * nt) Wc.resize(nl, 3 * nt);
+    }
 };
 
 // Non-rational tensor basis at a point: per parameter, its span and the
