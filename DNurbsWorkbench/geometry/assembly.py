@@ -164,13 +164,9 @@ def _assembled(shape, blends, corners, faces):
                     corners_of_f = {v.hashCode() for v in f.Vertexes}
         kept.append(f)
     faces = kept + [p for b in blends for p in b.pieces] + [c.face for c in corners]
-    shell = Part.Shell(faces)
-    if not shell.isClosed():
-        shell = _sewn(faces, blends, corners)
-    try:
-        solid = Part.Solid(shell)
-    except Part.OCCError as exc:
-        raise RoundError("the rounded faces do not make a solid (%s)" % exc) from None
+    solid = _reshaped(shape, faces)
+    if solid is None:
+        solid = _made_solid(faces, blends, corners)
     # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
     # corner faces in the result again so that validation measures the right seams
     built = [p for b in blends for p in b.pieces] + [c.face for c in corners]
@@ -183,6 +179,52 @@ def _assembled(shape, blends, corners, faces):
     for c in corners:
         c.face, k = found[k], k + 1
     return solid
+
+
+def _reshaped(shape, faces):
+    """``shape`` with its faces replaced by ``faces``, or None when they do not close up
+    that way.
+
+    BRepTools_ReShape (replaceShape) swaps faces inside the shape's own shell and
+    solid, so no new shell is built: Part.Shell runs a BRepCheck of every face of the
+    solid, and Part.Solid classifies it to orient it, which together cost more than
+    OpenCASCADE's whole fillet of a box edge.  The solid is validated once afterwards
+    (validation.py).  One removed face stands for all new faces (a face may be
+    replaced by a compound of faces); the others are replaced by nothing.
+    """
+    if len(shape.Solids) != 1 or len(shape.Shells) != 1:
+        return None
+    old = shape.Faces
+    old_keys = {f.hashCode() for f in old}
+    new_keys = {f.hashCode() for f in faces}
+    gone = [f for f in old if f.hashCode() not in new_keys]
+    added = [f for f in faces if f.hashCode() not in old_keys]
+    if not gone or not added:
+        return None
+    host = gone[0]
+    try:
+        result = shape.replaceShape([(host, Part.Compound(added))] +
+                                    [(f, Part.Compound([])) for f in gone[1:]])
+    except Part.OCCError:
+        return None
+    solids, shells = result.Solids, result.Shells
+    if len(solids) != 1 or len(shells) != 1 or not shells[0].isClosed() or \
+            len(shells[0].Faces) != len(faces):
+        return None
+    return solids[0]
+
+
+def _made_solid(faces, blends, corners):
+    """The solid from a new shell of ``faces``, sewn when they do not close up as
+    they are (an end face rebuilt with copied edges, corner patches with edges of
+    their own)."""
+    shell = Part.Shell(faces)
+    if not shell.isClosed():
+        shell = _sewn(faces, blends, corners)
+    try:
+        return Part.Solid(shell)
+    except Part.OCCError as exc:
+        raise RoundError("the rounded faces do not make a solid (%s)" % exc) from None
 
 
 def _inside_out(built, found):

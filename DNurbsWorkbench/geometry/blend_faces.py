@@ -135,6 +135,42 @@ def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape
     blend.flipped = orientation_flipped(surface, blend.patches[0])
 
 
+def _natural_face(blend, surface, extra_cuts):
+    """The blend's one face as the natural face of its surface cut down to the end
+    cuts, or None.  Where every end cut is an isoline (end faces square to the spine:
+    box edges, wedges) splitting the face along the cuts (BRepFeat, the dearest
+    OpenCASCADE call of a rounding) gives the same face as segmenting the surface;
+    the cuts' edges become the natural face's boundary edges."""
+    chain = blend.chain
+    if extra_cuts or chain.closed or len(chain.links) != 1 or not blend.cuts:
+        return None
+    u0, u1 = surface.bounds()[:2]
+    limits = [u0, u1]
+    for end, cut in blend.cuts:
+        t = cut.isoline()
+        if t is None:
+            return None
+        limits[0 if end is chain.ends[0] else 1] = t
+    if not limits[0] < limits[1]:
+        return None
+    piece = surface.copy()
+    piece.segment(limits[0], limits[1], 0.0, 1.0)
+    face = Part.Face(piece)
+    if blend.flipped:
+        face.reverse()
+    for end, cut in blend.cuts:
+        t = limits[0 if end is chain.ends[0] else 1]
+        cut.edge = min(face.Edges, key=lambda e: _off_isoline(face, e, t))
+    return face
+
+
+def _off_isoline(face, edge, t):
+    """How far ``edge`` of ``face`` lies from the isoline u = t (parameter units)."""
+    first, last = edge.ParameterRange
+    return max(abs(brep_edit.uv_on_face(face, edge, s)[0] - t)
+               for s in (first, 0.5 * (first + last), last))
+
+
 def _isoline_edge(surface, u):
     line = Part.Geom2d.Line2dSegment(FreeCAD.Base.Vector2d(u, 0.0), FreeCAD.Base.Vector2d(u, 1.0))
     return line.toShape(surface, 0.0, 1.0)
@@ -207,13 +243,18 @@ def build_faces(blend, extra_cuts=()):
         s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
         keep = s_u if s_end == 0.0 else -s_u
         pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
+    natural = _natural_face(blend, surface, extra_cuts)
+    if natural is not None:
+        pairs, face = [], natural
     for edge, keep in extra_cuts:
         pairs.append((brep_edit.left_oriented(edge, face, keep), face))
     # an end face or a miter cuts the blend at an open end; a corner section does not
     cut = [True, True] if chain.closed else [end.kind != "corner" for end in chain.ends]
     joint_pairs, first = _joint_pairs(blend, face, cut[0], cut[1])
     pairs += joint_pairs
-    if pairs:
+    if natural is not None:
+        pieces = [natural]
+    elif pairs:
         left, connected = Part.makeSplitShape(face, pairs)
         pieces = []
         for f in list(connected) + list(left):

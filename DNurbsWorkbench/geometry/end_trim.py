@@ -97,4 +97,25 @@ class EndCut:
         self.curve2d = curve
         self.t0, self.t1 = float(ts[0.0]), float(ts[1.0])
         self.deviation = worst
-        self.edge = curve.toShape(surface, 0.0, 1.0)
+        self._surface = surface
+        self._edge = None
+
+    @property
+    def edge(self):
+        """The Part.Edge on the blend surface, made when first asked for: where the
+        cut is an isoline the blend face's own boundary edge stands in for it."""
+        if self._edge is None:
+            self._edge = self.curve2d.toShape(self._surface, 0.0, 1.0)
+        return self._edge
+
+    @edge.setter
+    def edge(self, edge):
+        self._edge = edge
+
+    def isoline(self, tol=1e-12):
+        """t of the cut when it is the isoline t = const (an end face square to the
+        spine, where the sections lie in it), else None."""
+        ts = [p.x for p in self.curve2d.getPoles()]
+        if max(ts) - min(ts) <= tol * max(1.0, abs(self.t0)):
+            return self.t0
+        return None
