@@ -135,6 +135,29 @@ def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape
     blend.flipped = orientation_flipped(surface, blend.patches[0])
 
 
+def _split_pieces(blend, face, keeps, extra_cuts):
+    """``face`` split at the end cuts ((EndCut, keep (3,)) in ``keeps``), the extra
+    cuts and the chain's joints: the pieces to keep."""
+    chain = blend.chain
+    pairs = [(brep_edit.left_oriented(cut.edge, face, keep), face) for cut, keep in keeps]
+    for edge, keep in extra_cuts:
+        pairs.append((brep_edit.left_oriented(edge, face, keep), face))
+    # an end face or a miter cuts the blend at an open end; a corner section does not
+    cut = [True, True] if chain.closed else [end.kind != "corner" for end in chain.ends]
+    joint_pairs, first = _joint_pairs(blend, face, cut[0], cut[1])
+    pairs += joint_pairs
+    if not pairs:
+        return [face]
+    left, connected = Part.makeSplitShape(face, pairs)
+    pieces = []
+    for f in list(connected) + list(left):
+        if not any(f.isSame(g) for g in pieces):
+            pieces.append(f)
+    if first is not None:
+        pieces = list(Part.makeSplitShape(face, [first])[0][:1]) + pieces
+    return pieces
+
+
 def _natural_face(blend, surface, extra_cuts):
     """The blend's one face as the natural face of its surface cut down to the end
     cuts, or None.  Where every end cut is an isoline (end faces square to the spine:
@@ -228,7 +251,7 @@ def build_faces(blend, extra_cuts=()):
     face = Part.Face(surface)
     if blend.flipped:
         face.reverse()
-    pairs = []
+    keeps = []
     for end, s_end in zip(chain.ends, (0.0, chain.length)):
         if end.kind != "face":
             continue                  # a corner section (natural boundary) or a miter
@@ -241,29 +264,10 @@ def build_faces(blend, extra_cuts=()):
         blend.cuts.append((end, cut))
         t_cut = 0.5 * (cut.t0 + cut.t1)
         s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
-        keep = s_u if s_end == 0.0 else -s_u
-        pairs.append((brep_edit.left_oriented(cut.edge, face, keep), face))
+        keeps.append((cut, s_u if s_end == 0.0 else -s_u))
     natural = _natural_face(blend, surface, extra_cuts)
-    if natural is not None:
-        pairs, face = [], natural
-    for edge, keep in extra_cuts:
-        pairs.append((brep_edit.left_oriented(edge, face, keep), face))
-    # an end face or a miter cuts the blend at an open end; a corner section does not
-    cut = [True, True] if chain.closed else [end.kind != "corner" for end in chain.ends]
-    joint_pairs, first = _joint_pairs(blend, face, cut[0], cut[1])
-    pairs += joint_pairs
-    if natural is not None:
-        pieces = [natural]
-    elif pairs:
-        left, connected = Part.makeSplitShape(face, pairs)
-        pieces = []
-        for f in list(connected) + list(left):
-            if not any(f.isSame(g) for g in pieces):
-                pieces.append(f)
-        if first is not None:
-            pieces = list(Part.makeSplitShape(face, [first])[0][:1]) + pieces
-    else:
-        pieces = [face]
+    pieces = [natural] if natural is not None else \
+        _split_pieces(blend, face, keeps, extra_cuts)
     if len(pieces) != len(chain.links):
         raise RoundError("the blend could not be cut into one face per edge (%d pieces for "
                          "%d edges)" % (len(pieces), len(chain.links)), blend.name)
