@@ -28,7 +28,8 @@ def check_overlaps(shape, blends, touch_points=()):
     for b in blends:
         for edge, face, _ in b.contacts:
             for other, other_face, other_blend in placed:
-                if other_blend is b or not face.isSame(other_face):
+                if other_blend is b or not face.isSame(other_face) or \
+                        not _boxes_touch(edge, other, 1e-6):
                     continue
                 dist, pairs, _ = edge.distToShape(other)
                 if dist < 1e-6 and not all(
@@ -38,6 +39,14 @@ def check_overlaps(shape, blends, touch_points=()):
                     raise RoundError("the blends of %s and %s overlap on Face%d; use a smaller "
                                      "radius" % (other_blend.name, b.name, index + 1))
             placed.append((edge, face, b))
+
+
+def _boxes_touch(a, b, tol):
+    """True unless the bounding boxes of ``a`` and ``b`` lie more than ``tol`` apart
+    (distToShape costs a millisecond or more on long contact curves)."""
+    box = a.BoundBox
+    box.enlarge(tol)
+    return box.intersect(b.BoundBox)
 
 
 def explain_shared(shape, blends, error):
