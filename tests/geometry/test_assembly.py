@@ -61,34 +61,30 @@ class TestReplacedFaces(unittest.TestCase):
         self.assertIsNone(assembly._reshaped(box, list(box.Faces)))
 
 
+def _natural_faces(shape, edges):
+    """round_edges on ``shape``, with what each _natural_face call returned."""
+    calls = []
+    original = blend_faces._natural_face
+
+    def spy(*args):
+        calls.append(original(*args))
+        return calls[-1]
+
+    with mock.patch.object(blend_faces, "_natural_face", side_effect=spy):
+        result = round_edges(shape, edges, 1.0, "G2")
+    return result, calls
+
+
 class TestNaturalBlendFace(unittest.TestCase):
     def test_oblique_end_face_is_split(self):
         # an end face oblique to the edge cuts the blend off the isoline: no natural face
         prism = corpus.prism([(0, 0), (20, 0), (26, 10), (0, 10)], 10)
-        edge = corpus.edges_near(prism, V(10, 0, 10))[0]
-        calls = []
-        original = blend_faces._natural_face
-
-        def spy(*args):
-            calls.append(original(*args))
-            return calls[-1]
-
-        with mock.patch.object(blend_faces, "_natural_face", side_effect=spy):
-            result = round_edges(prism, [edge], 1.0, "G2")
+        result, calls = _natural_faces(prism, corpus.edges_near(prism, V(10, 0, 10)))
         self.assertTrue(result.isValid())
         self.assertEqual(calls, [None])
 
     def test_square_ends_make_the_natural_face(self):
-        box = Part.makeBox(10, 10, 10)
-        calls = []
-        original = blend_faces._natural_face
-
-        def spy(*args):
-            calls.append(original(*args))
-            return calls[-1]
-
-        with mock.patch.object(blend_faces, "_natural_face", side_effect=spy):
-            round_edges(box, ["Edge1"], 1.0, "G2")
+        _, calls = _natural_faces(Part.makeBox(10, 10, 10), ["Edge1"])
         self.assertEqual(len(calls), 1)
         self.assertIsNotNone(calls[0])
         self.assertEqual(len(calls[0].Edges), 4)
