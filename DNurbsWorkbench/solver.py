@@ -22,7 +22,7 @@ import os
 
 import numpy as np
 
-ABI_VERSION = 1
+ABI_VERSION = 2
 _core_module = None
 
 

@@ -13,14 +13,22 @@ on (u1, v1, u2, v2),
 
 The foot points S1(u1, v1), S2(u2, v2) are the contact points: projecting the
 spine back onto each surface along its normal.  Every surface type Part offers
-goes through this one path; no analytic shortcut is needed for accuracy (Newton
+goes through this one system; no analytic shortcut is needed for accuracy (Newton
 converges to round-off), only for the first guess.
+
+Between two elementary surfaces (plane, cylinder, cone, sphere, torus) the same
+system runs in C++ with the same damped Newton rules (solver_cpp/src/ball_contact.cpp)
+on the surfaces' closed forms: each Python evaluation costs a dozen FreeCAD calls,
+and a rounding solves the system hundreds of times.  Both paths take the same steps
+and agree to round-off.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .. import solver
 from .newton import NewtonFailure, damped_newton
 from .vec3 import vec
 
@@ -60,6 +68,35 @@ def _residual_and_jacobian(s1, s2, radius, side, origin, axis, x):
     return residual, jac, (p1, n1, c1, p2, n2)
 
 
+def _failure(reason, residual):
+    """The exception for a Newton failure ``reason`` (newton.py's reasons)."""
+    if reason == "degenerate":
+        # where the Python path's first evaluation raises (a pole or an apex)
+        return ArithmeticError("degenerate surface point")
+    return ContactFailure({"singular": "singular contact system",
+                           "left": "contact iteration left the surfaces"}.get(
+        reason, "contact iteration did not converge (residual %.3g mm)" % residual))
+
+
+def _check_finite(radius, origin, axis, guess):
+    """ValueError for NaN or infinite input (the C++ path checks the same itself)."""
+    if not (math.isfinite(radius) and radius > 0):
+        raise ValueError("solve_ball: radius must be finite and > 0")
+    if not (np.all(np.isfinite(origin)) and np.all(np.isfinite(axis))):
+        raise ValueError("solve_ball: origin and axis must be finite")
+    if not np.all(np.isfinite(guess)):
+        raise ValueError("solve_ball: guess contains NaN or infinite values")
+
+
+def _solve_native(a1, a2, radius, side, origin, axis, guess, tol, max_iter):
+    status, x, residual, points = solver._core().solve_ball(
+        a1, a2, radius, side, origin, axis, guess, tol * max(1.0, radius), max_iter)
+    if status != "converged":
+        raise _failure(status, residual) from None
+    center, p1, n1, p2, n2 = points
+    return BallContact(center, p1, x[:2].copy(), n1, p2, x[2:].copy(), n2), x
+
+
 def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40):
     """Ball of ``radius`` touching ``s1`` and ``s2`` with its centre in a plane.
 
@@ -68,17 +105,27 @@ def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40
     origin, axis : (3,) a point of the plane and its unit normal.
     guess : (4,) initial (u1, v1, u2, v2).
     tol : residual tolerance relative to max(1, radius) (mm).
-    Returns (BallContact, x (4,)); raises ContactFailure.
+    Returns (BallContact, x (4,)); raises ContactFailure, ValueError for NaN or
+    infinite input.  Two elementary surfaces go to the C++ solver.
     """
+    a1, a2 = s1.analytic, s2.analytic
+    if a1 is not None and a2 is not None:
+        return _solve_native(a1, a2, float(radius), float(side), origin, axis, guess, tol,
+                             max_iter)
+    return solve_ball_python(s1, s2, radius, side, origin, axis, guess, tol, max_iter)
+
+
+def solve_ball_python(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40):
+    """``solve_ball`` on FreeCAD's evaluation of any surface (the reference the C++
+    path is tested against)."""
+    _check_finite(radius, origin, axis, guess)
+
     def system(x):
         return _residual_and_jacobian(s1, s2, radius, side, origin, axis, x)
 
     try:
         x, (p1, n1, c1, p2, n2) = damped_newton(system, guess, tol * max(1.0, radius), max_iter)
     except NewtonFailure as exc:
-        message = {"singular": "singular contact system",
-                   "left": "contact iteration left the surfaces"}.get(
-            exc.reason, "contact iteration did not converge (residual %.3g mm)" % exc.residual)
-        raise ContactFailure(message) from None
+        raise _failure(exc.reason, exc.residual) from None
     return BallContact(vec(c1), vec(p1), x[:2].copy(), vec(n1), vec(p2), x[2:].copy(),
                        vec(n2)), x

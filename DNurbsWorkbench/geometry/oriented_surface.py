@@ -11,6 +11,7 @@ import math
 
 import FreeCAD
 
+from . import analytic_surface
 from .vec3 import vec
 
 # surfaces whose projection OpenCASCADE does not clamp to a parameter box
@@ -29,6 +30,17 @@ class OrientedSurface:
         self.surface = face.Surface
         self.sign = -1.0 if face.Orientation == "Reversed" else 1.0
         self.unbounded = type(self.surface).__name__ in _UNBOUNDED
+        self._analytic = False          # not asked yet (None: there is none)
+
+    @property
+    def analytic(self):
+        """The C++ evaluator of this surface with this orientation
+        (``_dnurbs.AnalyticSurface``), or None for other surface types or without
+        the compiled solver; made on first use (the contact solves need it, the
+        other users of an OrientedSurface not)."""
+        if self._analytic is False:
+            self._analytic = analytic_surface.describe(self.surface, self.sign)
+        return self._analytic
 
     # The arithmetic runs on FreeCAD vectors (C++) and floats: on (3,) numpy arrays
     # every operation costs about a microsecond, the evaluation itself a third of that.

@@ -9,6 +9,10 @@ import numpy as np
 import FreeCAD
 import Part
 
+from DNurbsWorkbench import solver
+from DNurbsWorkbench.geometry import contact
+from DNurbsWorkbench.geometry.contact import ContactFailure
+from DNurbsWorkbench.geometry.oriented_surface import OrientedSurface
 from DNurbsWorkbench.geometry.spine import Spine
 from DNurbsWorkbench.geometry.topology import edge_faces
 from tests.geometry import corpus
@@ -123,6 +127,132 @@ class TestAgainstOffsetIntersection(unittest.TestCase):
                 d = spine_curves.distToShape(Part.Vertex(V(*ball.center)))[0]
                 self.assertLess(d, 1e-6, "%s: centre %.2e mm off the offsets' intersection"
                                 % (name, d))
+
+
+def _named(shape, predicate):
+    """Name of the one edge of ``shape`` for which ``predicate`` holds."""
+    names = corpus.edges_where(shape, predicate, "asked for")
+    assert len(names) == 1, names
+    return names[0]
+
+
+def _analytic_pairs():
+    """(label, spine) for edges between two elementary surfaces of every kind,
+    convex and concave, a hole's rim and floor, and a mirrored (left-handed) solid."""
+    cases = _cases()
+    out = []
+    for name in ("box_edge", "l_inner", "wedge_60", "notch_30", "cylinder_rim", "boss_on_plate",
+                 "pocket_rim", "pocket_floor", "cone_base", "sphere_on_plate", "torus_on_plate"):
+        out.append((name, _spine(cases[name])[0]))
+    at_z = lambda z: lambda e: (e.isClosed() and not e.Degenerated and  # noqa: E731
+                                abs(e.BoundBox.ZMin - z) < 1e-9 and abs(e.BoundBox.ZMax - z) < 1e-9)
+    cap = Part.makeSphere(8).cut(Part.makeBox(20, 20, 20, V(-10, -10, 3)))
+    out.append(("sphere/plane convex", _spine(corpus.Case("", cap, [_named(cap, at_z(3))], 1.5, ""))[0]))
+    ring = Part.makeTorus(10, 3).cut(Part.makeBox(40, 40, 10, V(-20, -20, 1)))
+    for name in corpus.edges_where(ring, at_z(1), "on the cut"):
+        out.append(("torus/plane convex " + name, _spine(corpus.Case("", ring, [name], 0.5, ""))[0]))
+    rim = cases["cylinder_rim"].shape.mirror(V(0, 0, 0), V(1, 0.2, 0.1))
+    name = _named(rim, lambda e: e.isClosed() and e.BoundBox.ZMin > 15)
+    out.append(("mirrored rim", _spine(corpus.Case("", rim, [name], 2.0, ""))[0]))
+    return out
+
+
+def _both(spine, t, **options):
+    """(C++ result or exception, Python result or exception) in section t."""
+    origin, axis = spine.plane(t)
+    guess = options.pop("guess", None)
+    guess = spine._first_guess(t) if guess is None else guess
+    out = []
+    for solve in (contact.solve_ball, contact.solve_ball_python):
+        try:
+            out.append(solve(spine.s1, spine.s2, spine.radius, spine.side, origin, axis, guess,
+                             **options))
+        except ArithmeticError as exc:
+            out.append(exc)
+    return out
+
+
+FIELDS = ("center", "p1", "uv1", "n1", "p2", "uv2", "n2")
+
+
+@unittest.skipUnless(solver.available(), "compiled solver not built")
+class TestCompiledAgainstPython(unittest.TestCase):
+    """Two elementary surfaces go to the C++ solver: it takes the Python path's
+    damped Newton steps on its own closed forms and so ends where FreeCAD's
+    evaluation does, to round-off.  (The tests above check the same contacts
+    against closed forms and OCCT's fillets.)"""
+
+    def test_same_contacts(self):
+        pairs = _analytic_pairs()
+        self.assertEqual(len(pairs), 15)
+        for label, spine in pairs:
+            self.assertIsNotNone(spine.s1.analytic, label)
+            self.assertIsNotNone(spine.s2.analytic, label)
+            span = spine.last - spine.first
+            for t in np.linspace(spine.first - 0.1 * span, spine.last + 0.1 * span, 7):
+                (ball, x), (ref, x_ref) = _both(spine, t)
+                self.assertLess(np.abs(x - x_ref).max(), 1e-12, label)
+                for field in FIELDS:
+                    ours, theirs = getattr(ball, field), getattr(ref, field)
+                    self.assertEqual(ours.shape, theirs.shape)
+                    self.assertLess(np.abs(ours - theirs).max(), 1e-12, "%s %s" % (label, field))
+
+    def test_ball_as_big_as_the_hole(self):
+        """A ball of the hole's radius on the pocket floor: the wall's offset is the
+        axis (c_u = 0), the system singular from some guesses; both paths fail there
+        alike and agree elsewhere."""
+        case = _cases()["pocket_floor"]
+        spine = _spine(case, radius=8.0)[0]
+        failures = 0
+        for t in np.linspace(spine.first - 1, spine.last + 1, 9):
+            ours, theirs = _both(spine, t)
+            if isinstance(theirs, Exception):
+                failures += 1
+                self.assertIsInstance(ours, ContactFailure)
+                self.assertEqual(str(ours), str(theirs))
+            else:
+                self.assertLess(np.abs(ours[1] - theirs[1]).max(), 1e-12)
+        self.assertGreater(failures, 0)
+
+    def test_stalled(self):
+        """Out of iterations: the same ContactFailure (and residual) from both."""
+        spine = _spine(_cases()["cone_base"])[0]
+        ours, theirs = _both(spine, 1.0, guess=spine._first_guess(1.0) + 0.3, max_iter=2)
+        self.assertIsInstance(theirs, ContactFailure)
+        self.assertIsInstance(ours, ContactFailure)
+        self.assertIn("did not converge", str(ours))
+        self.assertEqual(str(ours), str(theirs))
+
+    def test_degenerate_start(self):
+        """Starting at a cone's apex (no normal) raises the Python path's
+        ArithmeticError, not a ContactFailure, on both paths."""
+        cone = Part.makeCone(0, 3, 4)
+        faces = sorted(cone.Faces, key=lambda f: type(f.Surface).__name__)   # Cone, Plane
+        s1, s2 = OrientedSurface(faces[0]), OrientedSurface(faces[1])
+        origin, axis = np.array([0.0, 0.0, 3.0]), np.array([1.0, 0.0, 0.0])
+        messages = []
+        for solve in (contact.solve_ball, contact.solve_ball_python):
+            with self.assertRaises(ArithmeticError) as ctx:
+                solve(s1, s2, 0.5, 1.0, origin, axis, np.array([1.0, 0.0, 0.5, 0.5]))
+            self.assertNotIsInstance(ctx.exception, ContactFailure)
+            messages.append(str(ctx.exception))
+        self.assertEqual(messages, ["degenerate surface point"] * 2)
+
+    def test_not_a_number(self):
+        """NaN input is a ValueError naming it, from either path."""
+        spine = _spine(_cases()["cylinder_rim"])[0]
+        origin, axis = spine.plane(1.0)
+        guess = spine._first_guess(1.0)
+        for solve in (contact.solve_ball, contact.solve_ball_python):
+            bad_guess = guess.copy()
+            bad_guess[2] = float("nan")
+            for args, word in (((spine.radius, origin, axis, bad_guess), "guess"),
+                               ((float("nan"), origin, axis, guess), "radius"),
+                               ((spine.radius, origin * np.inf, axis, guess), "origin")):
+                radius, o, a, g = args
+                with self.assertRaises(ValueError) as ctx:
+                    solve(spine.s1, spine.s2, radius, spine.side, o, a, g)
+                self.assertIn(word, str(ctx.exception))
 
 
 if __name__ == "__main__":
