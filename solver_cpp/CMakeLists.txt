@@ -16,7 +16,7 @@ add_library(dnurbs_core STATIC
     src/basis.cpp src/quadrature.cpp src/derivs.cpp src/model.cpp src/surface_jacobian.cpp src/material.cpp
     src/element.cpp src/element_matrices.cpp src/physics.cpp src/assembled_operator.cpp src/kronecker.cpp
     src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp
-    src/spatial.cpp src/analytic_surface.cpp src/ball_contact.cpp)
+    src/spatial.cpp src/analytic_surface.cpp src/ball_contact.cpp src/corner_ball.cpp)
 target_include_directories(dnurbs_core PUBLIC include)
 target_link_libraries(dnurbs_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Parallelism is ours (over elements); Eigen must not nest its own in small GEMMs.

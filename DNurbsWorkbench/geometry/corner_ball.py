@@ -10,12 +10,16 @@ the ball's contact points and leave a curvilinear triangle for the corner patch.
 Newton's method on (u1, v1, u2, v2, u3, v3):
 
     c_1 - c_2 = 0,  c_1 - c_3 = 0,   c_i = S_i(u_i, v_i) - side r n_i(u_i, v_i).
+
+On three elementary surfaces the same steps run in C++ (solver_cpp/src/corner_ball.cpp),
+as the edges' ball contacts do (contact.py).
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 
+from .. import solver
 from .newton import NewtonFailure, damped_newton
 
 
@@ -35,14 +39,42 @@ def _offset_point(surface, radius, side, u, v):
     return p, n, p - side * radius * n, su - side * radius * nu, sv - side * radius * nv
 
 
+def _failure(radius, residual):
+    return ArithmeticError("no ball of radius %.4g mm touches the three faces (residual "
+                           "%.2g mm)" % (radius, residual))
+
+
 def corner_ball(surfaces, radius, side, guesses, tol=1e-12, max_iter=40):
     """CornerBall touching the three OrientedSurfaces ``surfaces``.
 
     side : +1 (convex corner, the ball inside the material) or -1 (concave).
     guesses : three (u, v) starting parameters (e.g. the edges' own contacts).
-    Raises ArithmeticError when Newton's method does not converge.
+    Raises ArithmeticError when Newton's method does not converge, ValueError for
+    NaN or infinite guesses.  Three elementary surfaces go to the C++ solver.
     """
     x = np.array([c for uv in guesses for c in uv], dtype=float)
+    if not np.all(np.isfinite(x)):
+        raise ValueError("corner_ball: guess contains NaN or infinite values")
+    native = [s.analytic for s in surfaces]
+    if all(a is not None for a in native):
+        return _corner_ball_native(native, float(radius), float(side), x, tol, max_iter)
+    return corner_ball_python(surfaces, radius, side, x, tol, max_iter)
+
+
+def _corner_ball_native(native, radius, side, x, tol, max_iter):
+    status, x, residual, points = solver._core().solve_corner_ball(
+        *native, radius, side, x, tol * max(1.0, radius), max_iter)
+    if status == "degenerate":
+        raise ArithmeticError("degenerate surface point")   # as the Python frame raises
+    if status != "converged":
+        raise _failure(radius, residual)
+    return CornerBall(points[0], list(points[1:4]), [x[2 * i:2 * i + 2].copy() for i in range(3)],
+                      list(points[4:7]), radius, side)
+
+
+def corner_ball_python(surfaces, radius, side, x, tol=1e-12, max_iter=40):
+    """``corner_ball`` from x (6,) on FreeCAD's evaluation of any surface (the
+    reference the C++ path is tested against)."""
     scale = max(1.0, radius)
 
     def system(x):
@@ -62,8 +94,7 @@ def corner_ball(surfaces, radius, side, guesses, tol=1e-12, max_iter=40):
     try:
         x, data = damped_newton(system, x, tol * scale, max_iter)
     except NewtonFailure as exc:
-        raise ArithmeticError("no ball of radius %.4g mm touches the three faces (residual "
-                              "%.2g mm)" % (radius, exc.residual)) from None
+        raise _failure(radius, exc.residual) from None
     return CornerBall(data[0][2].copy(), [d[0] for d in data],
                       [x[2 * i:2 * i + 2].copy() for i in range(3)],
                       [d[1] for d in data], float(radius), float(side))

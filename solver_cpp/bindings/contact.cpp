@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // pybind11 glue of the analytic surfaces and the rolling-ball contact
-// (analytic_surface.hpp, ball_contact.hpp). Shapes at this boundary:
+// and corner balls (analytic_surface.hpp, ball_contact.hpp, corner_ball.hpp).
+// Shapes at this boundary:
 //   origin, x, y, z, axis   (3,) float
 //   derivatives, frame      (6, 3) float: rows S, S_u, S_v, S_uu, S_uv, S_vv /
 //                           S, n, S_u, S_v, n_u, n_v
-//   guess, x                (4,) float (u1, v1, u2, v2)
-//   points                  (5, 3) float: rows centre, p1, n1, p2, n2
+//   guess, x                (4,) float (u1, v1, u2, v2); corner ball (6,) (u1 ... v3)
+//   points                  (5, 3) float: rows centre, p1, n1, p2, n2;
+//                           corner ball (7, 3): centre, p1, p2, p3, n1, n2, n3
 // Bad input raises ValueError; a contact that is not found is a status string
 // ("singular", "left", "stalled", "degenerate"), never an exception.
 #include <cmath>
@@ -16,6 +18,7 @@
 
 #include "dnurbs/analytic_surface.hpp"
 #include "dnurbs/ball_contact.hpp"
+#include "dnurbs/corner_ball.hpp"
 #include "dnurbs/errors.hpp"
 
 namespace py = pybind11;
@@ -46,6 +49,15 @@ const char* status_name(NewtonStatus s) {
     case NewtonStatus::Degenerate: return "degenerate";
     }
     return "degenerate";
+}
+
+void check_ball(double radius, double side, double tol, int max_iter, bool guess_finite, const char* what) {
+    const std::string name(what);
+    require(std::isfinite(radius) && radius > 0, name + ": radius must be finite and > 0");
+    require(side == 1.0 || side == -1.0, name + ": side must be +1 or -1");
+    require(guess_finite, name + ": guess contains NaN or infinite values");
+    require(std::isfinite(tol) && tol >= 0, name + ": tol must be finite and >= 0");
+    require(max_iter >= 0, name + ": max_iter must be >= 0");
 }
 
 }  // namespace
@@ -81,12 +93,8 @@ void register_contact(py::module_& m) {
     m.def("solve_ball", [](const AnalyticSurface& s1, const AnalyticSurface& s2, double radius, double side,
                            const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, const Eigen::Vector4d& guess,
                            double tol, int max_iter) {
-        require(std::isfinite(radius) && radius > 0, "solve_ball: radius must be finite and > 0");
-        require(side == 1.0 || side == -1.0, "solve_ball: side must be +1 or -1");
         require(origin.allFinite() && axis.allFinite(), "solve_ball: origin and axis must be finite");
-        require(guess.allFinite(), "solve_ball: guess contains NaN or infinite values");
-        require(std::isfinite(tol) && tol >= 0, "solve_ball: tol must be finite and >= 0");
-        require(max_iter >= 0, "solve_ball: max_iter must be >= 0");
+        check_ball(radius, side, tol, max_iter, guess.allFinite(), "solve_ball");
         const BallContactResult r = solve_ball(s1, s2, radius, side, origin, axis, guess, tol, max_iter);
         Rows5 points;
         if (r.newton.status == NewtonStatus::Converged)
@@ -97,4 +105,24 @@ void register_contact(py::module_& m) {
     }, py::arg("s1"), py::arg("s2"), py::arg("radius"), py::arg("side"), py::arg("origin"), py::arg("axis"),
        py::arg("guess"), py::arg("tol"), py::arg("max_iter"),
        "(status, x (4,), |residual|, points (5, 3): centre, p1, n1, p2, n2); tol absolute (mm)");
+
+    m.def("solve_corner_ball", [](const AnalyticSurface& s1, const AnalyticSurface& s2, const AnalyticSurface& s3,
+                                  double radius, double side, const Eigen::Matrix<double, 6, 1>& guess, double tol,
+                                  int max_iter) {
+        check_ball(radius, side, tol, max_iter, guess.allFinite(), "corner_ball");
+        const CornerBallResult r = solve_corner_ball({&s1, &s2, &s3}, radius, side, guess, tol, max_iter);
+        Eigen::Matrix<double, 7, 3, Eigen::RowMajor> points;
+        points.setConstant(std::nan(""));
+        if (r.newton.status == NewtonStatus::Converged) {
+            points.row(0) = r.centre.transpose();
+            for (int i = 0; i < 3; ++i) {
+                points.row(1 + i) = r.points[size_t(i)].transpose();
+                points.row(4 + i) = r.normals[size_t(i)].transpose();
+            }
+        }
+        return py::make_tuple(status_name(r.newton.status), Eigen::Matrix<double, 6, 1>(r.newton.x),
+                              r.newton.residual, points);
+    }, py::arg("s1"), py::arg("s2"), py::arg("s3"), py::arg("radius"), py::arg("side"), py::arg("guess"),
+       py::arg("tol"), py::arg("max_iter"),
+       "(status, x (6,), |residual|, points (7, 3): centre, p1, p2, p3, n1, n2, n3); tol absolute (mm)");
 }

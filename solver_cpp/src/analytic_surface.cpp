@@ -130,4 +130,12 @@ bool AnalyticSurface::frame(double u, double v, OrientedFrame& out) const {
     return true;
 }
 
+bool AnalyticSurface::offset_frame(double u, double v, double offset, OffsetFrame& out) const {
+    if (!frame(u, v, out.f)) return false;
+    out.c = out.f.s - out.f.n * offset;
+    out.cu = out.f.su - out.f.nu * offset;
+    out.cv = out.f.sv - out.f.nv * offset;
+    return true;
+}
+
 }  // namespace dnurbs

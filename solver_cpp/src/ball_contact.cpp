@@ -3,32 +3,15 @@
 
 namespace dnurbs {
 
-namespace {
-
-struct OffsetPoint {
-    OrientedFrame f;
-    Eigen::Vector3d c, cu, cv;  // c = S - offset n and its derivatives
-};
-
-bool offset_point(const AnalyticSurface& s, double u, double v, double offset, OffsetPoint& out) {
-    if (!s.frame(u, v, out.f)) return false;
-    out.c = out.f.s - out.f.n * offset;
-    out.cu = out.f.su - out.f.nu * offset;
-    out.cv = out.f.sv - out.f.nv * offset;
-    return true;
-}
-
-}  // namespace
-
 BallContactResult solve_ball(const AnalyticSurface& s1, const AnalyticSurface& s2, double radius, double side,
                              const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
                              const Eigen::Vector4d& guess, double tol, int max_iter) noexcept {
     const double offset = side * radius;
-    OffsetPoint a, b;
+    OffsetFrame a, b;
     // The system of contact.py's _residual_and_jacobian; a and b keep the
     // offset points of the last evaluation.
     auto system = [&](const Eigen::Vector4d& x, Eigen::Vector4d& r, Eigen::Matrix4d& j) {
-        if (!offset_point(s1, x(0), x(1), offset, a) || !offset_point(s2, x(2), x(3), offset, b)) return false;
+        if (!s1.offset_frame(x(0), x(1), offset, a) || !s2.offset_frame(x(2), x(3), offset, b)) return false;
         r.head<3>() = a.c - b.c;
         r(3) = (a.c - origin).dot(axis);
         j.block<3, 1>(0, 0) = a.cu;

@@ -28,6 +28,13 @@ struct OrientedFrame {
     Eigen::Vector3d s, n, su, sv, nu, nv;
 };
 
+// A point of the offset surface c = S - offset n and its derivatives, with
+// the frame it comes from (OrientedSurface.offset_frame).
+struct OffsetFrame {
+    OrientedFrame f;
+    Eigen::Vector3d c, cu, cv;
+};
+
 class AnalyticSurface {
 public:
     // radius: R (unused for a plane); second: the torus' minor radius r or
@@ -47,6 +54,8 @@ public:
     // False where S_u x S_v vanishes (|S_u x S_v| < 1e-14: a pole or an apex),
     // the point at which the Python frame raises "degenerate surface point".
     bool frame(double u, double v, OrientedFrame& out) const;
+    // False where frame() is.
+    bool offset_frame(double u, double v, double offset, OffsetFrame& out) const;
 
 private:
     SurfaceKind kind_;
