@@ -151,6 +151,9 @@ def _analytic_pairs():
     ring = Part.makeTorus(10, 3).cut(Part.makeBox(40, 40, 10, V(-20, -20, 1)))
     for name in corpus.edges_where(ring, at_z(1), "on the cut"):
         out.append(("torus/plane convex " + name, _spine(corpus.Case("", ring, [name], 0.5, ""))[0]))
+    peak = Part.makeBox(30, 30, 4, V(-15, -15, -4)).fuse(Part.makeCone(6, 2, 8)).removeSplitter()
+    name = _named(peak, at_z(0))
+    out.append(("cone/plane concave", _spine(corpus.Case("", peak, [name], 1.0, ""))[0]))
     rim = cases["cylinder_rim"].shape.mirror(V(0, 0, 0), V(1, 0.2, 0.1))
     name = _named(rim, lambda e: e.isClosed() and e.BoundBox.ZMin > 15)
     out.append(("mirrored rim", _spine(corpus.Case("", rim, [name], 2.0, ""))[0]))
@@ -184,7 +187,7 @@ class TestCompiledAgainstPython(unittest.TestCase):
 
     def test_same_contacts(self):
         pairs = _analytic_pairs()
-        self.assertEqual(len(pairs), 15)
+        self.assertEqual(len(pairs), 16)
         for label, spine in pairs:
             self.assertIsNotNone(spine.s1.analytic, label)
             self.assertIsNotNone(spine.s2.analytic, label)
