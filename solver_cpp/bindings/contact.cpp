@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// pybind11 glue of the analytic surfaces and the rolling-ball contact
-// and corner balls (analytic_surface.hpp, ball_contact.hpp, corner_ball.hpp).
+// pybind11 glue of the analytic surfaces, the rolling-ball contact and the
+// corner ball (analytic_surface.hpp, ball_contact.hpp, corner_ball.hpp).
 // Shapes at this boundary:
 //   origin, x, y, z, axis   (3,) float
 //   derivatives, frame      (6, 3) float: rows S, S_u, S_v, S_uu, S_uv, S_vv /
