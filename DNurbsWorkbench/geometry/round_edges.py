@@ -31,6 +31,8 @@ from .corner_faces import build_corner
 from .errors import RoundError
 from .miter import keep_direction, miter_cut
 from .round_checks import check_arguments, check_edge_shape, radius_limit
+from .setback_faces import (apply_setback, check_setback, refuse_unless_corner,
+                            setback_corners)
 from .stages import round_in_stages
 from .topology import element_index, resolve_edges
 from .validation import validate as validate_result
@@ -74,7 +76,7 @@ def _covered_span(chain, link):
 
 
 def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0,
-                validate=True, seam_samples=17, report=None, **options):
+                validate=True, seam_samples=17, report=None, setback=0.0, **options):
     """Round ``edges`` of the solid ``shape`` with blends of ``radius`` mm.
 
     Parameters
@@ -94,6 +96,10 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
     validate : measure every new seam with the independent checker and refuse
         to return a solid that misses the limits (recommended).
     report : optional dict filled with timings and measured seam numbers.
+    setback : mm >= 0 (default 0).  Where three rounded edges meet at a corner of
+        three planar faces, each blend stops this much further back from the
+        vertex and two patches fill the six-sided corner between the blends' ends
+        and curves on the faces (setback_corner.py).  0 is the corner patch.
     method : (option) "dnurbs" (default): the blend is a D-NURBS patch relaxed to
         minimal energy under the continuity constraints; "closed_form": the
         fully determined quintic sections (the relaxation's starting net).
@@ -114,12 +120,13 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
         raise RoundError("fullness must be positive, got %r" % (fullness,))
     if not tension >= 0:
         raise RoundError("tension must be zero or positive, got %r" % (tension,))
+    setback = check_setback(setback)
     method = options.get("method", "dnurbs")
     if method not in ("dnurbs", "closed_form"):
         raise RoundError("method must be 'dnurbs' or 'closed_form', got %r" % (method,))
     settings = _Settings(radius, continuity, fullness, tension, method,
                          options.get("tolerances") or Tolerances(), options.get("shortcuts", True),
-                         options.get("poles_across", 8), validate, seam_samples)
+                         options.get("poles_across", 8), validate, seam_samples, setback)
     solid_in = shape.Solids[0]
     named = resolve_edges(solid_in, edges)
     with one_blas_thread():
@@ -146,6 +153,7 @@ class _Settings:
     poles_across: int
     validate: bool
     seam_samples: int
+    setback: float = 0.0
 
 
 class _Plan:
@@ -172,6 +180,8 @@ class _Plan:
         self.meetings = meetings(solid, chains)
         for meeting in self.meetings:
             classify(solid, chains, meeting)
+            if settings.setback:
+                refuse_unless_corner(meeting)
         self.sequence = [m for m in self.meetings if m.kind == "sequence"]
         if not self.sequence:
             self._split_apexes()
@@ -213,6 +223,8 @@ class _Plan:
         st, solid_in, chains, blends = self.settings, self.solid, self.chains, self.blends
         for meeting in self.meetings:
             setup_corner(meeting, chains, st.radius)
+            if st.setback:
+                apply_setback(meeting, chains, st.setback)
         for chain in chains:
             if isinstance(chain, Crossing):
                 continue                # checked when the apex was split
@@ -233,8 +245,12 @@ class _Plan:
             except Part.OCCError as exc:
                 raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
                                  blend.name) from None
-        corners = [build_corner(m, blends, st.continuity, st.tension) for m in self.meetings
-                   if m.kind == "corner"]
+        if st.setback:
+            corners, points = setback_corners(self.meetings, blends, st.continuity, st.tension)
+            touch = touch + points
+        else:
+            corners = [build_corner(m, blends, st.continuity, st.tension)
+                       for m in self.meetings if m.kind == "corner"]
         built = time.perf_counter()
         check_overlaps(solid_in, blends,
                        touch + [p for c in corners for p in c.meeting.ball.points])

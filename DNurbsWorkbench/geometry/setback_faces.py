@@ -1,0 +1,163 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Setbacks at corner vertices: where the blends stop, and the corner's faces.
+
+``apply_setback`` moves each blend end of a corner d further back from the vertex
+(after vertex_plan.cut_ends put it at the corner ball) and refuses what the
+setback corner cannot do: vertices other than three planar faces with three
+rounded edges of one kind, and setbacks that leave too little of an edge.
+``build_setback`` makes the two patches (setback_corner.py) and the face curves
+that split faces A, B and C.
+"""
+
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+import Part
+
+from .corner_faces import _role_order
+from .corner_patch import BlendEnd
+from .errors import RoundError
+from .setback_corner import SetbackCorner, SetbackFace, SetbackFailure
+from .vec3 import cross, norm, vec
+
+
+def check_setback(setback):
+    """The setback as a float (mm); RoundError when it is not a number >= 0."""
+    try:
+        value = float(setback)
+    except (TypeError, ValueError):
+        raise RoundError("setback must be a length in mm, got %r" % (setback,)) from None
+    if not math.isfinite(value) or value < 0:
+        raise RoundError("setback must be zero or a positive length in mm, got %r" % (setback,))
+    return value
+
+
+def _is_plane(face):
+    return type(face.Surface).__name__ == "Plane"
+
+
+def refuse_unless_corner(meeting):
+    """RoundError unless ``meeting`` is a corner a setback can be built at."""
+    if meeting.kind != "corner" or len(meeting.faces) != 3 or \
+            not all(_is_plane(f) for f in meeting.faces):
+        raise RoundError("setbacks need three planar faces at %s, each pair meeting at a "
+                         "rounded edge of one kind (here: %s)" % (meeting.name, _what(meeting)),
+                         meeting.name)
+
+
+def _what(meeting):
+    planar = sum(_is_plane(f) for f in meeting.faces)
+    kinds = {"corner": "a corner", "miter": "a miter (a sharp edge)", "sequence":
+             "convex and concave edges", "apex": "%d faces" % len(meeting.faces)}
+    text = kinds.get(meeting.kind, meeting.kind)
+    if meeting.kind == "corner":
+        text += " with %d planar face(s) of 3" % planar
+    return text
+
+
+def apply_setback(meeting, chains, setback):
+    """Move the corner ends of ``meeting`` back by ``setback`` along their chains."""
+    refuse_unless_corner(meeting)
+    for e in meeting.ends:
+        chain = chains[e.index]
+        end = chain.ends[e.which]
+        link = chain.links[0] if e.which == 0 else chain.links[-1]
+        other = chain.ends[1 - e.which]
+        # room up to the other end: half of it when that end is set back too
+        far = getattr(other, "s_ball", other.s_cut) if other.kind == "corner" and \
+            other.s_cut is not None else (chain.length if e.which == 0 else 0.0)
+        room = abs(far - end.s_cut)
+        if other.kind == "corner":
+            room *= 0.5
+        else:
+            room -= link.spine.radius
+        if setback >= room:
+            raise RoundError("setback %.4g mm is longer than the blend of %s allows (about "
+                             "%.3g mm)" % (setback, link.name, max(room, 0.0)), meeting.name)
+        end.s_ball = end.s_cut
+        end.s_cut = end.s_cut + setback if e.which == 0 else end.s_cut - setback
+
+
+@dataclass
+class SetbackBuilt:
+    faces: list                         # two SetbackFace
+    cuts: list = field(default_factory=list)    # (Part.Edge, face, keep (3,))
+    points: list = field(default_factory=list)  # the hexagon's corners
+
+
+def _end_of(blends, e, face):
+    """BlendEnd of chain end ``e`` starting at its section's point on ``face``."""
+    blend = blends[e.index]
+    surface = blend.surface
+    s = blend.chain.ends[e.which].s_cut
+    inner = tuple(k for k in surface.getVKnots() if 1e-12 < k < 1.0 - 1e-12)
+    points = [vec(surface.value(s, w)) for w in (0.0, 1.0)]
+    start = min(points, key=lambda p: face.distToShape(Part.Vertex(*p))[0])
+    return BlendEnd(surface, s, 1.0 if e.which == 1 else -1.0, start, inner)
+
+
+def build_setback(meeting, blends, continuity, tension):
+    """SetbackBuilt for a corner ``meeting`` whose blends end at their setbacks."""
+    a, b, c, pairs = _role_order(meeting, blends)
+    faces = meeting.faces
+    key = lambda i, j: tuple(sorted((i, j)))
+    ab = _end_of(blends, pairs[key(a, b)], faces[a])
+    bc = _end_of(blends, pairs[key(b, c)], faces[b])
+    ca = _end_of(blends, pairs[key(c, a)], faces[a])
+    planes = {}
+    for label, k in (("A", a), ("B", b), ("C", c)):
+        n = meeting.ball.normals[k]
+        planes[label] = (vec(faces[k].Surface.Position), n / norm(n))
+    corner = SetbackCorner(ab, bc, ca, planes, continuity, tension)
+    try:
+        surfaces = corner.build()
+    except SetbackFailure as exc:
+        raise RoundError("the setback corner cannot be filled (%s)" % exc, meeting.name) from None
+    built = []
+    for k, surface in enumerate(surfaces):
+        face = Part.Face(surface)
+        u, v = (0.05, 0.05) if k == 0 else (0.95, 0.05)
+        du = vec(surface.getDN(u, v, 1, 0))
+        dv = vec(surface.getDN(u, v, 0, 1))
+        outward = meeting.ball.normals[a] if k == 0 else meeting.ball.normals[c]
+        if cross(du, dv).dot(outward) < 0:
+            face.reverse()
+        built.append(SetbackFace(meeting, corner, face))
+    vertex = vec(meeting.vertex.Point)
+    cuts = []
+    for surface, u, k, label in ((surfaces[0], 0.0, a, "A"), (surfaces[0], 1.0, b, "B"),
+                                 (surfaces[1], 1.0, c, "C")):
+        curve = surface.uIso(u)
+        edge = curve.toShape()
+        _inside(faces[k], edge, label, meeting)
+        mid = 0.5 * (edge.FirstParameter + edge.LastParameter)
+        tangent = vec(edge.tangentAt(mid))
+        keep = cross(planes[label][1], tangent)
+        if keep.dot(vec(edge.valueAt(mid)) - vertex) < 0:
+            keep = -keep
+        cuts.append((edge, faces[k], keep))
+    points = [corner.a1, corner.b1, corner.b2, corner.c1, corner.c2, corner.a2]
+    return SetbackBuilt(built, cuts, points)
+
+
+def _inside(face, edge, label, meeting, count=16):
+    """RoundError when the face curve leaves its face."""
+    a, b = edge.ParameterRange
+    for k in range(1, count):
+        p = edge.valueAt(a + (b - a) * k / count)
+        if not face.isInside(p, 1e-7, True):
+            raise RoundError("the setback's face curve leaves %s; use a smaller setback"
+                             % ("the face",), meeting.name)
+
+
+def setback_corners(meetings, blends, continuity, tension):
+    """(corner faces, touch points) of every corner of a pass with a setback; the face
+    curves join the contact curves that split faces A, B and C."""
+    faces, points = [], []
+    for meeting in meetings:
+        built = build_setback(meeting, blends, continuity, tension)
+        blends[meeting.ends[0].index].contacts.extend(built.cuts)
+        faces += built.faces
+        points += built.points
+    return faces, points
