@@ -36,6 +36,10 @@ PROPERTIES = (
     ("App::PropertyFloat", "Tension", "Shape",
      "Membrane stiffness relative to bending in the blend's energy (0: a thin plate; "
      "larger pulls the blend flatter)", 0.0),
+    ("App::PropertyLength", "Setback", "Shape",
+     "Where three rounded edges meet at a corner of three planar faces, each blend stops "
+     "this much further back from the vertex and two patches fill the six-sided corner "
+     "(0: one corner patch between the blends' sections through the corner ball)", 0.0),
     ("App::PropertyEnumeration", "Method", "Solver",
      "D-NURBS: relax the blend to minimal energy under the continuity constraints; "
      "Closed form: the relaxation's fully determined starting sections", "D-NURBS"),
@@ -64,7 +68,8 @@ class DNurbsRound(PropertyTable, StateMixin):
             try:
                 solid = round_edges(base.Shape, list(obj.Edges), float(obj.Radius),
                                     obj.Continuity, fullness=float(obj.Fullness),
-                                    tension=float(obj.Tension), report=report, method=method,
+                                    tension=float(obj.Tension), setback=float(obj.Setback),
+                                    report=report, method=method,
                                     poles_across=int(obj.PolesAcross))
             except ValueError as error:
                 # The geometry layer names the edge or vertex; say which feature too.

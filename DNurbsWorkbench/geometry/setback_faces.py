@@ -64,14 +64,13 @@ def apply_setback(meeting, chains, setback):
         end = chain.ends[e.which]
         link = chain.links[0] if e.which == 0 else chain.links[-1]
         other = chain.ends[1 - e.which]
-        # room up to the other end: half of it when that end is set back too
+        # the blend keeps at least a radius of length (shorter ones are ill-conditioned
+        # to relax), shared with the other end when that is set back too
         far = getattr(other, "s_ball", other.s_cut) if other.kind == "corner" and \
             other.s_cut is not None else (chain.length if e.which == 0 else 0.0)
-        room = abs(far - end.s_cut)
+        room = abs(far - end.s_cut) - link.spine.radius
         if other.kind == "corner":
             room *= 0.5
-        else:
-            room -= link.spine.radius
         if setback >= room:
             raise RoundError("setback %.4g mm is longer than the blend of %s allows (about "
                              "%.3g mm)" % (setback, link.name, max(room, 0.0)), meeting.name)

@@ -72,6 +72,13 @@ class RoundTaskPanel(BasePanel):
         self.fullness.setValue(float(self.obj.Fullness))
         self.fullness.setToolTip(self.obj.getDocumentationOfProperty("Fullness"))
         form.addRow("Fullness", self.fullness)
+        self.setback = QtWidgets.QDoubleSpinBox()
+        self.setback.setDecimals(4)
+        self.setback.setRange(0.0, 1e6)
+        self.setback.setSuffix(" mm")
+        self.setback.setValue(float(self.obj.Setback))
+        self.setback.setToolTip(self.obj.getDocumentationOfProperty("Setback"))
+        form.addRow("Setback", self.setback)
         return box
 
     # --- edges --------------------------------------------------------------------
@@ -94,11 +101,11 @@ class RoundTaskPanel(BasePanel):
         """Python assignments (source text) for every property the form changed."""
         values = {"Edges": self.edge_names(), "Radius": self.radius.value(),
                   "Continuity": self.continuity.currentText(),
-                  "Fullness": self.fullness.value()}
+                  "Fullness": self.fullness.value(), "Setback": self.setback.value()}
         out = []
         for name, value in values.items():
             current = getattr(self.obj, name)
-            current = float(current) if name == "Radius" else current
+            current = float(current) if name in ("Radius", "Setback") else current
             if name == "Edges":
                 current = list(current)
             if value != current:

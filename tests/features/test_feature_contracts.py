@@ -39,6 +39,7 @@ class TestRoundContract(FeatureContractMixin, unittest.TestCase):
                   ("Radius", NAN, "radius must be positive"),
                   ("Tension", NAN, "tension"),
                   ("Fullness", NAN, "fullness"),
+                  ("Setback", NAN, "setback"),
                   ("Edges", ["Edge40"], "Edge40"),
                   (delete_object("Box"), "no Base"))
 
