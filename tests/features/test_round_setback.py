@@ -2,30 +2,27 @@
 """The DNurbsRound feature's Setback (issue 6): a box corner with the blends set back,
 saved and reopened, recomputed with the box, and a setback too large refused."""
 
-import os
-import tempfile
 import unittest
 
 import FreeCAD
 
 from DNurbsWorkbench import solver
 from DNurbsWorkbench.features.round import makeRound
+from tests.support.documents import DocumentTestMixin
 
 
-class TestRoundSetback(unittest.TestCase):
+class TestRoundSetback(DocumentTestMixin, unittest.TestCase):
     def setUp(self):
         if not solver.available():
             self.skipTest("solver not built")
-        self.doc = FreeCAD.newDocument("RoundSetback")
+        super().setUp()
         self.box = self.doc.addObject("Part::Box", "Box")
-        self.box.Length = self.box.Width = self.box.Height = 20
+        for side in ("Length", "Width", "Height"):
+            setattr(self.box, side, 20)
         self.doc.recompute()
         corner = FreeCAD.Vector(20, 20, 20)
         self.names = ["Edge%d" % (i + 1) for i, e in enumerate(self.box.Shape.Edges)
                       if any((v.Point - corner).Length < 1e-9 for v in e.Vertexes)]
-
-    def tearDown(self):
-        FreeCAD.closeDocument(self.doc.Name)
 
     def test_property(self):
         rnd = makeRound(self.box, self.names, 3.0)
@@ -46,10 +43,7 @@ class TestRoundSetback(unittest.TestCase):
         self.assertIn("2 corner patch", rnd.Status)
         self.assertLess(rnd.Shape.Volume, without)
         volume, name = rnd.Shape.Volume, rnd.Name
-        path = os.path.join(tempfile.mkdtemp(prefix="dnurbs-setback-"), "setback.FCStd")
-        self.doc.saveAs(path)
-        FreeCAD.closeDocument(self.doc.Name)
-        self.doc = FreeCAD.openDocument(path)
+        self.save_and_reopen("setback.FCStd")
         rnd = self.doc.getObject(name)
         self.box = self.doc.getObject("Box")
         self.assertEqual(float(rnd.Setback), 2.0)
@@ -70,9 +64,7 @@ class TestRoundSetback(unittest.TestCase):
         self.doc.recompute()
         good = rnd.Shape.Volume
         rnd.Setback = 15.0
-        self.doc.recompute()
-        self.assertIn("Invalid", rnd.State)
-        self.assertIn("setback 15 mm is longer than the blend of", rnd.Status)
+        self.assert_fails_with(rnd, "setback 15 mm is longer than the blend of")
         self.assertAlmostEqual(rnd.Shape.Volume, good, places=9)
 
 

@@ -81,10 +81,9 @@ class _Setbacks:
         for name, *_ in self.cases:
             with self.subTest(case=name):
                 solid = self.result(name)
-                self.assertTrue(solid.isValid())
-                self.assertEqual(len(solid.Solids), 1)
-                self.assertEqual(len(solid.Shells), 1)
-                self.assertTrue(solid.Shells[0].isClosed())
+                shells = solid.Shells
+                self.assertEqual((solid.isValid(), len(solid.Solids), len(shells),
+                                  shells[0].isClosed()), (True, 1, 1, True))
 
     def test_two_patches_per_corner(self):
         for name, shape, edges, _, _, corners in self.cases:
