@@ -46,7 +46,8 @@ def _operate(method, case):
     if method == "occt":
         edges = [case.shape.getElement(name) for name in case.edges]
         return case.shape.makeFillet(case.radius, edges)
-    return round_edges(case.shape, case.edges, case.radius, method.split("_")[1])
+    return round_edges(case.shape, case.edges, case.radius, method.split("_")[1],
+                       **case.options)
 
 
 def worker(case_name, method, repeat):

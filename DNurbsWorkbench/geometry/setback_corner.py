@@ -49,6 +49,13 @@ DEGREE_Q2 = 7              # Q2 across (Bezier-like, one inner knot), Q1 along S
 DEGREE_SECTION = 7         # along the section sides: the blend's quintic times linear a, b
 TANGENT = 1.0              # face curves' end tangents, relative to their chord
 FIXED_TOL = 1e-9           # mm: a condition on fixed poles only must hold that well
+# degrees between the face curve and the internal curve where it leaves a section.
+# The internal curve runs roughly parallel to S_AB, which leaves the face along the
+# other contact curve, so Q1's corners there are narrow; half the wedge (45) makes
+# the internal curve bulge and fold Q2 at small and large setbacks.  On a box corner
+# (r = 3) 25 keeps both patches unfolded for setbacks 0.05-13.9 mm (G2), 0.02-13.9
+# (G1); 45 only for 0.2-8.
+INTERNAL_ANGLE = 25.0
 
 
 class SetbackFailure(ArithmeticError):
@@ -148,12 +155,12 @@ class SetbackCorner:
 
     def _internal_start(self, end, other):
         """(a, b) so that a D + b S' at the start of ``end`` (the section's point on the
-        face) bisects the corner between the face curve (along D) and the section
-        (along S'), its length the chord to ``other``: both patches get a corner
-        of about half the wedge there."""
+        face) leaves INTERNAL_ANGLE off the face curve (along D) towards the section
+        (along S'), its length the chord to ``other``."""
         data = end.data([0.0])
         d, s = data["D"][0], data["Sp"][0]
-        target = (d / norm(d) + s / norm(s))
+        angle = np.radians(INTERNAL_ANGLE)
+        target = np.cos(angle) * d / norm(d) + np.sin(angle) * s / norm(s)
         target = target / norm(target) * norm(other - end.start) * TANGENT
         (a, b), _ = _solve_pair(target, d, s)
         return a, b
@@ -279,10 +286,21 @@ class SetbackCorner:
         big = np.kron(np.eye(3), H)
         grad = -np.concatenate([G[:, c] for c in range(3)])
         A = np.array(cons) if cons else np.zeros((0, 3 * m))
+        rhs = np.array(rhs)
+        if cons:
+            # several poles' planarity can follow from the same rows of Q2: keep
+            # independent combinations only (the KKT system is then regular)
+            U, sv, Vt = np.linalg.svd(A, full_matrices=False)
+            keep = sv > 1e-10 * sv[0]
+            dropped = U[:, ~keep].T @ rhs
+            if dropped.size and np.abs(dropped).max() > FIXED_TOL:
+                raise SetbackFailure("the patches cannot be held to the faces (%.2g mm)"
+                                     % np.abs(dropped).max())
+            A, rhs = sv[keep, None] * Vt[keep], U[:, keep].T @ rhs
         kkt = np.block([[big, A.T], [A, np.zeros((A.shape[0], A.shape[0]))]])
-        sol = np.linalg.lstsq(kkt, np.r_[grad, rhs], rcond=1e-13)[0]
+        sol = np.linalg.solve(kkt, np.r_[grad, rhs])
         y = sol[:3 * m].reshape(3, m).T
-        self.constraint_residual = float(np.abs(A @ sol[:3 * m] - rhs).max()) if cons else 0.0
+        self.constraint_residual = float(np.abs(A @ sol[:3 * m] - rhs).max()) if rhs.size else 0.0
         if self.constraint_residual > FIXED_TOL:
             raise SetbackFailure("the patches cannot be held to the faces (%.2g mm)"
                                  % self.constraint_residual)

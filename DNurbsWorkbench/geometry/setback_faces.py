@@ -113,6 +113,13 @@ def build_setback(meeting, blends, continuity, tension):
         surfaces = corner.build()
     except SetbackFailure as exc:
         raise RoundError("the setback corner cannot be filled (%s)" % exc, meeting.name) from None
+    for surface in surfaces:
+        if _folds(surface, meeting.ball.centre):
+            e = meeting.ends[0]
+            end = blends[e.index].chain.ends[e.which]
+            raise RoundError("the setback corner would fold back on itself with a setback "
+                             "of %.4g mm (radius %.4g mm)" % (abs(end.s_cut - end.s_ball),
+                                                              meeting.ball.radius), meeting.name)
     built = []
     for k, surface in enumerate(surfaces):
         face = Part.Face(surface)
@@ -138,6 +145,18 @@ def build_setback(meeting, blends, continuity, tension):
         cuts.append((edge, faces[k], keep))
     points = [corner.a1, corner.b1, corner.b2, corner.c1, corner.c2, corner.a2]
     return SetbackBuilt(built, cuts, points)
+
+
+def _folds(surface, centre, count=12):
+    """True when the patch's normal turns over somewhere: the corner surface wraps round
+    the corner ball, so its normal keeps one side of the ball's centre."""
+    signs = []
+    for i in range(count + 1):
+        for j in range(count + 1):
+            u, v = (i + 0.5) / (count + 1), (j + 0.5) / (count + 1)
+            n = cross(vec(surface.getDN(u, v, 1, 0)), vec(surface.getDN(u, v, 0, 1)))
+            signs.append(float(n.dot(vec(surface.value(u, v)) - centre)))
+    return not (min(signs) > 0 or max(signs) < 0)
 
 
 def _inside(face, edge, label, meeting, count=16):

@@ -5,7 +5,7 @@ Each case builds a fresh solid and picks its edges by geometry (edge names are
 what a user would pass), so the cases do not depend on OpenCASCADE's numbering.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import math
 
 import FreeCAD
@@ -24,6 +24,7 @@ class Case:
     edges: list
     radius: float
     kind: str
+    options: dict = field(default_factory=dict)     # more round_edges arguments (setback)
 
 
 def edges_where(shape, predicate, what):
@@ -258,6 +259,9 @@ def vertex_cases():
                     "three convex edges at a box corner: corner patch"))
     out.append(Case("box_all_edges", box, ["Edge%d" % (i + 1) for i in range(12)], 3.0,
                     "all 12 edges of a box: 8 corner patches"))
+    out.append(Case("cube_corner_setback", box, at_vertex(box, V(20, 20, 20)), 3.0,
+                    "three convex edges at a box corner, set back 1.5 mm: two patches fill "
+                    "the six-sided corner", {"setback": 1.5}))
     out.append(Case("box_top_edges", box, edges_where(
         box, lambda e: abs(e.BoundBox.ZMin - 20) < 1e-9 and abs(e.BoundBox.ZMax - 20) < 1e-9,
         "top"), 3.0, "the 4 top edges of a box: mitred corners, vertical edges stay sharp"))

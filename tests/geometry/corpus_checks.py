@@ -46,7 +46,7 @@ class CorpusChecks:
         for case in cls.cases:
             try:
                 cls.results[case.name] = round_edges(case.shape, case.edges, case.radius,
-                                                     cls.continuity)
+                                                     cls.continuity, **case.options)
             except ValueError as exc:
                 cls.results[case.name] = exc
 

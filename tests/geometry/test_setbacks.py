@@ -166,14 +166,37 @@ class TestSetbackOption(unittest.TestCase):
             with self.subTest(continuity=continuity):
                 today = round_edges(self.box, self.corner, 3.0, continuity)
                 zero = round_edges(self.box, self.corner, 3.0, continuity, setback=0.0)
+                # the same faces, pole for pole (the code path is today's); OpenCASCADE's
+                # volume of the same faces varies in the last digit with their order
                 self.assertEqual(geometry(zero), geometry(today))
-                self.assertEqual(zero.Volume, today.Volume)
+                self.assertAlmostEqual(zero.Volume, today.Volume, delta=1e-9 * today.Volume)
                 self.assertEqual(len(zero.Faces), 10)
 
     def test_larger_setback_removes_more(self):
         volumes = [round_edges(self.box, self.corner, 3.0, setback=d).Volume
                    for d in (0.0, 0.5, 2.0, 6.0)]
         self.assertEqual(volumes, sorted(volumes, reverse=True))
+
+    def test_range_on_a_box_corner(self):
+        # from 2 % of the radius up to the edge's limit (14 mm: the blend keeps a radius)
+        for continuity, setbacks in (("G2", (0.05, 0.5, 4.0, 10.0, 13.9)),
+                                     ("G1", (0.02, 13.9))):
+            for d in setbacks:
+                with self.subTest(continuity=continuity, setback=d):
+                    report = {}
+                    solid = round_edges(self.box, self.corner, 3.0, continuity, setback=d,
+                                        report=report)
+                    self.assertTrue(solid.isValid())
+                    self.assertEqual(len(solid.Faces), 11)
+                    self.assertLessEqual(report["seams"]["gap"], GAP)
+                    self.assertLessEqual(report["seams"]["angle"], ANGLE)
+                    if continuity == "G2":
+                        self.assertLessEqual(report["seams"]["r_dk"], R_DK)
+
+    def test_folding_corner_refused(self):
+        with self.assertRaisesRegex(RoundError, r"^Vertex\d+: the setback corner would fold "
+                                    r"back on itself with a setback of 0.02 mm \(radius 3 mm\)"):
+            round_edges(self.box, self.corner, 3.0, "G2", setback=0.02)
 
     def test_bad_values(self):
         for value in (-1.0, math.nan, math.inf, "two"):
