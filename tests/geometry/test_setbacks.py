@@ -115,6 +115,35 @@ class _Setbacks:
                 self.assertEqual(len(between), corners)
                 self.assertEqual(len(with_plane), 3 * corners)
 
+    def test_face_curves_continue_the_contact_curves(self):
+        # where a face curve meets a contact curve on the face the boundary turns by
+        # nothing (G1) and, in G2, the face curve starts straight like the contact line
+        for name, shape, _, _, _, corners in self.cases:
+            with self.subTest(case=name):
+                solid = self.result(name)
+                new = corpus.new_faces(shape, solid)
+                checked = 0
+                for face in solid.Faces:
+                    if face.Surface.TypeId != "Part::GeomPlane":
+                        continue
+                    for edge in face.Edges:
+                        owners = [f for f in solid.ancestorsOfType(edge, Part.Face)
+                                  if any(f.isSame(g) for g in new)]
+                        if not owners or owners[0].Surface.NbUPoles <= 8:
+                            continue                    # not a face curve (a blend's)
+                        for vertex in edge.Vertexes:
+                            t = edge.parameterAt(vertex)
+                            other = [e for e in face.Edges if not e.isSame(edge) and
+                                     any(v.isSame(vertex) for v in e.Vertexes)]
+                            self.assertEqual(len(other), 1)
+                            a = edge.tangentAt(t)
+                            b = other[0].tangentAt(other[0].parameterAt(vertex))
+                            self.assertLess(a.cross(b).Length, 1e-8)
+                            if self.continuity == "G2":
+                                self.assertLess(edge.curvatureAt(t), 1e-6)
+                            checked += 1
+                self.assertEqual(checked, 2 * 3 * corners)
+
     def test_removes_more_than_without(self):
         for name, shape, edges, radius, setback, _ in self.cases:
             with self.subTest(case=name):
