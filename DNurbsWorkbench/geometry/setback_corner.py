@@ -39,6 +39,7 @@ import numpy as np
 import FreeCAD
 import Part
 
+from . import bernstein
 from .corner_patch import BlendEnd, _Side
 from .errors import RoundError
 from .patch_energy import Basis1D, stiffness
@@ -47,15 +48,16 @@ from .vec3 import cross, norm, vec
 ROWS = {"G1": 2, "G2": 3}
 DEGREE_Q2 = 7              # Q2 across (Bezier-like, one inner knot), Q1 along S_AB
 DEGREE_SECTION = 7         # along the section sides: the blend's quintic times linear a, b
-TANGENT = 1.0              # face curves' end tangents, relative to their chord
+TANGENT = 1.5              # face and internal curves' end tangents, relative to their chords
 FIXED_TOL = 1e-9           # mm: a condition on fixed poles only must hold that well
 # degrees between the face curve and the internal curve where it leaves a section.
 # The internal curve runs roughly parallel to S_AB, which leaves the face along the
 # other contact curve, so Q1's corners there are narrow; half the wedge (45) makes
-# the internal curve bulge and fold Q2 at small and large setbacks.  On a box corner
-# (r = 3) 25 keeps both patches unfolded for setbacks 0.05-13.9 mm (G2), 0.02-13.9
-# (G1); 45 only for 0.2-8.
-INTERNAL_ANGLE = 25.0
+# the internal curve bulge and dent Q2 in at small and large setbacks.  With 20 and
+# end tangents 1.5 chords a box corner (r = 3) rounds with setbacks 0.05-12 mm (G2),
+# 0.02-10 (G1), a prism's skewed corners (r = 1) up to 2 (G2) / 1.5 (G1); with 45 and
+# 1 chord only 0.2-8 on the box.
+INTERNAL_ANGLE = 20.0
 
 
 class SetbackFailure(ArithmeticError):
@@ -121,6 +123,16 @@ def _solve_pair(target, d, s, scale=None):
     m = np.column_stack((d, s))
     ab, *_ = np.linalg.lstsq(m, target, rcond=None)
     return ab, norm(m @ ab - target) / max(scale or norm(target), 1e-12)
+
+
+def _face_curve(basis, p0, d0, p1, d1):
+    """Poles in ``basis`` of the quintic from p0 to p1 with derivatives d0, d1 and no
+    second derivative at its ends (it continues straight contact lines to second
+    order): the face curve, drawn once from its ends."""
+    bezier = np.array([p0, p0 + d0 / 5, p0 + 2 * d0 / 5, p1 - 2 * d1 / 5, p1 - d1 / 5, p1])
+    x = np.array([np.mean(basis.knots[j + 1:j + basis.degree + 1]) for j in range(basis.count)])
+    values = bernstein.basis(5, x) @ bezier
+    return np.linalg.solve(basis.design(x), values)
 
 
 class SetbackCorner:
@@ -198,7 +210,11 @@ class SetbackCorner:
         side_int = _Side(net_end, bu1, self.continuity, True, bv1, 1)
         maps = side_int.rows_full(polys)                        # r x (nu1, nu2 nv2)
         self.polys = polys
-        self.poles1, self.poles2 = self._relax(net2, fixed2, rows_ab, maps)
+        unit = lambda v: v / norm(v)
+        curves = (_face_curve(bv1, self.a1, len_a * unit(d_ab[0]), self.a2, -len_a * unit(d_ca[0])),
+                  _face_curve(bv1, self.b1, len_b * unit(d_ab[1]), self.b2, -len_b * unit(d_bc[0])),
+                  _face_curve(bv2, self.c1, len_c * unit(d_bc[1]), self.c2, -len_c * unit(d_ca[1])))
+        self.poles1, self.poles2 = self._relax(net2, fixed2, rows_ab, maps, curves)
         self.surfaces = [self._part_surface(bu1, bv1, self.poles1),
                          self._part_surface(bu2, bv2, self.poles2)]
         return self.surfaces
@@ -231,11 +247,12 @@ class SetbackCorner:
             values.append(out)
         return [_linear(p, q) for p, q in zip(*values)]
 
-    def _relax(self, net2, fixed2, rows_ab, maps):
+    def _relax(self, net2, fixed2, rows_ab, maps, curves):
         """Both nets at the minimum of eq. (15) under every linear condition.
 
         Unknowns: Q2's free poles and Q1's middle rows, three coordinates each.  Q1's
-        first rows are S_AB's, its last rows ``maps`` applied to Q2's net."""
+        first rows are S_AB's, its last rows ``maps`` applied to Q2's net; the poles
+        of the face curves F_A, F_B, F_C (``curves``, poles along the side) are held."""
         r = self.rows
         nu1, nv1 = self.bu1.count, self.bv1.count
         nu2, nv2 = self.bu2.count, self.bv2.count
@@ -267,16 +284,24 @@ class SetbackCorner:
         G = F1.T @ K1 @ f1 + F2.T @ K2 @ f2                  # (m, 3)
         # planar faces: the first r rows of poles off each face side in its plane
         cons, rhs = [], []
-        def plane_rows(F, f, index, key):
-            point, normal = self.planes[key]
+        def plane_rows(F, f, index, key, plane=None):
+            point, normal = plane or self.planes[key]
             row = np.concatenate([normal[c] * F[index] for c in range(3)])
             value = float(normal.dot(point)) - float(normal.dot(f[index]))
             if np.abs(row).max() < 1e-14:
-                if abs(value) > FIXED_TOL:
+                if abs(value) > FIXED_TOL and plane is None:
                     raise SetbackFailure("a fixed pole is off face %s by %.2g mm" % (key, value))
                 return
             cons.append(row)
             rhs.append(value)
+        # the face curves are held as they were drawn: shaped with the patches they
+        # wave (the energy of a long patch pulls a short side about)
+        for F, f, count, start, step, poles in ((F1, f1, nv1, 0, 1, curves[0]),
+                                                (F1, f1, nv1, (nu1 - 1) * nv1, 1, curves[1]),
+                                                (F2, f2, nv2, (nu2 - 1) * nv2, 1, curves[2])):
+            for j in range(count):
+                for axis in np.eye(3):
+                    plane_rows(F, f, start + j * step, None, (poles[j], axis))
         for l in range(r):
             for j in range(nv1):
                 plane_rows(F1, f1, l * nv1 + j, "A")

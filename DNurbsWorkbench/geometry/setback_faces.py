@@ -117,9 +117,11 @@ def build_setback(meeting, blends, continuity, tension):
         if _folds(surface, meeting.ball.centre):
             e = meeting.ends[0]
             end = blends[e.index].chain.ends[e.which]
-            raise RoundError("the setback corner would fold back on itself with a setback "
-                             "of %.4g mm (radius %.4g mm)" % (abs(end.s_cut - end.s_ball),
-                                                              meeting.ball.radius), meeting.name)
+            setback, radius = abs(end.s_cut - end.s_ball), meeting.ball.radius
+            raise RoundError("the setback corner would fold or dent inwards past the corner "
+                             "ball with a setback of %.4g mm (radius %.4g mm); try a %s one"
+                             % (setback, radius, "smaller" if setback > 0.5 * radius
+                                else "larger"), meeting.name)
     built = []
     for k, surface in enumerate(surfaces):
         face = Part.Face(surface)
@@ -148,8 +150,12 @@ def build_setback(meeting, blends, continuity, tension):
 
 
 def _folds(surface, centre, count=12):
-    """True when the patch's normal turns over somewhere: the corner surface wraps round
-    the corner ball, so its normal keeps one side of the ball's centre."""
+    """True when the patch's tangent plane passes the corner ball's centre somewhere.
+
+    A corner wraps round its ball: every tangent plane keeps the centre on one side
+    (at the face curves and sections by r).  A patch that folds (its normal turns
+    over) or dents in deeper than that fails this; so do skewed corners with long
+    setbacks (a prism's at setbacks above the radius), which are refused."""
     signs = []
     for i in range(count + 1):
         for j in range(count + 1):
@@ -159,14 +165,25 @@ def _folds(surface, centre, count=12):
     return not (min(signs) > 0 or max(signs) < 0)
 
 
-def _inside(face, edge, label, meeting, count=16):
-    """RoundError when the face curve leaves its face."""
+def _inside(face, edge, label, meeting, count=32):
+    """RoundError when the face curve leaves its face, or turns more than it must (a
+    wave or a loop: its tangent sweeps more than the angle between its end tangents)."""
     a, b = edge.ParameterRange
-    for k in range(1, count):
-        p = edge.valueAt(a + (b - a) * k / count)
-        if not face.isInside(p, 1e-7, True):
-            raise RoundError("the setback's face curve leaves %s; use a smaller setback"
-                             % ("the face",), meeting.name)
+    tangents = []
+    for k in range(count + 1):
+        t = a + (b - a) * k / count
+        if 0 < k < count and not face.isInside(edge.valueAt(t), 1e-7, True):
+            raise RoundError("the setback's face curve leaves face %s of the corner; use a "
+                             "smaller setback" % label, meeting.name)
+        d = vec(edge.tangentAt(t))
+        tangents.append(d / norm(d))
+    turned = sum(math.acos(max(-1.0, min(1.0, float(p.dot(q)))))
+                 for p, q in zip(tangents[:-1], tangents[1:]))
+    net = math.acos(max(-1.0, min(1.0, float(tangents[0].dot(tangents[-1])))))
+    if turned > net + math.radians(5.0):
+        raise RoundError("the setback's face curve on face %s of the corner would wave or "
+                         "loop (it turns %.0f degrees for %.0f)" % (
+                             label, math.degrees(turned), math.degrees(net)), meeting.name)
 
 
 def setback_corners(meetings, blends, continuity, tension):

@@ -22,7 +22,8 @@ GAP, ANGLE, R_DK = 1e-7, 1e-4, 1e-3
 
 
 def _prism():
-    """A triangular prism (corners of 90, 31 and 59 degrees... skewed sections)."""
+    """A triangular prism, 10 mm high, its corners 67.4, 38.7 and 73.9 degrees: the
+    end sections at its vertices meet skewed."""
     return corpus.prism([(0, 0), (20, 0), (5, 12)], 10)
 
 
@@ -144,7 +145,9 @@ class _Setbacks:
                             checked += 1
                 self.assertEqual(checked, 2 * 3 * corners)
 
-    def test_removes_more_than_without(self):
+    def test_removed_volume(self):
+        # near Part Fillet's, and more than the corner patch's without a setback (where
+        # there is one: the prism's skewed corners are refused in G2 without)
         for name, shape, edges, radius, setback, _ in self.cases:
             with self.subTest(case=name):
                 solid = self.result(name)
@@ -152,8 +155,13 @@ class _Setbacks:
                 ours = shape.Volume - solid.Volume
                 occt = shape.Volume - fillet.Volume
                 self.assertGreater(ours * occt, 0.0)
-                self.assertGreater(ours / occt, 1.0)
-                self.assertLess(ours / occt, 1.35)
+                self.assertGreater(ours / occt, 0.95)
+                self.assertLess(ours / occt, 1.2)
+                try:
+                    without = round_edges(shape, edges, radius, self.continuity)
+                except RoundError:
+                    continue
+                self.assertGreater(ours / (shape.Volume - without.Volume), 1.02)
 
     def test_step_round_trip(self):
         folder = tempfile.mkdtemp(prefix="dnurbs-setback-")
@@ -202,14 +210,17 @@ class TestSetbackOption(unittest.TestCase):
                 self.assertEqual(len(zero.Faces), 10)
 
     def test_larger_setback_removes_more(self):
-        volumes = [round_edges(self.box, self.corner, 3.0, setback=d).Volume
+        removed = [8000.0 - round_edges(self.box, self.corner, 3.0, setback=d).Volume
                    for d in (0.0, 0.5, 2.0, 6.0)]
-        self.assertEqual(volumes, sorted(volumes, reverse=True))
+        self.assertEqual(removed[1:], sorted(removed[1:]))
+        # a small setback's corner is about as full as the corner patch (not its limit:
+        # the two patches and their curves differ in shape from the one patch)
+        self.assertAlmostEqual(removed[1], removed[0], delta=0.01 * removed[0])
+        self.assertGreater(removed[2], removed[0])
 
     def test_range_on_a_box_corner(self):
-        # from 2 % of the radius up to the edge's limit (14 mm: the blend keeps a radius)
-        for continuity, setbacks in (("G2", (0.05, 0.5, 4.0, 10.0, 13.9)),
-                                     ("G1", (0.02, 13.9))):
+        # from 2 % of the radius up to 4 radii (G2; the edge's limit is 14 mm)
+        for continuity, setbacks in (("G2", (0.05, 0.5, 4.0, 12.0)), ("G1", (0.02, 10.0))):
             for d in setbacks:
                 with self.subTest(continuity=continuity, setback=d):
                     report = {}
@@ -224,8 +235,16 @@ class TestSetbackOption(unittest.TestCase):
 
     def test_folding_corner_refused(self):
         with self.assertRaisesRegex(RoundError, r"^Vertex\d+: the setback corner would fold "
-                                    r"back on itself with a setback of 0.02 mm \(radius 3 mm\)"):
+                                    r"or dent inwards past the corner ball with a setback of "
+                                    r"0.02 mm \(radius 3 mm\); try a larger one"):
             round_edges(self.box, self.corner, 3.0, "G2", setback=0.02)
+        with self.assertRaisesRegex(RoundError, r"setback of 13.9 mm \(radius 3 mm\); try a "
+                                    r"smaller one"):
+            round_edges(self.box, self.corner, 3.0, "G2", setback=13.9)
+        prism = _prism()
+        with self.assertRaisesRegex(RoundError, r"setback of 2 mm \(radius 1 mm\); try a "
+                                    r"smaller one"):
+            round_edges(prism, corpus.every_edge(prism), 1.0, "G1", setback=2.0)
 
     def test_bad_values(self):
         for value in (-1.0, math.nan, math.inf, "two"):
