@@ -223,8 +223,8 @@ class _Plan:
         st, solid_in, chains, blends = self.settings, self.solid, self.chains, self.blends
         for meeting in self.meetings:
             setup_corner(meeting, chains, st.radius)
-            if st.setback:
-                apply_setback(meeting, chains, st.setback)
+        for meeting in self.meetings if st.setback else ():
+            apply_setback(meeting, chains, st.setback)   # once every corner has its ball
         for chain in chains:
             if isinstance(chain, Crossing):
                 continue                # checked when the apex was split

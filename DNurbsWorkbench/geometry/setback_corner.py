@@ -40,10 +40,9 @@ import FreeCAD
 import Part
 
 from . import bernstein
-from .corner_patch import BlendEnd, _Side
-from .errors import RoundError
+from .corner_patch import _Side
 from .patch_energy import Basis1D, stiffness
-from .vec3 import cross, norm, vec
+from .vec3 import norm
 
 ROWS = {"G1": 2, "G2": 3}
 DEGREE_Q2 = 7              # Q2 across (Bezier-like, one inner knot), Q1 along S_AB

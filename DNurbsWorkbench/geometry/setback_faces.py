@@ -12,7 +12,6 @@ that split faces A, B and C.
 from dataclasses import dataclass, field
 import math
 
-import numpy as np
 import Part
 
 from .corner_faces import _role_order
