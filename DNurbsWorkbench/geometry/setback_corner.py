@@ -52,11 +52,13 @@ FIXED_TOL = 1e-9           # mm: a condition on fixed poles only must hold that 
 # degrees between the face curve and the internal curve where it leaves a section.
 # The internal curve runs roughly parallel to S_AB, which leaves the face along the
 # other contact curve, so Q1's corners there are narrow; half the wedge (45) makes
-# the internal curve bulge and dent Q2 in at small and large setbacks.  With 20 and
-# end tangents 1.5 chords a box corner (r = 3) rounds with setbacks 0.05-12 mm (G2),
-# 0.02-10 (G1), a prism's skewed corners (r = 1) up to 2 (G2) / 1.5 (G1); with 45 and
-# 1 chord only 0.2-8 on the box.
-INTERNAL_ANGLE = 20.0
+# the internal curve bulge and dent Q2 in at small and large setbacks.  With these
+# and end tangents of 1.5 chords a box corner (r = 3) rounds with setbacks 0.05-12 mm
+# (G2), 0.02-12 (G1), a prism's skewed corners (r = 1) up to 2 (G2) / 1.5 (G1); with
+# 45 and 1 chord only 0.2-8 on the box.  G1 leaves the curvature across the face
+# curves free, and Q1 curls there the more the narrower its corner: at 20 degrees up
+# to 9 / r, at 35 under 5 / r.
+INTERNAL_ANGLE = {"G2": 20.0, "G1": 35.0}
 
 
 class SetbackFailure(ArithmeticError):
@@ -170,7 +172,7 @@ class SetbackCorner:
         (along S'), its length the chord to ``other``."""
         data = end.data([0.0])
         d, s = data["D"][0], data["Sp"][0]
-        angle = np.radians(INTERNAL_ANGLE)
+        angle = np.radians(INTERNAL_ANGLE[self.continuity])
         target = np.cos(angle) * d / norm(d) + np.sin(angle) * s / norm(s)
         target = target / norm(target) * norm(other - end.start) * TANGENT
         (a, b), _ = _solve_pair(target, d, s)

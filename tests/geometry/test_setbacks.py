@@ -220,7 +220,7 @@ class TestSetbackOption(unittest.TestCase):
 
     def test_range_on_a_box_corner(self):
         # from 2 % of the radius up to 4 radii (G2; the edge's limit is 14 mm)
-        for continuity, setbacks in (("G2", (0.05, 0.5, 4.0, 12.0)), ("G1", (0.02, 10.0))):
+        for continuity, setbacks in (("G2", (0.05, 0.5, 4.0, 12.0)), ("G1", (0.02, 12.0))):
             for d in setbacks:
                 with self.subTest(continuity=continuity, setback=d):
                     report = {}
