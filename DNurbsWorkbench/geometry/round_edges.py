@@ -246,7 +246,8 @@ class _Plan:
                 raise RoundError("OpenCASCADE could not build the blend (%s)" % (exc,),
                                  blend.name) from None
         if st.setback:
-            corners, points = setback_corners(self.meetings, blends, st.continuity, st.tension)
+            corners, points = setback_corners(solid_in, self.meetings, blends, st.continuity,
+                                              st.tension)
             touch = touch + points
         else:
             corners = [build_corner(m, blends, st.continuity, st.tension)

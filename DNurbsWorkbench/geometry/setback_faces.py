@@ -18,6 +18,7 @@ from .corner_faces import _role_order
 from .corner_patch import BlendEnd
 from .errors import RoundError
 from .setback_corner import SetbackCorner, SetbackFace, SetbackFailure
+from .topology import element_index
 from .vec3 import cross, norm, vec
 
 
@@ -95,8 +96,9 @@ def _end_of(blends, e, face):
     return BlendEnd(surface, s, 1.0 if e.which == 1 else -1.0, start, inner)
 
 
-def build_setback(meeting, blends, continuity, tension):
-    """SetbackBuilt for a corner ``meeting`` whose blends end at their setbacks."""
+def build_setback(solid, meeting, blends, continuity, tension):
+    """SetbackBuilt for a corner ``meeting`` of ``solid`` whose blends end at their
+    setbacks."""
     a, b, c, pairs = _role_order(meeting, blends)
     faces = meeting.faces
     key = lambda i, j: tuple(sorted((i, j)))
@@ -137,7 +139,8 @@ def build_setback(meeting, blends, continuity, tension):
                                  (surfaces[1], 1.0, c, "C")):
         curve = surface.uIso(u)
         edge = curve.toShape()
-        _inside(faces[k], edge, label, meeting)
+        _inside(faces[k], edge, "Face%d" % (element_index(solid, faces[k], "Faces") + 1),
+                meeting)
         mid = 0.5 * (edge.FirstParameter + edge.LastParameter)
         tangent = vec(edge.tangentAt(mid))
         keep = cross(planes[label][1], tangent)
@@ -164,7 +167,7 @@ def _folds(surface, centre, count=12):
     return not (min(signs) > 0 or max(signs) < 0)
 
 
-def _inside(face, edge, label, meeting, count=32):
+def _inside(face, edge, name, meeting, count=32):
     """RoundError when the face curve leaves its face, or turns more than it must (a
     wave or a loop: its tangent sweeps more than the angle between its end tangents)."""
     a, b = edge.ParameterRange
@@ -172,25 +175,25 @@ def _inside(face, edge, label, meeting, count=32):
     for k in range(count + 1):
         t = a + (b - a) * k / count
         if 0 < k < count and not face.isInside(edge.valueAt(t), 1e-7, True):
-            raise RoundError("the setback's face curve leaves face %s of the corner; use a "
-                             "smaller setback" % label, meeting.name)
+            raise RoundError("the setback's face curve leaves %s; use a smaller setback"
+                             % name, meeting.name)
         d = vec(edge.tangentAt(t))
         tangents.append(d / norm(d))
     turned = sum(math.acos(max(-1.0, min(1.0, float(p.dot(q)))))
                  for p, q in zip(tangents[:-1], tangents[1:]))
     net = math.acos(max(-1.0, min(1.0, float(tangents[0].dot(tangents[-1])))))
     if turned > net + math.radians(5.0):
-        raise RoundError("the setback's face curve on face %s of the corner would wave or "
-                         "loop (it turns %.0f degrees for %.0f)" % (
-                             label, math.degrees(turned), math.degrees(net)), meeting.name)
+        raise RoundError("the setback's face curve on %s would wave or loop (it turns %.0f "
+                         "degrees for %.0f)" % (name, math.degrees(turned), math.degrees(net)),
+                         meeting.name)
 
 
-def setback_corners(meetings, blends, continuity, tension):
+def setback_corners(solid, meetings, blends, continuity, tension):
     """(corner faces, touch points) of every corner of a pass with a setback; the face
     curves join the contact curves that split faces A, B and C."""
     faces, points = [], []
     for meeting in meetings:
-        built = build_setback(meeting, blends, continuity, tension)
+        built = build_setback(solid, meeting, blends, continuity, tension)
         blends[meeting.ends[0].index].contacts.extend(built.cuts)
         faces += built.faces
         points += built.points
