@@ -139,12 +139,13 @@ def _point(p):
     return FreeCAD.Vector(*(float(c) for c in p))
 
 
-def split_apex(shape, meeting, chains, radius, continuity="G1"):
+def split_apex(shape, meeting, chains, radius):
     """Corner meetings replacing the ``apex`` meeting; appends its crossings to ``chains``.
 
     Returns [VertexMeeting] (kind "corner", ball set, ends cut).  RoundError naming
-    the vertex where the balls do not fit, a crossing cannot be built or (G2) the
-    corners are skewed.
+    the vertex where the balls do not fit or a crossing cannot be built.  The
+    corners are skewed; in G2 round_edges gives their blends flat ends
+    (flat_ends.py).
     """
     faces, cycle_ends = face_cycle(meeting, chains)
     n = len(faces)
@@ -190,8 +191,6 @@ def split_apex(shape, meeting, chains, radius, continuity="G1"):
         out.append(sub)
     for index, _ in crossing_of.values():
         _check_length(chains[index], radius, meeting.name)
-    if continuity == "G2":
-        _refuse_skewed(shape, out, chains, len(faces), meeting.name)
     for e in meeting.ends:
         chain = chains[e.index]
         if not chain.closed and chain.ends[0].s_cut is not None and \
@@ -222,36 +221,3 @@ def _check_length(crossing, radius, name):
     if not crossing_fits(link, lo, hi):
         raise RoundError("the ball rolling between %s's corners leaves the faces; use a smaller "
                          "radius" % name, name)
-
-
-def _contact_angles(sub, chains):
-    """[(face, degrees)]: where two blends of the corner ``sub`` end on one of its faces
-    (at the ball's contact), the angle between their contact curves."""
-    out = []
-    for k, face in enumerate(sub.faces):
-        axes = []
-        for e in sub.ends:
-            chain = chains[e.index]
-            link = _end_link(chain, e.which)
-            if any(f.isSame(face) for f in link.faces):
-                axes.append(link.spine.plane(link.t_of(chain.ends[e.which].s_cut))[1])
-        normal = sub.ball.normals[k]
-        a, b = (x - normal * float(x.dot(normal)) for x in axes)
-        cos = abs(float(a.dot(b))) / (norm(a) * norm(b))
-        out.append((face, float(np.degrees(np.arccos(min(1.0, cos))))))
-    return out
-
-
-def _refuse_skewed(shape, corners, chains, n, name):
-    """G2 corner patches need the blends' contact curves square where they meet: at a
-    skewed meeting the faces' cubic terms there cannot agree with both blends (the
-    patch is G2 to each across a different direction: docs/rounding.md).  Round the
-    apex of a pyramid they are skewed: its faces' corner angles add up to less than
-    360 degrees."""
-    worst = max((item for c in corners for item in _contact_angles(c, chains)),
-                key=lambda item: abs(item[1] - 90.0))
-    if abs(worst[1] - 90.0) > 1e-3:
-        raise RoundError("%d faces meet here and the blends' contact curves meet at %.1f "
-                         "degrees on %s; a curvature-continuous corner patch needs them "
-                         "square, so this vertex is rounded in G1 only (continuity='G1')"
-                         % (n, worst[1], _face_name(shape, worst[0])), name)

@@ -101,6 +101,10 @@ def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape
             raise RoundError("the faces along the tangent chain change away from its joints; "
                              "such chains are not supported yet", blend.name)
     if method == "closed_form":
+        if blend.flats:
+            raise RoundError("a skewed corner at an end of this blend needs its end sections "
+                             "flat to fourth order, which only the D-NURBS relaxation gives "
+                             "(method 'dnurbs')", blend.name)
         blend.surface = join_patches(blend.patches)
         blend.flipped = blend.patches[0].flipped
         return
@@ -109,7 +113,7 @@ def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape
         joined = joined_basis(blend.patches, chain.closed and len(blend.patches) > 1)
         try:
             net, result = relax_blend(blend.patches, joined, continuity, shape, blend.vb,
-                                      chain.closed)
+                                      chain.closed, flats=blend.flats)
         except ArithmeticError as exc:
             raise RoundError(str(exc), blend.name) from None
         surface = surface_from_net(net, joined, blend.vb.occ, V_DEGREE)

@@ -19,6 +19,10 @@ from .errors import RoundError
 from .vec3 import cross, norm, vec
 
 
+# reparametrization degrees tried, in turn, at a skewed G2 corner
+SKEWED_POLY_DEGREES = (3, 4, 5)
+
+
 @dataclass
 class CornerFace:
     """The face built for one vertex meeting, and the patch behind it."""
@@ -74,16 +78,6 @@ def _blend_end(blend, which, start):
     return BlendEnd(surface, end.s_cut, 1.0 if which == 1 else -1.0, np.asarray(start), inner)
 
 
-def _section_angles(ab, ca, bc):
-    """Angles (degrees) between the end sections meeting at c_B and at c_C."""
-    d_ab = ab.data([1.0])["Sp"][0]
-    d_ca = ca.data([1.0])["Sp"][0]
-    d_bc = bc.data([0.0, 1.0])["Sp"]
-    def angle(x, y):
-        return float(np.degrees(np.arccos(abs(x.dot(y)) / (norm(x) * norm(y)))))
-    return angle(d_ab, d_bc[0]), angle(d_ca, d_bc[1])
-
-
 def build_corner(meeting, blends, continuity, tension):
     """CornerFace for a ``corner`` meeting whose blends are built; RoundError if the
     corner cannot be filled."""
@@ -91,7 +85,12 @@ def build_corner(meeting, blends, continuity, tension):
     # their energy and collapse at their widest corner
     shaped = continuity == "G1" and all(getattr(blends[e.index], "rows", None) == "G2"
                                         for e in meeting.ends)
+    skew = meeting.skew if continuity == "G2" else None
     a, b, c, pairs = _role_order(meeting, blends, widest=shaped)
+    if skew is not None:
+        # planned with the blends' flat ends (flat_ends.py)
+        a = meeting.collapse
+        b, c = [k for k in range(3) if k != a]
     ball = meeting.ball
     c_a, c_b = ball.points[a], ball.points[b]
     key = lambda i, j: tuple(sorted((i, j)))
@@ -105,16 +104,23 @@ def build_corner(meeting, blends, continuity, tension):
                              "contacts (%.2g mm)" % norm(end.end - p), meeting.name)
     normal = ball.normals[a]
     plane = (c_a, normal) if _is_plane(meeting.faces[a]) else None
-    patch = CornerPatch(ab, ca, bc, continuity, normal, plane, tension, shaped)
-    try:
-        surface = patch.build()
-    except CornerFailure as exc:
-        angles = _section_angles(ab, ca, bc)
-        if continuity == "G2" and max(abs(a - 90.0) for a in angles) > 1e-3:
-            raise RoundError("the blends' end sections meet at %.1f and %.1f degrees here; a "
-                             "curvature-continuous corner patch needs them square (G1 "
-                             "continuity works)" % tuple(angles), meeting.name) from None
-        raise RoundError("the corner cannot be filled (%s)" % exc, meeting.name) from None
+    # cubic reparametrizations first (every square corner), higher degrees only where
+    # a skewed corner's cubics fold
+    degrees = SKEWED_POLY_DEGREES if skew is not None else (None,)
+    for degree in degrees:
+        patch = CornerPatch(ab, ca, bc, continuity, normal, plane, tension, shaped, degree)
+        try:
+            surface = patch.build()
+            break
+        except CornerFailure as exc:
+            failure = exc
+    else:
+        if skew is not None:
+            raise RoundError("the corner cannot be filled in G2 (%s with reparametrizations of "
+                             "degree up to %d; its end sections meet at %.1f, %.1f and %.1f "
+                             "degrees; G1 continuity works)"
+                             % ((failure, degrees[-1]) + tuple(skew)), meeting.name) from None
+        raise RoundError("the corner cannot be filled (%s)" % failure, meeting.name) from None
     face = Part.Face(surface)
     # outward: at c_B the patch's normal is face B's outward normal
     u, v = 0.95, 0.05

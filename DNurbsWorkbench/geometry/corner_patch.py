@@ -95,9 +95,11 @@ class BlendEnd:
         return out
 
 
-def corner_basis(ends, continuity):
-    """The Basis1D along sides whose data come from ``ends`` (same side parameter)."""
-    degree = 5 + 2 * POLY_DEGREE[continuity] if continuity == "G2" else 5 + POLY_DEGREE["G1"]
+def corner_basis(ends, continuity, poly_degree=None):
+    """The Basis1D along sides whose data come from ``ends`` (same side parameter), for
+    reparametrization polynomials of ``poly_degree`` (default POLY_DEGREE)."""
+    m = poly_degree or POLY_DEGREE[continuity]
+    degree = 5 + 2 * m if continuity == "G2" else 5 + m
     mult = degree - CONTINUITY_AT_KNOTS[continuity]
     inner = set()
     for e in ends:
@@ -191,15 +193,19 @@ class CornerPatch:
     None.  ``surface`` is the Part.BSplineSurface once ``build`` has run.
     shaped : (G1) the sides' blends have third rows too (an apex's corners): of
     the reparametrizations that make the rows agree, the one of least energy.
+    poly_degree : degree of the reparametrization polynomials (default POLY_DEGREE).
+    A skewed G2 corner fixes them to second order at both ends of each side, which
+    leaves cubics no freedom: they may turn negative (fold) where a higher degree
+    would not (corner_faces.py tries higher ones there).
     """
 
     def __init__(self, ab, ca, bc, continuity, corner_normal, plane=None, tension=0.0,
-                 shaped=False):
+                 shaped=False, poly_degree=None):
         self.continuity = continuity
         self.shaped = shaped
-        self.bu = corner_basis([ab, ca], continuity)
-        self.bv = corner_basis([bc], continuity)
-        m = POLY_DEGREE[continuity]
+        m = poly_degree or POLY_DEGREE[continuity]
+        self.bu = corner_basis([ab, ca], continuity, m)
+        self.bv = corner_basis([bc], continuity, m)
         self.sides = [_Side(ab, self.bu, continuity, False, self.bv, m),
                       _Side(ca, self.bu, continuity, True, self.bv, m),
                       _Side(bc, self.bv, continuity, True, self.bu, m)]
@@ -207,7 +213,7 @@ class CornerPatch:
         self.normal_a = corner_normal
         self.plane = plane
         self.tension = tension
-        self.m = POLY_DEGREE[continuity]
+        self.m = m
         self.npoly = 2 if continuity == "G1" else 4
         self.scale = max(norm(ab.end - self.c_a), norm(ca.end - self.c_a), 1e-9)
 

@@ -33,6 +33,7 @@ import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
 from . import blend_equilibrium
+from .flat_ends import flat_rows
 from .section import hermite_quintics
 from .vec3 import cross, norm
 from .spline_interp import interpolate
@@ -44,7 +45,8 @@ QUADRATURE = 6         # Gauss points per direction (exact here, see relax_blend
 
 @dataclass
 class SectionBasis:
-    """The v basis: degree 5, ``count`` poles, uniform interior knots on [0, 1].
+    """The v basis: degree 5, ``count`` poles, interior knots ``inner`` on [0, 1]
+    (uniform unless given).
 
     start, end : (3,) second-derivative coefficients N''_j at v = 0 (j = 0, 1, 2)
     and at v = 1 (j = count-1, count-2, count-3); first : N'_1(0) = -N'_0(0),
@@ -56,21 +58,30 @@ class SectionBasis:
     last: float
     start: np.ndarray
     end: np.ndarray
+    inner: tuple = ()
 
     @property
     def occ(self):
-        inner = list(np.linspace(0.0, 1.0, self.count - V_DEGREE + 1))
-        mults = [V_DEGREE + 1] + [1] * (len(inner) - 2) + [V_DEGREE + 1]
-        return inner, mults
+        values = [0.0] + list(self.inner) + [1.0]
+        mults = [V_DEGREE + 1] + [1] * len(self.inner) + [V_DEGREE + 1]
+        return values, mults
+
+
+def section_basis(count=8, inner=None):
+    """The SectionBasis with ``count`` poles (shared: treat it as read-only); ``inner``:
+    its interior knots, uniform by default."""
+    if inner is None:
+        inner = tuple(float(x) for x in np.linspace(0.0, 1.0, count - V_DEGREE + 1)[1:-1])
+    return _section_basis(int(count), tuple(float(x) for x in inner))
 
 
 @lru_cache(maxsize=8)
-def section_basis(count=8):
-    """The SectionBasis with ``count`` poles (shared: treat it as read-only)."""
+def _section_basis(count, inner):
     if count < 6:
         raise ValueError("a G2 section needs at least 6 poles across")
-    inner = np.linspace(0.0, 1.0, count - V_DEGREE + 1)
-    knots = np.concatenate([[0.0] * V_DEGREE, inner, [1.0] * V_DEGREE])
+    if len(inner) != count - V_DEGREE - 1:
+        raise ValueError("%d poles across need %d interior knots" % (count, count - V_DEGREE - 1))
+    knots = np.concatenate([[0.0] * (V_DEGREE + 1), inner, [1.0] * (V_DEGREE + 1)])
 
     def derivative(j, x, nu):
         coeff = np.zeros(count)
@@ -80,7 +91,7 @@ def section_basis(count=8):
     start = np.array([derivative(j, 0.0, 2) for j in (0, 1, 2)])
     end = np.array([derivative(j, 1.0, 2) for j in (count - 1, count - 2, count - 3)])
     return SectionBasis(count, knots, derivative(1, 0.0, 1), derivative(count - 1, 1.0, 1),
-                        start, end)
+                        start, end, inner)
 
 
 def bezier_to_basis(vb):
@@ -89,14 +100,14 @@ def bezier_to_basis(vb):
     The quintic lies in the spline space, so interpolating it at the Greville
     abscissae reproduces it exactly.
     """
-    return _bezier_to_basis(vb.count)
+    return _bezier_to_basis(vb.count, vb.inner)
 
 
 @lru_cache(maxsize=8)
-def _bezier_to_basis(count):
-    # a section basis is fixed by its pole count (section_basis): computed once
+def _bezier_to_basis(count, inner):
+    # a section basis is fixed by its pole count and knots (section_basis): computed once
     from math import comb
-    vb = section_basis(count)
+    vb = section_basis(count, inner)
     greville = np.array([vb.knots[j + 1:j + V_DEGREE + 1].mean() for j in range(vb.count)])
     bernstein = np.array([[comb(5, i) * x ** i * (1 - x) ** (5 - i) for i in range(6)]
                           for x in greville])                     # (count, 6)
@@ -234,9 +245,22 @@ def _section_width(patches):
     return float(np.mean([0.5 * (e.a1 + e.a2) for p in patches for e in p.ends]))
 
 
-def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False):
+def _extra_rows(patches, joined, net, held, free, vb, closed, flats):
+    """(A, b) of the joints' tangent planes and the flat ends, or None."""
+    parts = []
+    if len(patches) > 1 and free:
+        parts.append(_joint_rows(patches, joined, net, free, closed))
+    if flats:
+        parts.append(flat_rows(flats, joined, vb.knots, V_DEGREE, net, held))
+    if len(parts) < 2:
+        return parts[0] if parts else None
+    return sp.vstack([A for A, _ in parts]), np.concatenate([b for _, b in parts])
+
+
+def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False, flats=()):
     """The D-NURBS model, its constraints and material for ``patches``.
 
+    flats : [flat_ends.FlatEnd] sections held flat to fourth order on both sides.
     Returns (model, constraints, material, start net (count, nv, 3)).
     """
     from .. import solver as dn_solver
@@ -255,19 +279,20 @@ def blend_system(patches, joined, continuity, shape=None, vb=None, closed=False)
     if len(patches) > 1 and free:
         A, b = _joint_rows(patches, joined, net, free, closed)
         cons.linear(A, b, "tangent-plane continuity across the chain's joints")
+    if flats:
+        A, b = flat_rows(flats, joined, vb.knots, V_DEGREE, net, held)
+        cons.linear(A, b, "end sections flat to fourth order at skewed corners")
     return model, cons, blend_material(_section_width(patches), shape.tension), net
 
 
-def _static_blend(patches, joined, continuity, shape, vb, closed):
+def _static_blend(patches, joined, continuity, shape, vb, closed, flats=()):
     """(poles, info) of the equilibrium from the Kronecker-structured stiffness
     (blend_equilibrium.py); raises NotSolvable when that system is singular."""
     net = _start_net(patches, joined, continuity, vb, closed)
     nv = vb.count
     held = fixed_rows(nv, continuity)
     free = [j for j in range(nv) if j not in held]
-    extra = None
-    if len(patches) > 1 and free:
-        extra = _joint_rows(patches, joined, net, free, closed)
+    extra = _extra_rows(patches, joined, net, held, free, vb, closed, flats)
     u_gram = blend_equilibrium.gram_matrices(joined["knots"], joined["degree"],
                                              joined["periodic"])
     v_gram = blend_equilibrium.gram_matrices(list(vb.knots), V_DEGREE)
@@ -280,7 +305,7 @@ def _static_blend(patches, joined, continuity, shape, vb, closed):
 
 
 def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False,
-                use_solver=False):
+                use_solver=False, flats=()):
     """Relax the joined net of ``patches``; returns (poles (count, nv, 3), relax info).
 
     patches : BlendPatch list (params, ends, basis) joined end to end (C0 knots,
@@ -290,16 +315,19 @@ def relax_blend(patches, joined, continuity, shape=None, vb=None, closed=False,
     use_solver : relax with the compiled solver's dynamics (Simulation.relax) instead
         of the direct static solve; the direct solve falls back to it anyway when
         its system is singular.  Both reach the same equilibrium of eq. (15).
+    flats : [flat_ends.FlatEnd] end sections that a skewed G2 corner patch continues:
+        held flat to fourth order on both sides (flat_ends.py).
     """
     from .. import solver as dn_solver
     shape = shape or Shape()
     vb = vb or section_basis()
     if not use_solver:
         try:
-            return _static_blend(patches, joined, continuity, shape, vb, closed)
+            return _static_blend(patches, joined, continuity, shape, vb, closed, flats)
         except blend_equilibrium.NotSolvable:
             pass
-    model, cons, material, net = blend_system(patches, joined, continuity, shape, vb, closed)
+    model, cons, material, net = blend_system(patches, joined, continuity, shape, vb, closed,
+                                              flats)
     # non-rational degree 5 x 5 with uniform densities: every integrand of M and K
     # has degree <= 10 per direction, which 6 Gauss points integrate exactly
     sim = dn_solver.Simulation(model, material, cons, dt=1e3, weights="frozen",

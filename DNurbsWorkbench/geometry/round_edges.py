@@ -13,6 +13,8 @@ Where selected edges meet at a vertex (vertex_plan.py): three of one kind get a
 corner patch (corner_patch.py); four or more of one kind, all the vertex's
 edges, get several corner patches joined by blends (apex_plan.py); mixed kinds
 are rounded in two passes (stages.py); anything else is refused naming the vertex.
+In G2 a corner whose blends' end sections meet skewed gets blends flat to fourth
+order at those sections' contacts (flat_ends.py).
 """
 
 from dataclasses import dataclass, field
@@ -29,6 +31,7 @@ from .chain import ChainSource, build_chain
 from .dnurbs_blend import Shape, section_basis
 from .corner_faces import build_corner
 from .errors import RoundError
+from .flat_ends import flat_section_basis, plan_skewed_corners
 from .miter import keep_direction, miter_cut
 from .round_checks import check_arguments, check_edge_shape, radius_limit
 from .stages import round_in_stages
@@ -52,6 +55,7 @@ class ChainBlend:
     relax: dict = field(default_factory=dict)
     contacts: list = field(default_factory=list)  # (Part.Edge, face, keep (3,))
     rows: str = None                              # continuity of its rows, if not the pass's
+    flats: list = field(default_factory=list)     # flat_ends.FlatEnd: skewed G2 corners' sections
 
     @property
     def name(self):
@@ -191,8 +195,7 @@ class _Plan:
                 out.append(meeting)
                 continue
             count = len(self.chains)
-            out += split_apex(self.solid, meeting, self.chains, self.settings.radius,
-                              self.settings.continuity)
+            out += split_apex(self.solid, meeting, self.chains, self.settings.radius)
             self.blends += [self._blend_of(c) for c in self.chains[count:]]
         if len(out) != len(self.meetings) and self.settings.continuity == "G1":
             # an apex's corners meet at other than right angles: there a G1 corner patch
@@ -213,6 +216,14 @@ class _Plan:
         st, solid_in, chains, blends = self.settings, self.solid, self.chains, self.blends
         for meeting in self.meetings:
             setup_corner(meeting, chains, st.radius)
+        if st.continuity == "G2":
+            # skewed corners: their blends' end sections are held flat to fourth order
+            # where the corner patch needs it (flat_ends.py)
+            corners = [m for m in self.meetings if m.kind == "corner"]
+            for index, flats in plan_skewed_corners(solid_in, corners, chains,
+                                               [b.source for b in blends]).items():
+                blends[index].flats = flats
+                blends[index].vb = flat_section_basis(st.poles_across)
         for chain in chains:
             if isinstance(chain, Crossing):
                 continue                # checked when the apex was split

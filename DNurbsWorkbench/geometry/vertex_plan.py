@@ -55,6 +55,8 @@ class VertexMeeting:
     ball: object = None
     convex: bool = True
     minority: int = None                            # chain index rounded first (sequence)
+    collapse: int = None                            # G2 skewed corner: face the patch collapses at
+    skew: list = None                               # and its end sections' angles (flat_ends.py)
 
 
 def _vertex_key(shape, vertex):

@@ -316,7 +316,29 @@ def vertex_cases():
         "block"), 1.5,
         "all 12 edges of a block on a plate: 4 convex corner patches on top, the base "
         "(concave) and the verticals (convex) rounded in two passes"))
+    out += skewed_corner_cases()
     return out
+
+
+def parallelogram_prism():
+    """A prism 20 mm high over a parallelogram with corners at 71.6 and 108.4 degrees."""
+    points = [(0, 0), (20, 0), (26, 18), (6, 18)]
+    wire = Part.makePolygon([V(x, y, 0) for x, y in points] + [V(0, 0, 0)])
+    return Part.Face(wire).extrude(V(0, 0, 20))
+
+
+def skewed_corner_cases():
+    """Trihedral corners whose blends' end sections meet at other than 90 degrees: in G2
+    their blends end flat to fourth order (flat_ends.py)."""
+    prism_shape = parallelogram_prism()
+    wedge_shape, _ = wedge(60)
+    return [
+        Case("prism_skewed_corner", prism_shape, at_vertex(prism_shape, V(26, 18, 20)), 2.0,
+             "three convex edges at a parallelogram prism's corner: the end sections meet at "
+             "71.6 degrees on the top face"),
+        Case("wedge_all_edges", wedge_shape, every_edge(wedge_shape), 2.0,
+             "every edge of a 60-degree triangular prism: six skewed corner patches"),
+    ]
 
 
 def pyramid(base, top):
@@ -342,8 +364,8 @@ def pyramid_pit():
 
 
 def apex_cases():
-    """Four or more rounded edges of one kind at a vertex (issue 6): G1 only (the corners
-    there are skewed; G2 is refused, tests/geometry/test_round_errors.py)."""
+    """Four or more rounded edges of one kind at a vertex (issue 6); the corners there are
+    skewed (in G2 their blends end flat to fourth order, flat_ends.py)."""
     out = []
     square = pyramid(regular_polygon(4, 10.0), V(0, 0, 12))
     out.append(Case("pyramid_apex", square, at_vertex(square, V(0, 0, 12)), 1.5,

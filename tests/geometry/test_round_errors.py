@@ -70,16 +70,32 @@ class TestRefusals(unittest.TestCase):
             self.assertIn(name, str(err))
         self.assertIn("select %s too" % wall, str(err))
 
-    def test_skewed_corner_refused_in_g2_rounded_in_g1(self):
-        # a prism over a parallelogram: the corner's end sections meet at 71.6 degrees
-        points = [(0, 0), (20, 0), (26, 18), (6, 18)]
-        wire = Part.makePolygon([V(x, y, 0) for x, y in points] + [V(0, 0, 0)])
-        prism = Part.Face(wire).extrude(V(0, 0, 20))
-        names = corpus.at_vertex(prism, V(26, 18, 20))
-        err = self.assertRefused("square", prism, names, 2.0)
+    def test_skewed_corner_on_a_curved_face_refused_in_g2(self):
+        # a quarter cylinder under a tilted top: at its rim corner the end sections meet
+        # at 75.1 degrees on the cylinder, where the blends' flat ends (built on planes)
+        # would need the cylinder's own cubic and quartic terms
+        quarter = Part.makeCylinder(20, 30, V(0, 0, 0), V(0, 0, 1), 90)
+        cutter = Part.makeBox(100, 100, 50, V(-50, -50, 20))
+        cutter.rotate(V(0, 0, 20), V(1, 0, 0), 15)
+        solid = quarter.cut(cutter).removeSplitter()
+        names = corpus.at_vertex(solid, V(20, 0, 20))
+        err = self.assertRefused("not planar", solid, names, 2.0)
         self.assertTrue(err.element.startswith("Vertex"))
-        self.assertIn("71.6", str(err))
-        self.assertTrue(round_edges(prism, names, 2.0, "G1").isValid())
+        self.assertIn("75.1 degrees", str(err))
+        cylinder = [i for i, f in enumerate(solid.Faces) if hasattr(f.Surface, "Radius")][0]
+        self.assertIn("on Face%d" % (cylinder + 1), str(err))
+
+    def test_skewed_corner_closed_form_refused_in_g2(self):
+        # the flat ends are rows of the relaxation: the closed-form sections have none
+        prism = corpus.parallelogram_prism()
+        pyramid = corpus.pyramid(corpus.regular_polygon(4, 10.0), V(0, 0, 12))
+        err = self.assertRefused("method 'dnurbs'", pyramid,
+                                 corpus.at_vertex(pyramid, V(0, 0, 12)), 0.5, "G2",
+                                 method="closed_form")
+        self.assertTrue(err.element.startswith("Edge"))
+        # a prism's skewed corner collapses where it is skewed: no flat ends needed
+        self.assertTrue(round_edges(prism, corpus.at_vertex(prism, V(26, 18, 20)), 2.0, "G2",
+                                    method="closed_form").isValid())
 
     def test_half_round_boss_on_a_plate_edge_refused(self):
         # a half-round boss flush with the plate's front: the second pass's ball runs
@@ -102,17 +118,6 @@ class TestRefusals(unittest.TestCase):
         # by an edge the user selected
         self.assertIn("runs off the blends", str(err))
         self.assertIn(err.element, front + vertical)
-
-    def test_apex_in_g2(self):
-        # the apex of a square pyramid: its corners are skewed, G1 only
-        pyramid = corpus.pyramid(corpus.regular_polygon(4, 10.0), V(0, 0, 12))
-        names = corpus.at_vertex(pyramid, V(0, 0, 12))
-        self.assertEqual(len(names), 4)
-        err = self.assertRefused("4 faces meet here and the blends' contact curves meet at",
-                                 pyramid, names, 0.5, "G2")
-        self.assertIn("rounded in G1 only", str(err))
-        self.assertTrue(err.element.startswith("Vertex"))
-        self.assertTrue(round_edges(pyramid, names, 0.5, "G1").isValid())
 
     def test_apex_with_edges_left_sharp(self):
         pyramid = corpus.pyramid(corpus.regular_polygon(4, 10.0), V(0, 0, 12))

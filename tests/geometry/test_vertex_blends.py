@@ -1,11 +1,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Rounded edges that meet at vertices (issue 6): corner patches, miters, mixed
-vertices rounded pass by pass, and apexes (four or more faces).  The corpus checks (corpus_checks.py) measure every
-new seam with the independent checker; corner seams are held to the G2 limits like
-the blends' own."""
+"""Rounded edges that meet at vertices (issue 6): corner patches (square and skewed),
+miters, mixed vertices rounded pass by pass, and apexes (four or more faces).  The
+corpus checks (corpus_checks.py) measure every new seam with the independent
+checker; corner seams are held to the G2 limits like the blends' own."""
 
+import importlib
 import unittest
 
+import FreeCAD
+import Part
 import numpy as np
 from scipy.spatial import ConvexHull, HalfspaceIntersection
 
@@ -34,11 +37,46 @@ class VertexBlendsG1(VertexBlends):
     continuity = "G1"
 
 
-class ApexBlendsG1(CorpusChecks, unittest.TestCase):
+class SkewedCorners(unittest.TestCase):
+    """G2 corners whose end sections meet skewed (in the corpus above: the prism's and
+    the wedge's corners, every apex): the blends end flat to fourth order only there."""
+
+    def test_flat_ends_only_where_skewed(self):
+        box = corpus.Case("box", Part.makeBox(20, 20, 20), [], 3.0, "")
+        box.edges = corpus.at_vertex(box.shape, FreeCAD.Vector(20, 20, 20))
+        pyramid = corpus.apex_cases()[0]
+        for case, flats in ((box, 0), (pyramid, 4 + 1)):
+            with self.subTest(case=case.name):
+                built = _blends(case)
+                self.assertEqual(sum(1 for b in built if b.flats), flats)
+                # a flat-ended blend has ten poles across, the others keep eight
+                for b in built:
+                    self.assertEqual(b.vb.count, 10 if b.flats else 8)
+
+
+def _blends(case):
+    """The ChainBlends round_edges built for ``case`` (G2)."""
+    module = importlib.import_module("DNurbsWorkbench.geometry.round_edges")
+    seen = []
+    plan_round = module._Plan.round
+
+    def spy(plan):
+        seen.extend(plan.blends)
+        return plan_round(plan)
+    module._Plan.round = spy
+    try:
+        module.round_edges(case.shape, case.edges, case.radius, "G2")
+    finally:
+        module._Plan.round = plan_round
+    return seen
+
+
+class ApexBlends(CorpusChecks, unittest.TestCase):
     """Four or more rounded edges of one kind at a vertex: n - 2 corner patches joined
     by blends between faces that share only the vertex (no face where the corner
-    balls coincide).  G1 only: G2 is refused there (test_round_errors.py)."""
-    continuity = "G1"
+    balls coincide).  The corners are skewed: in G2 their blends end flat to fourth
+    order (flat_ends.py)."""
+    continuity = "G2"
     case_source = staticmethod(corpus.apex_cases)
 
     def test_corners_and_crossings(self):
@@ -53,6 +91,10 @@ class ApexBlendsG1(CorpusChecks, unittest.TestCase):
                 new = corpus.new_faces(case.shape, self.result(case))
                 self.assertEqual(len(new), expected[case.name])
 
+
+class ApexBlendsG1(ApexBlends):
+    continuity = "G1"
+
     def test_corner_patches_stay_round(self):
         # the skewed corners' patches bend no more sharply than a few times the ball
         # (a cube corner's G1 patch: 2.4 / r; collapsed at a narrow corner, or with
@@ -64,7 +106,6 @@ class ApexBlendsG1(CorpusChecks, unittest.TestCase):
                 self.assertTrue(corners)
                 for face in corners:
                     self.assertLess(_largest_curvature(face) * case.radius, 10.0)
-
 
     def test_every_edge_near_the_rolling_ball(self):
         # rounding every edge of a convex solid by a rolling ball leaves the union of
