@@ -88,9 +88,11 @@ def build_corner(meeting, blends, continuity, tension):
     skew = meeting.skew if continuity == "G2" else None
     a, b, c, pairs = _role_order(meeting, blends, widest=shaped)
     if skew is not None:
-        # planned with the blends' flat ends (flat_ends.py)
+        # planned with the blends' flat ends (flat_ends.py); shaped too, as the least-norm
+        # reparametrizations of a skewed corner fold or bend it sharply
         a = meeting.collapse
         b, c = [k for k in range(3) if k != a]
+        shaped = True
     ball = meeting.ball
     c_a, c_b = ball.points[a], ball.points[b]
     key = lambda i, j: tuple(sorted((i, j)))

@@ -191,8 +191,9 @@ class CornerPatch:
     ab, ca start at c_A; bc starts at c_B.  plane : (point, normal) of face A when
     it is planar (the collapsed corner then holds curvature continuity too), else
     None.  ``surface`` is the Part.BSplineSurface once ``build`` has run.
-    shaped : (G1) the sides' blends have third rows too (an apex's corners): of
-    the reparametrizations that make the rows agree, the one of least energy.
+    shaped : of the reparametrizations that make the rows agree, the one of least
+    energy: (G1) where the sides' blends have third rows too (an apex's corners),
+    (G2) at skewed corners, where the least-norm one may fold.
     poly_degree : degree of the reparametrization polynomials (default POLY_DEGREE).
     A skewed G2 corner fixes them to second order at both ends of each side, which
     leaves cubics no freedom: they may turn negative (fold) where a higher degree
@@ -312,17 +313,10 @@ class CornerPatch:
             x += [0.0] * (2 * (m + 1))
         return np.array(x)
 
-    def solve_rows(self, max_iter=30):
-        """Choose the reparametrization polynomials; raise CornerFailure if the corner
-        rows cannot be made to agree.
-
-        The rows must agree where two sides meet: a few nonlinear equations (the G2
-        rows are quadratic in a, b) in more unknowns than equations.  The first
-        Gauss-Newton step goes to the least-norm change from the linear reference
-        polynomials; the following ones correct by least-norm steps.
-        """
-        ref = self._initial()
-        x = ref.copy()
+    def _correct(self, x, ref=None, max_iter=30):
+        """(x, residual): Gauss-Newton on the corner blocks' mismatch from ``x`` by
+        least-norm steps; with ``ref`` the first step goes to the least-norm change
+        from ``ref`` instead."""
         r = self._mismatch(x)
         previous = np.inf
         for it in range(max_iter):
@@ -331,7 +325,7 @@ class CornerPatch:
                 break                                   # converged, or no longer improving
             previous = size
             J = self._mismatch(x, jacobian=True)[1]
-            if it == 0:
+            if it == 0 and ref is not None:
                 # least ||x + dx - ref|| subject to J dx = -r
                 target = ref - x
                 dx = target + np.linalg.lstsq(J, -r - J @ target, rcond=1e-9)[0]
@@ -339,11 +333,24 @@ class CornerPatch:
                 dx = np.linalg.lstsq(J, -r, rcond=1e-9)[0]
             x = x + dx
             r = self._mismatch(x)
+        return x, r
+
+    def solve_rows(self, max_iter=30, check_folds=True):
+        """Choose the reparametrization polynomials; raise CornerFailure if the corner
+        rows cannot be made to agree (or, with ``check_folds``, they fold).
+
+        The rows must agree where two sides meet: a few nonlinear equations (the G2
+        rows are quadratic in a, b) in more unknowns than equations.  The first
+        Gauss-Newton step goes to the least-norm change from the linear reference
+        polynomials; the following ones correct by least-norm steps.
+        """
+        ref = self._initial()
+        x, r = self._correct(ref.copy(), ref, max_iter)
         worst = float(np.abs(r).max()) * self.scale
         if worst > BLOCK_TOL:
             raise CornerFailure("the rows of the blends cannot be matched at the corner "
                                 "(%.2g mm)" % worst)
-        if self._folds(x):
+        if check_folds and self._folds(x):
             raise CornerFailure("the corner patch would fold back on itself")
         self.x = x
         self.mismatch = worst
@@ -351,9 +358,14 @@ class CornerPatch:
 
     # -- the net
     def build(self):
-        self.solve_rows()
+        descend = self.shaped and self.continuity == "G2"
+        self.solve_rows(check_folds=not descend)
         if self.shaped and self.continuity == "G1":
             self._shape_rows()
+        if descend:
+            self._descend_rows()
+            if self._folds(self.x):
+                raise CornerFailure("the corner patch would fold back on itself")
         self.poles = self._net(self.x)
         self.surface = self._part_surface()
         return self.surface
@@ -432,6 +444,47 @@ class CornerPatch:
         if worst > BLOCK_TOL or self._folds(x):
             return
         self.x, self.mismatch = x, worst
+
+    def _descend_rows(self, steps=8):
+        """(G2) Of the reparametrizations that make the corner blocks agree, go towards
+        the one whose relaxed patch has least energy (eq. 15).  The G2 rows are
+        quadratic in x, so the solutions are a curved family: each step minimises the
+        energy over the tangent directions x + N y (the relaxed net linearised in y, a
+        Gauss-Newton step), returns to the family by Gauss-Newton on the mismatch and
+        is kept when the energy went down.  Where the least-norm solution folds
+        (a skewed corner's, solve_rows) this unfolds it."""
+        tension, rigidity = self._densities()
+
+        def energy(net):
+            return patch_energy(self.bu, self.bv, tension, rigidity, net, net)
+        x = self.x
+        base = self._net(x)
+        level = energy(base)
+        for _ in range(steps):
+            J = self._mismatch(x, jacobian=True)[1]
+            _, sv, vt = np.linalg.svd(J)
+            N = vt[int((sv > 1e-9 * sv[0]).sum()):].T
+            if N.shape[1] == 0:
+                break
+            h = 1e-6 * max(1.0, float(np.abs(x).max()))
+            columns = [(self._net(x + h * N[:, k]) - base) / h for k in range(N.shape[1])]
+            H = np.array([[patch_energy(self.bu, self.bv, tension, rigidity, a, b)
+                           for b in columns] for a in columns])
+            g = np.array([patch_energy(self.bu, self.bv, tension, rigidity, a, base)
+                          for a in columns])
+            step = N @ np.linalg.lstsq(H, -g, rcond=1e-12)[0]
+            for t in (1.0, 0.5, 0.25, 0.125):
+                trial, r = self._correct(x + t * step)
+                worst = float(np.abs(r).max()) * self.scale
+                if worst > BLOCK_TOL:
+                    continue
+                net = self._net(trial)
+                if energy(net) < level * (1.0 - 1e-9):
+                    x, base, level, self.mismatch = trial, net, energy(net), worst
+                    break
+            else:
+                break
+        self.x = x
 
     def _folds(self, x):
         return any(bernstein.evaluate(p[0], np.linspace(0.02, 1.0, 50)).min() <= 0

@@ -48,8 +48,8 @@ from .vec3 import norm
 SQUARE_TOL = 1e-6
 # with eight poles across the fourth from one side is the fifth from the other: the
 # rows of both sides would hold it, and the end section would run flat to the
-# middle (at the corpus apexes the removed volume fell to 0.68-0.85 of Part
-# Fillet's, against 0.86-1.13 with ten)
+# middle (at the corpus apexes the removed volume fell to 0.66-1.03 of Part
+# Fillet's, against 0.83-1.11 with ten)
 FLAT_POLES_ACROSS = 10
 # contacts this close (mm) are one
 SAME_POINT = 1e-6
@@ -191,12 +191,16 @@ def plan_skewed_corners(shape, corners, chains, sources):
     cut, ball set) whose end sections meet skewed; RoundError naming the vertex
     where such a contact lies on a face that is not planar.
 
-    The corner patch collapses at one contact, c_A, where nothing is asked of the
-    blends; a corner skewed only there is built as before (a quarter cylinder's rim
-    corner).  Any other skewed corner collapses at its widest contact (there the
-    reparametrizations fold least) and is marked (``meeting.collapse``, the face
-    index, and ``meeting.skew``, the angles in degrees) for corner_faces.py; its
-    blends get flat ends at its other skewed contacts.
+    The corner patch collapses at one contact, c_A, where the rows ask nothing of
+    the blends; a corner skewed only where it would collapse anyway is built as
+    before (a quarter cylinder's rim corner).  Any other skewed corner collapses at
+    its widest contact (there the reparametrizations fold least) and is marked
+    (``meeting.collapse``, the face index, and ``meeting.skew``, the angles in
+    degrees) for corner_faces.py.  Its blends get flat ends at its skewed contacts:
+    at c_A too when another contact is skewed (an apex's corners), since blends
+    with cubic terms across there bend the patch sharply round its collapsed point
+    (largest curvature x r 43 instead of 20 on the hexagonal apex); a corner skewed
+    only at c_A (a wedge's, a parallelogram prism's) needs none.
     """
     out = {}
     for meeting in corners:
@@ -212,7 +216,7 @@ def plan_skewed_corners(shape, corners, chains, sources):
         meeting.collapse = max(planes or range(3), key=lambda k: wide[k])
         meeting.skew = angles
         for k in skewed:
-            if k == meeting.collapse:
+            if k == meeting.collapse and len(skewed) == 1:
                 continue
             if not _is_plane(meeting.faces[k]):
                 raise RoundError("the blends' end sections meet at %.1f degrees on %s, which is "
