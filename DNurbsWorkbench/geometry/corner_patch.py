@@ -38,7 +38,7 @@ import FreeCAD
 import Part
 
 from . import bernstein
-from .patch_energy import Basis1D, patch_energy, relax_grid
+from .patch_energy import Basis1D, apply_stiffness, patch_energy, relax_grid, relax_grids
 from .vec3 import norm, vec
 
 POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
@@ -372,6 +372,20 @@ class CornerPatch:
 
     def _net(self, x):
         """The relaxed net (nu, nv, 3) for the reparametrization unknowns ``x``."""
+        poles, fixed, planes = self._held(x)
+        self.fixed = fixed
+        return relax_grid(self.bu, self.bv, *self._densities(), poles, fixed, planes)
+
+    def _nets(self, xs):
+        """``_net`` of each of ``xs`` (the held poles are the same ones for every x):
+        one solve with a right-hand side per x."""
+        held = [self._held(x) for x in xs]
+        return relax_grids(self.bu, self.bv, *self._densities(), [h[0] for h in held],
+                           held[0][1], held[0][2])
+
+    def _held(self, x):
+        """(poles (nu, nv, 3) with the held ones set, held mask (nu, nv), flat-ring plane
+        constraints) for the reparametrization unknowns ``x``."""
         ab, ca, bc = self._rows(x)
         nu, nv = self.bu.count, self.bv.count
         r = len(ab)
@@ -401,8 +415,7 @@ class CornerPatch:
             for j in range(nv):
                 if not fixed[i, j]:
                     planes.append((i * nv + j, self.normal_a, float(self.normal_a.dot(self.c_a))))
-        self.fixed = fixed
-        return relax_grid(self.bu, self.bv, *self._densities(), poles, fixed, planes)
+        return poles, fixed, planes
 
     def _flat_rings(self):
         """Rings round the collapsed corner held in face A's plane: the first for G1
@@ -455,11 +468,12 @@ class CornerPatch:
         (a skewed corner's, solve_rows) this unfolds it."""
         tension, rigidity = self._densities()
 
-        def energy(net):
-            return patch_energy(self.bu, self.bv, tension, rigidity, net, net)
+        def stiff(net):
+            return apply_stiffness(self.bu, self.bv, tension, rigidity, net)
         x = self.x
         base = self._net(x)
-        level = energy(base)
+        pull = stiff(base)
+        level = float(np.sum(base * pull))
         for _ in range(steps):
             J = self._mismatch(x, jacobian=True)[1]
             _, sv, vt = np.linalg.svd(J)
@@ -467,11 +481,10 @@ class CornerPatch:
             if N.shape[1] == 0:
                 break
             h = 1e-6 * max(1.0, float(np.abs(x).max()))
-            columns = [(self._net(x + h * N[:, k]) - base) / h for k in range(N.shape[1])]
-            H = np.array([[patch_energy(self.bu, self.bv, tension, rigidity, a, b)
-                           for b in columns] for a in columns])
-            g = np.array([patch_energy(self.bu, self.bv, tension, rigidity, a, base)
-                          for a in columns])
+            columns = [(net - base) / h for net in self._nets([x + h * n for n in N.T])]
+            pulls = [stiff(c) for c in columns]
+            H = np.array([[float(np.sum(a * kb)) for kb in pulls] for a in columns])
+            g = np.array([float(np.sum(a * pull)) for a in columns])
             step = N @ np.linalg.lstsq(H, -g, rcond=1e-12)[0]
             for t in (1.0, 0.5, 0.25, 0.125):
                 trial, r = self._correct(x + t * step)
@@ -479,8 +492,10 @@ class CornerPatch:
                 if worst > BLOCK_TOL:
                     continue
                 net = self._net(trial)
-                if energy(net) < level * (1.0 - 1e-9):
-                    x, base, level, self.mismatch = trial, net, energy(net), worst
+                kn = stiff(net)
+                energy = float(np.sum(net * kn))
+                if energy < level * (1.0 - 1e-9):
+                    x, base, pull, level, self.mismatch = trial, net, kn, energy, worst
                     break
             else:
                 break

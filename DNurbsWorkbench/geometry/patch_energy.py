@@ -184,7 +184,14 @@ def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
     and the fixed poles' pull is sum c A X B^T: the full K (nu nv)^2 is never formed.
     Otherwise the dense ``relax`` does it.
     """
-    poles = np.asarray(poles, dtype=float)
+    return relax_grids(basis_u, basis_v, tension, rigidity, [poles], fixed, planes)[0]
+
+
+def relax_grids(basis_u, basis_v, tension, rigidity, nets, fixed, planes=()):
+    """``relax_grid`` for several nets with the same held poles and planes: one
+    solve with a right-hand side per net."""
+    nets = [np.asarray(poles, dtype=float) for poles in nets]
+    shape = nets[0].shape
     nu, nv = fixed.shape
     terms = _terms(basis_u, basis_v, tension, rigidity)
     if planes:
@@ -193,29 +200,47 @@ def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
         frame = np.linalg.svd(normal.reshape(1, 3))[2][[1, 2, 0]]
     else:
         frame = np.eye(3)
-    local = poles.reshape(-1, 3) @ frame.T
+    locals_ = [poles.reshape(-1, 3) @ frame.T for poles in nets]
     held = [fixed.ravel().copy() for _ in range(3)]
     for index, n, offset in planes:
         if np.linalg.norm(np.cross(normal, n)) > 1e-12 * np.linalg.norm(n):
             raise ValueError("relax: the plane constraints must share one normal")
-        local[index, 2] = offset / float(np.dot(n, frame[2]))
+        for local in locals_:
+            local[index, 2] = offset / float(np.dot(n, frame[2]))
         held[2][index] = True
     blocks = [_rectangle(~h.reshape(nu, nv)) for h in held]
     if any(b is None for b in blocks):
         K = sum(c * np.kron(A, B) for c, A, B in terms)
-        return relax(K, poles.reshape(-1, 3), fixed.ravel(), planes).reshape(poles.shape)
-    out = local.copy()
+        return [relax(K, poles.reshape(-1, 3), fixed.ravel(), planes).reshape(shape)
+                for poles in nets]
+    outs = [local.copy() for local in locals_]
     for c in range(3):
         rows, cols = blocks[c]
-        X = local[:, c].reshape(nu, nv).copy()
-        X[np.ix_(rows, cols)] = 0.0
-        pull = sum(k * (A @ X @ B.T) for k, A, B in terms)[np.ix_(rows, cols)].ravel()
+        pulls = []
+        for local in locals_:
+            X = local[:, c].reshape(nu, nv).copy()
+            X[np.ix_(rows, cols)] = 0.0
+            pulls.append(sum(k * (A @ X @ B.T) for k, A, B in terms)[np.ix_(rows, cols)].ravel())
         factor = _free_block_factor(basis_u, basis_v, tuple(tension), tuple(rigidity),
                                     tuple(rows), tuple(cols))
-        solution = sla.cho_solve(factor, -pull)
-        grid = out[:, c].reshape(nu, nv)
-        grid[np.ix_(rows, cols)] = solution.reshape(rows.size, cols.size)
-    return (out @ frame).reshape(poles.shape)
+        # the factor is finite by construction (a cached Cholesky factor); checking its
+        # millions of entries again on every solve cost as much as the solve
+        rhs = -pulls[0] if len(pulls) == 1 else -np.column_stack(pulls)
+        solution = sla.cho_solve(factor, rhs, check_finite=False).reshape(len(pulls[0]), -1)
+        for k, out in enumerate(outs):
+            grid = out[:, c].reshape(nu, nv)
+            grid[np.ix_(rows, cols)] = solution[:, k].reshape(rows.size, cols.size)
+    return [(out @ frame).reshape(shape) for out in outs]
+
+
+def apply_stiffness(basis_u, basis_v, tension, rigidity, net):
+    """K net (nu, nv, 3) by the Kronecker terms: patch_energy(a, b) is the sum of
+    a * apply_stiffness(b), and a few of these serve many energies."""
+    out = np.zeros_like(np.asarray(net, dtype=float))
+    for k, A, B in _terms(basis_u, basis_v, tuple(tension), tuple(rigidity)):
+        for c in range(3):
+            out[:, :, c] += k * (A @ net[:, :, c] @ B.T)
+    return out
 
 
 def patch_energy(basis_u, basis_v, tension, rigidity, a, b):
