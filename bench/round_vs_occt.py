@@ -7,9 +7,10 @@
 The corpus has two groups: ``edges`` (separate edges and tangent chains, issue 5)
 and ``vertex`` (edges meeting at vertices: corner patches, miters, mixed
 vertices, apexes of four or more faces, issue 6; for equal radii at a box corner
-OCCT builds an exact sphere patch, G1 only; D-NURBS rounds apexes in G1 only and
-refuses them in G2).  With CASE names only those are run, and their rows replace
-the stored ones in the results (the summaries are made again from all rows).
+OCCT builds an exact sphere patch, G1 only; D-NURBS rounds skewed corners and
+apexes in G2 on blends with flat ends, flat_ends.py).  With CASE names only those
+are run, and their rows replace the stored ones in the results (the summaries are
+made again from all rows).
 
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash), timed
 inside it around the rounding call only (best of N repeats, after a warm-up on

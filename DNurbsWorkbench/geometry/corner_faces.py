@@ -120,7 +120,7 @@ def build_corner(meeting, blends, continuity, tension):
         if skew is not None:
             raise RoundError("the corner cannot be filled in G2 (%s with reparametrizations of "
                              "degree up to %d; its end sections meet at %.1f, %.1f and %.1f "
-                             "degrees; G1 continuity works)"
+                             "degrees)"
                              % ((failure, degrees[-1]) + tuple(skew)), meeting.name) from None
         raise RoundError("the corner cannot be filled (%s)" % failure, meeting.name) from None
     face = Part.Face(surface)

@@ -22,7 +22,7 @@ asked of the blends.  Where it is skewed, psi_i mixes X and Y, and
   term with the change of its cubic term along the edge.
 
 Only the end sections are held so; along the rest of the edge the blend stays
-the G2 blend it was (its free rows, the fourth and fifth of eight across,
+the G2 blend it was (its free rows, those the relaxation leaves to the energy,
 carry the change).  On a plane the rows are linear in the net: with d the
 height n . (B - P) in the blend's parameters (s, v), G2 gives d = (v - v_c)^3 m
 near the contact v_c, and the rows are

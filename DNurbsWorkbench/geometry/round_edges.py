@@ -13,8 +13,9 @@ Where selected edges meet at a vertex (vertex_plan.py): three of one kind get a
 corner patch (corner_patch.py); four or more of one kind, all the vertex's
 edges, get several corner patches joined by blends (apex_plan.py); mixed kinds
 are rounded in two passes (stages.py); anything else is refused naming the vertex.
-In G2 a corner whose blends' end sections meet skewed gets blends flat to fourth
-order at those sections' contacts (flat_ends.py).
+In G2 a corner whose blends' end sections meet skewed gets blends with "flat
+ends": at those sections' contacts their cubic terms across are the face's
+(flat_ends.py).
 """
 
 from dataclasses import dataclass, field
@@ -217,11 +218,11 @@ class _Plan:
         for meeting in self.meetings:
             setup_corner(meeting, chains, st.radius)
         if st.continuity == "G2":
-            # skewed corners: their blends' end sections are held flat to fourth order
-            # where the corner patch needs it (flat_ends.py)
+            # a skewed corner patch exists only if its blends' end sections agree with
+            # the faces to higher order at its contacts (flat_ends.py)
             corners = [m for m in self.meetings if m.kind == "corner"]
-            for index, flats in plan_skewed_corners(solid_in, corners, chains,
-                                               [b.source for b in blends]).items():
+            sources = [b.source for b in blends]
+            for index, flats in plan_skewed_corners(solid_in, corners, chains, sources).items():
                 blends[index].flats = flats
                 blends[index].vb = flat_section_basis(st.poles_across)
         for chain in chains:
