@@ -30,18 +30,19 @@ near the contact v_c, and the rows are
     d_vvv = 0,     2 sigma_s d_svvv + sigma_v d_vvvv = 0,
 
 with t_other = sigma_s B_s + sigma_v B_v the other blend's section tangent.  On a
-curved face the rows involve the face's own third and fourth order terms; that
-is not built (such a corner is refused in G2, naming the vertex and the face).
+curved face d is the height of B above the face along n (``_height_series``):
+the rows then hold the face's own third and fourth order terms, and they are
+still affine in the net.
 """
 
 from dataclasses import dataclass, field
+from math import factorial
 
 import numpy as np
+import FreeCAD
 import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
-from .errors import RoundError
-from .topology import element_index
 from .vec3 import norm
 
 # degrees: corners squarer than this need nothing (a box's are square to round-off)
@@ -60,7 +61,8 @@ class FlatEnd:
     """An end section (chain parameter s) of a blend that skewed corners continue.
 
     sides : {v (0.0 or 1.0): (unit face normal (3,), [the other blends' section
-    tangents at that contact (3,)])}, only for the skewed contacts.
+    tangents at that contact (3,)], the face's Part surface (None for a plane), the
+    contact's parameters on it)}, only for the skewed contacts.
     """
     s: float
     sides: dict = field(default_factory=dict)
@@ -95,22 +97,109 @@ def _independent(directions, B_s, B_v):
     return out
 
 
-def _row_weights(v, directions, along, across, net):
-    """[(count, nv) weights w with sum w_ij (n . P_ij) = 0]: the rows at one contact."""
-    rows = [np.outer(along[0], across[v][3])]                        # d_vvv
+def _row_mixes(v, directions, along, across, net):
+    """[(3,) how much of d_vvv, d_svvv, d_vvvv each row at one contact holds]."""
+    rows = [np.array([1.0, 0.0, 0.0])]                               # d_vvv
     B_s = along[1] @ net[:, 0 if v == 0.0 else -1]
     B_v = np.einsum("i,j,ijc->c", along[0], across[v][1], net)
     sigmas = _independent(directions, B_s, B_v)
     if len(sigmas) == 1:
         (s_s, s_v), = sigmas
-        rows.append(2.0 * s_s * np.outer(along[1], across[v][3])
-                    + s_v * np.outer(along[0], across[v][4]))
+        rows.append(np.array([0.0, 2.0 * s_s, s_v]))
     else:
         # two corners share the contact (an apex's crossing of no length): both
         # mixed rows together are the whole fourth-order contact
-        rows.append(np.outer(along[1], across[v][3]))
-        rows.append(np.outer(along[0], across[v][4]))
+        rows += [np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])]
     return rows
+
+
+# Truncated Taylor series in (s, v) to order JET, as (len(_TERMS),) coefficient arrays
+JET = 4
+_TERMS = [(i, j) for i in range(JET + 1) for j in range(JET + 1 - i)]
+_INDEX = {ij: k for k, ij in enumerate(_TERMS)}
+_PRODUCT = np.array([(a, b, _INDEX[(ia + ib, ja + jb)])
+                     for a, (ia, ja) in enumerate(_TERMS) for b, (ib, jb) in enumerate(_TERMS)
+                     if ia + ib + ja + jb <= JET])
+
+
+def _mul(a, b):
+    out = np.zeros(len(_TERMS))
+    np.add.at(out, _PRODUCT[:, 2], a[_PRODUCT[:, 0]] * b[_PRODUCT[:, 1]])
+    return out
+
+
+def _face_series(dp, dq, coefficients):
+    """(len(_TERMS), 3): F(p0 + dp, q0 + dq) from F's Taylor ``coefficients``
+    {(a, b): (3,)} at (p0, q0)."""
+    one = np.zeros(len(_TERMS))
+    one[0] = 1.0
+    p_powers, q_powers = [one], [one]
+    for _ in range(JET):
+        p_powers.append(_mul(p_powers[-1], dp))
+        q_powers.append(_mul(q_powers[-1], dq))
+    return sum(np.outer(_mul(p_powers[a], q_powers[b]), c) for (a, b), c in coefficients.items())
+
+
+def _height_series(surface, uv, normal, jet):
+    """(len(_TERMS),): the height n . (B - F) of the blend above the face, F the face's
+    point whose tangential offset from B is zero, as a series in the blend's (s, v)
+    about the contact; ``jet`` (len(_TERMS), 3) is B's series.  The height is zero on
+    the face and has gradient n there: it defines the face as well as the distance
+    does (the rows only ask which derivatives vanish), and unlike the distance it is
+    found by a Newton iteration on series: each pass gains one order."""
+    n = np.asarray(normal, dtype=float)
+    tangents = np.linalg.svd(n.reshape(1, 3))[2][1:]                # (2, 3)
+    p0, q0 = uv
+    coefficients = {}
+    for a in range(JET + 1):
+        for b in range(JET + 1 - a):
+            d = surface.value(p0, q0) if a == b == 0 else surface.getDN(p0, q0, a, b)
+            coefficients[(a, b)] = np.array(tuple(d)) / (factorial(a) * factorial(b))
+    step = np.linalg.inv(tangents @ np.column_stack((coefficients[(1, 0)], coefficients[(0, 1)])))
+    dp, dq = np.zeros(len(_TERMS)), np.zeros(len(_TERMS))
+    for _ in range(JET + 1):
+        miss = (_face_series(dp, dq, coefficients) - jet) @ tangents.T   # (terms, 2)
+        change = miss @ step.T
+        dp, dq = dp - change[:, 0], dq - change[:, 1]
+    return (jet - _face_series(dp, dq, coefficients)) @ n
+
+
+# the series terms the rows hold: (order along s, order across v)
+_HELD = ((0, 3), (1, 3), (0, 4))
+
+
+def _curved_rows(side, rows, along, across, v, net):
+    """[(C (count, nv, 3), constant)] with sum C_ij . P_ij + constant the rows ``rows``
+    (each (3,): how much of d_vvv, d_svvv, d_vvvv) on a curved face.  The height's
+    derivatives are affine in the blend's B_vvv, B_svvv, B_vvvv (their products would
+    be of order six): their coefficients by unit changes, the constant from the net."""
+    normal, _, surface, uv = side
+    weights = {(a, b): np.outer(along[a], across[v][b]) for a, b in _TERMS}
+    jet = np.array([np.einsum("ij,ijc->c", weights[ij], net) / (factorial(ij[0]) *
+                                                               factorial(ij[1]))
+                    for ij in _TERMS])
+
+    def held_derivatives(series):
+        return np.array([series[_INDEX[ij]] * factorial(ij[0]) * factorial(ij[1])
+                         for ij in _HELD])
+    base = held_derivatives(_height_series(surface, uv, normal, jet))
+    linear = np.zeros((3, 3, 3))                            # quantity, term, coordinate
+    for m, ij in enumerate(_HELD):
+        for c in range(3):
+            changed = jet.copy()
+            changed[_INDEX[ij], c] += 1.0 / (factorial(ij[0]) * factorial(ij[1]))
+            linear[:, m, c] = held_derivatives(_height_series(surface, uv, normal, changed)) - base
+    derivatives = np.array([jet[_INDEX[ij]] * factorial(ij[0]) * factorial(ij[1])
+                            for ij in _HELD])               # (term, 3) of the net as it is
+    constant = base - np.einsum("kmc,mc->k", linear, derivatives)
+    out = []
+    for mix in rows:
+        C = np.zeros(net.shape)
+        for k in range(3):
+            for m, ij in enumerate(_HELD):
+                C += mix[k] * weights[ij][:, :, None] * linear[k, m][None, None, :]
+        out.append((C, float(np.dot(mix, constant))))
+    return out
 
 
 def flat_rows(flats, joined, v_knots, v_degree, net, held):
@@ -122,24 +211,31 @@ def flat_rows(flats, joined, v_knots, v_degree, net, held):
         raise ValueError("flat ends on a closed blend")
     held = sorted(set(held))
     free = [j for j in range(nv) if j not in held]
-    across = {v: _basis_derivatives(v_knots, v_degree, v, (0, 1, 3, 4)) for v in (0.0, 1.0)}
+    orders = tuple(range(JET + 1))
+    across = {v: _basis_derivatives(v_knots, v_degree, v, orders) for v in (0.0, 1.0)}
     row, col, val, rhs = [], [], [], []
     for flat in flats:
-        along = _basis_derivatives(joined["knots"], joined["degree"], flat.s, (0, 1))
-        for v, (normal, directions) in sorted(flat.sides.items()):
-            n = np.asarray(normal, dtype=float)
-            heights = net @ n                                        # (count, nv)
-            for weights in _row_weights(v, directions, along, across, net):
-                size = np.sqrt((weights[:, free] ** 2).sum())
+        along = _basis_derivatives(joined["knots"], joined["degree"], flat.s, orders)
+        for v, side in sorted(flat.sides.items()):
+            n = np.asarray(side[0], dtype=float)
+            mixes = _row_mixes(v, side[1], along, across, net)
+            if side[2] is None:
+                # a plane: the height n . (B - P) is linear in the net
+                planar = [np.outer(along[a], across[v][b]) for a, b in _HELD]
+                rows = [(sum(m * w for m, w in zip(mix, planar))[:, :, None] * n, 0.0)
+                        for mix in mixes]
+            else:
+                rows = _curved_rows(side, mixes, along, across, v, net)
+            for C, constant in rows:
+                size = np.sqrt((C[:, free] ** 2).sum())
                 if size == 0.0:
                     raise ValueError("a flat end outside the blend's free rows")
                 r = len(rhs)
-                for i, j in zip(*np.nonzero(weights[:, free])):
-                    for c in range(3):
-                        row.append(r)
-                        col.append(4 * (i * nv + free[j]) + c)
-                        val.append(weights[i, free[j]] * n[c] / size)
-                rhs.append(float((weights[:, held] * heights[:, held]).sum()) / size)
+                for i, j, c in zip(*np.nonzero(C[:, free])):
+                    row.append(r)
+                    col.append(4 * (i * nv + free[j]) + c)
+                    val.append(C[i, free[j], c] / size)
+                rhs.append((float((C[:, held] * net[:, held]).sum()) + constant) / size)
     return (sp.coo_matrix((val, (row, col)), shape=(len(rhs), 4 * count * nv)),
             np.array(rhs, dtype=float))
 
@@ -152,10 +248,6 @@ def flat_section_basis(poles_across):
     return section_basis(max(poles_across, FLAT_POLES_ACROSS))
 
 
-def _face_name(shape, face):
-    return "Face%d" % (element_index(shape, face, "Faces") + 1)
-
-
 def _is_plane(face):
     return type(face.Surface).__name__ == "Plane"
 
@@ -165,8 +257,8 @@ def _end_link_index(chain, which):
 
 
 def _contacts(meeting, chains, sources):
-    """[(face index, [(chain index, s, v, normal, section tangent)])]: the end sections
-    leaving each of the corner ball's contacts."""
+    """[(face index, [(chain index, s, v, normal, section tangent, face parameters)])]:
+    the end sections leaving each of the corner ball's contacts."""
     out = []
     for k, point in enumerate(meeting.ball.points):
         leaving = []
@@ -174,9 +266,10 @@ def _contacts(meeting, chains, sources):
             chain = chains[e.index]
             s = float(chain.ends[e.which].s_cut)
             ends = sources[e.index].section(s, _end_link_index(chain, e.which))
-            for v, p, n, d in ((0.0, ends.p1, ends.n1, ends.d1), (1.0, ends.p2, ends.n2, ends.d2)):
+            for v, p, n, d, uv in ((0.0, ends.p1, ends.n1, ends.d1, ends.uv1),
+                                   (1.0, ends.p2, ends.n2, ends.d2, ends.uv2)):
                 if norm(np.asarray(p) - np.asarray(point)) < SAME_POINT:
-                    leaving.append((e.index, s, v, np.asarray(n), np.asarray(d)))
+                    leaving.append((e.index, s, v, np.asarray(n), np.asarray(d), uv))
         out.append((k, leaving))
     return out
 
@@ -186,10 +279,9 @@ def _angle(a, b, signed=False):
     return float(np.degrees(np.arccos(np.clip(cos if signed else abs(cos), -1.0, 1.0))))
 
 
-def plan_skewed_corners(shape, corners, chains, sources):
+def plan_skewed_corners(corners, chains, sources):
     """{chain index: [FlatEnd]} for the G2 ``corners`` (meetings of kind "corner",
-    cut, ball set) whose end sections meet skewed; RoundError naming the vertex
-    where such a contact lies on a face that is not planar.
+    cut, ball set) whose end sections meet skewed.
 
     The corner patch collapses at one contact, c_A, where the rows ask nothing of
     the blends; a corner skewed only where it would collapse anyway is built as
@@ -218,20 +310,18 @@ def plan_skewed_corners(shape, corners, chains, sources):
         for k in skewed:
             if k == meeting.collapse and len(skewed) == 1:
                 continue
-            if not _is_plane(meeting.faces[k]):
-                raise RoundError("the blends' end sections meet at %.1f degrees on %s, which is "
-                                 "not planar; a curvature-continuous corner patch there needs "
-                                 "the blends' cubic terms across to be the face's, which is "
-                                 "built on planes only"
-                                 % (angles[k], _face_name(shape, meeting.faces[k])), meeting.name)
+            face = meeting.faces[k]
+            surface = None if _is_plane(face) else face.Surface
             leaving = contacts[k][1]
             for mine, other in ((leaving[0], leaving[1]), (leaving[1], leaving[0])):
-                index, s, v, normal, _ = mine
+                index, s, v, normal, _, uv = mine
+                if surface is not None and uv is None:
+                    uv = surface.parameter(FreeCAD.Vector(*meeting.ball.points[k]))
                 flats = out.setdefault(index, [])
                 # a crossing of no length ends at the same section for both its corners
                 flat = next((f for f in flats if abs(f.s - s) <= 1e-9 * max(1.0, abs(s))), None)
                 if flat is None:
                     flat = FlatEnd(s)
                     flats.append(flat)
-                flat.sides.setdefault(v, (normal, []))[1].append(other[4])
+                flat.sides.setdefault(v, (normal, [], surface, uv))[1].append(other[4])
     return out

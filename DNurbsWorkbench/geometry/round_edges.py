@@ -222,7 +222,7 @@ class _Plan:
             # the faces to higher order at its contacts (flat_ends.py)
             corners = [m for m in self.meetings if m.kind == "corner"]
             sources = [b.source for b in blends]
-            for index, flats in plan_skewed_corners(solid_in, corners, chains, sources).items():
+            for index, flats in plan_skewed_corners(corners, chains, sources).items():
                 blends[index].flats = flats
                 blends[index].vb = flat_section_basis(st.poles_across)
         for chain in chains:

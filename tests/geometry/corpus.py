@@ -341,6 +341,30 @@ def skewed_corner_cases():
     ]
 
 
+def tilted_top(solid, degrees, axis=V(1, 0, 0), height=20.0):
+    """``solid`` cut by a plane through (0, 0, height) tilted by ``degrees`` about ``axis``."""
+    cutter = Part.makeBox(100, 100, 50, V(-50, -50, height))
+    cutter.rotate(V(0, 0, height), axis, degrees)
+    return solid.cut(cutter).removeSplitter()
+
+
+def skewed_curved_cases():
+    """Skewed trihedral corners whose skewed contact lies on a curved face: the flat ends'
+    rows follow the face's own third and fourth order terms there.  G2 only (the G1
+    corner patch's twist rows disagree there, tests/geometry/test_round_errors.py)."""
+    cylinder = tilted_top(Part.makeCylinder(20, 30, V(0, 0, 0), V(0, 0, 1), 90), 15)
+    cone = tilted_top(Part.makeCone(20, 12, 30, V(0, 0, 0), V(0, 0, 1), 90), 15)
+    rim = [v.Point for v in cone.Vertexes
+           if abs(v.Point.y) < 1e-9 and v.Point.z > 19.9 and v.Point.x > 1][0]
+    return [
+        Case("tilted_cylinder_corner", cylinder, at_vertex(cylinder, V(20, 0, 20)), 2.0,
+             "a quarter cylinder under a top tilted by 15 degrees: its rim corner's end "
+             "sections meet at 75.1 degrees on the cylinder"),
+        Case("tilted_cone_corner", cone, at_vertex(cone, rim), 1.5,
+             "the same on a quarter cone"),
+    ]
+
+
 def pyramid(base, top):
     """The pyramid over the polygon ``base`` ((x, y) pairs at z = 0) with apex ``top``."""
     wire = Part.makePolygon([V(x, y, 0) for x, y in base] + [V(*base[0], 0)])

@@ -70,20 +70,15 @@ class TestRefusals(unittest.TestCase):
             self.assertIn(name, str(err))
         self.assertIn("select %s too" % wall, str(err))
 
-    def test_skewed_corner_on_a_curved_face_refused_in_g2(self):
-        # a quarter cylinder under a tilted top: at its rim corner the end sections meet
-        # at 75.1 degrees on the cylinder, where the blends' flat ends (built on planes)
-        # would need the cylinder's own cubic and quartic terms
-        quarter = Part.makeCylinder(20, 30, V(0, 0, 0), V(0, 0, 1), 90)
-        cutter = Part.makeBox(100, 100, 50, V(-50, -50, 20))
-        cutter.rotate(V(0, 0, 20), V(1, 0, 0), 15)
-        solid = quarter.cut(cutter).removeSplitter()
-        names = corpus.at_vertex(solid, V(20, 0, 20))
-        err = self.assertRefused("not planar", solid, names, 2.0)
+    def test_skewed_corner_on_a_curved_face_refused_in_g1(self):
+        # a quarter cylinder under a tilted top: the end sections meet at 75.1 degrees
+        # on the cylinder, where the G1 blends' curvatures across disagree with the
+        # face's and the corner blocks' twist rows cannot agree; G2 rounds it
+        # (test_vertex_blends.SkewedCurvedCorners)
+        case = corpus.skewed_curved_cases()[0]
+        err = self.assertRefused("cannot be matched at the corner", case.shape, case.edges,
+                                 case.radius, "G1")
         self.assertTrue(err.element.startswith("Vertex"))
-        self.assertIn("75.1 degrees", str(err))
-        cylinder = [i for i, f in enumerate(solid.Faces) if hasattr(f.Surface, "Radius")][0]
-        self.assertIn("on Face%d" % (cylinder + 1), str(err))
 
     def test_skewed_corner_closed_form_refused_in_g2(self):
         # the flat ends are rows of the relaxation: the closed-form sections have none

@@ -54,6 +54,12 @@ class SkewedCorners(unittest.TestCase):
                     self.assertEqual(b.vb.count, 10 if b.flats else 8)
 
 
+class SkewedCurvedCorners(CorpusChecks, unittest.TestCase):
+    """Skewed corners whose skewed contact lies on a cylinder or a cone (G2 only)."""
+    continuity = "G2"
+    case_source = staticmethod(corpus.skewed_curved_cases)
+
+
 def _blends(case):
     """The ChainBlends round_edges built for ``case`` (G2)."""
     module = importlib.import_module("DNurbsWorkbench.geometry.round_edges")
