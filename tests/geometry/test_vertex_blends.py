@@ -97,21 +97,29 @@ class ApexBlends(CorpusChecks, unittest.TestCase):
                 new = corpus.new_faces(case.shape, self.result(case))
                 self.assertEqual(len(new), expected[case.name])
 
-
-class ApexBlendsG1(ApexBlends):
-    continuity = "G1"
+    # G2 (degree 11: cubic reparametrizations): largest curvature x r 3.4-19.6, against
+    # 3.0 on a cube corner's G2 patch; collapsed at a narrower contact they reached
+    # 11-360, with the blends' cubic terms left at the collapsed contact 43
+    corner_degree = 11
+    roundness = 25.0
 
     def test_corner_patches_stay_round(self):
         # the skewed corners' patches bend no more sharply than a few times the ball
-        # (a cube corner's G1 patch: 2.4 / r; collapsed at a narrow corner, or with
-        # the blends' own G1 curvatures, they reached 19-200 / r)
         for case in self.cases:
             with self.subTest(case=case.name):
                 new = corpus.new_faces(case.shape, self.result(case))
-                corners = [f for f in new if f.Surface.UDegree == 7]
+                corners = [f for f in new if f.Surface.UDegree == self.corner_degree]
                 self.assertTrue(corners)
                 for face in corners:
-                    self.assertLess(_largest_curvature(face) * case.radius, 10.0)
+                    self.assertLess(_largest_curvature(face) * case.radius, self.roundness)
+
+
+class ApexBlendsG1(ApexBlends):
+    # a cube corner's G1 patch: 2.4 / r; collapsed at a narrow corner, or with the
+    # blends' own G1 curvatures, they reached 19-200 / r
+    continuity = "G1"
+    corner_degree = 7
+    roundness = 10.0
 
     def test_every_edge_near_the_rolling_ball(self):
         # rounding every edge of a convex solid by a rolling ball leaves the union of
