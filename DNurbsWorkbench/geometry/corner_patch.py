@@ -195,9 +195,10 @@ class CornerPatch:
     energy: (G1) where the sides' blends have third rows too (an apex's corners),
     (G2) at skewed corners, where the least-norm one may fold.
     poly_degree : degree of the reparametrization polynomials (default POLY_DEGREE).
-    A skewed G2 corner fixes them to second order at both ends of each side, which
-    leaves cubics no freedom: they may turn negative (fold) where a higher degree
-    would not (corner_faces.py tries higher ones there).
+    At a skewed G2 corner the least-norm cubics turned negative (folded) where
+    quartics or quintics did not (a pentagonal apex, every edge of a square
+    pyramid); the energy descent avoids that with cubics on every corpus corner,
+    and corner_faces.py keeps the higher degrees as its fallback.
     """
 
     def __init__(self, ab, ca, bc, continuity, corner_normal, plane=None, tension=0.0,
