@@ -110,10 +110,11 @@ def worker(case_name, method, repeat):
 
 def all_cases():
     """Both groups of the corpus; each case gets ``group`` ("edges" or "vertex")."""
-    from tests.geometry.corpus import apex_cases, cases, skewed_curved_cases, vertex_cases
+    from tests.geometry.corpus import (apex_cases, cases, skew_solid_cases, skewed_curved_cases,
+                                       vertex_cases)
     out = []
     for group, source in (("edges", cases), ("vertex", lambda: vertex_cases() + apex_cases() +
-                                             skewed_curved_cases())):
+                                             skewed_curved_cases() + skew_solid_cases())):
         for case in source():
             case.group = group
             out.append(case)

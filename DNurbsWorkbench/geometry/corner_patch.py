@@ -218,6 +218,7 @@ class CornerPatch:
         self.m = m
         self.npoly = 2 if continuity == "G1" else 4
         self.scale = max(norm(ab.end - self.c_a), norm(ca.end - self.c_a), 1e-9)
+        self.anchors = None             # unknowns held at the reference (_conditions)
 
     # -- the reparametrization polynomials
     def _unpack(self, x):
@@ -314,18 +315,46 @@ class CornerPatch:
             x += [0.0] * (2 * (m + 1))
         return np.array(x)
 
+    def _conditions(self, x, jacobian=False):
+        """The corner blocks' mismatch (``_mismatch``) and, with ``anchors``, those
+        unknowns' differences from their reference values."""
+        if self.anchors is None:
+            return self._mismatch(x, jacobian)
+        index, values = self.anchors
+        extra = x[index] - values
+        if not jacobian:
+            return np.concatenate((self._mismatch(x), extra))
+        r, J = self._mismatch(x, jacobian=True)
+        E = np.zeros((len(index), x.size))
+        E[np.arange(len(index)), index] = 1.0
+        return np.concatenate((r, extra)), np.vstack((J, E))
+
+    def _anchor_collapsed_corner(self):
+        """(G2 skewed corners) Hold a'(0) of the sides AB and CA, the speed at which
+        the patch leaves them at the collapsed corner, at the reference's (the linear
+        ramp).  Left free, the energy descent drove it nearly to zero while b'(0)
+        stayed: the patch's isolines then left the sides almost along them, and
+        near c_A its curvature across a side, computed in that parametrization, was
+        off by up to 5e-2 / r (roundoff over a near-degenerate Jacobian; 1.6e-3 / r
+        at the checker's last sample on a skew octahedron).  Holding b'(0) too bent
+        the patches more (largest curvature x r 23 instead of 18 on the hexagonal
+        apex)."""
+        layout = self._layout()
+        index = np.array([layout[side][0, 1] for side in (0, 1)])
+        self.anchors = (index, self._initial()[index])
+
     def _correct(self, x, ref=None, max_iter=30):
-        """(x, residual): Gauss-Newton on the corner blocks' mismatch from ``x`` by
-        least-norm steps; with ``ref`` the first step goes to the least-norm change
-        from ``ref`` instead."""
-        r = self._mismatch(x)
+        """(x, residual): Gauss-Newton on the corner blocks' mismatch (and the anchors,
+        ``_conditions``) from ``x`` by least-norm steps; with ``ref`` the first step
+        goes to the least-norm change from ``ref`` instead."""
+        r = self._conditions(x)
         previous = np.inf
         for it in range(max_iter):
             size = np.abs(r).max() * self.scale
             if size <= 1e-4 * BLOCK_TOL or size > 0.5 * previous:
                 break                                   # converged, or no longer improving
             previous = size
-            J = self._mismatch(x, jacobian=True)[1]
+            J = self._conditions(x, jacobian=True)[1]
             if it == 0 and ref is not None:
                 # least ||x + dx - ref|| subject to J dx = -r
                 target = ref - x
@@ -333,7 +362,7 @@ class CornerPatch:
             else:
                 dx = np.linalg.lstsq(J, -r, rcond=1e-9)[0]
             x = x + dx
-            r = self._mismatch(x)
+            r = self._conditions(x)
         return x, r
 
     def solve_rows(self, max_iter=30, check_folds=True):
@@ -348,6 +377,8 @@ class CornerPatch:
         ref = self._initial()
         x, r = self._correct(ref.copy(), ref, max_iter)
         worst = float(np.abs(r).max()) * self.scale
+        if self.anchors is not None:
+            worst = float(np.abs(self._mismatch(x)).max()) * self.scale
         if worst > BLOCK_TOL:
             raise CornerFailure("the rows of the blends cannot be matched at the corner "
                                 "(%.2g mm)" % worst)
@@ -360,6 +391,8 @@ class CornerPatch:
     # -- the net
     def build(self):
         descend = self.shaped and self.continuity == "G2"
+        if descend:
+            self._anchor_collapsed_corner()
         self.solve_rows(check_folds=not descend)
         if self.shaped and self.continuity == "G1":
             self._shape_rows()
@@ -476,7 +509,7 @@ class CornerPatch:
         pull = stiff(base)
         level = float(np.sum(base * pull))
         for _ in range(steps):
-            J = self._mismatch(x, jacobian=True)[1]
+            J = self._conditions(x, jacobian=True)[1]
             _, sv, vt = np.linalg.svd(J)
             N = vt[int((sv > 1e-9 * sv[0]).sum()):].T
             if N.shape[1] == 0:
@@ -489,7 +522,9 @@ class CornerPatch:
             step = N @ np.linalg.lstsq(H, -g, rcond=1e-12)[0]
             for t in (1.0, 0.5, 0.25, 0.125):
                 trial, r = self._correct(x + t * step)
-                worst = float(np.abs(r).max()) * self.scale
+                if np.abs(r).max() * self.scale > BLOCK_TOL:
+                    continue
+                worst = float(np.abs(self._mismatch(trial)).max()) * self.scale
                 if worst > BLOCK_TOL:
                     continue
                 net = self._net(trial)

@@ -420,6 +420,25 @@ def apex_cases():
     return out
 
 
+def skew_solid_cases():
+    """Every edge of a solid with no square corner anywhere (G2: 12 corner patches on
+    blends with flat ends; their patches bend up to 160 / r, G1's up to 97 / r)."""
+    octahedron = skew_octahedron()
+    return [Case("skew_octahedron_all_edges", octahedron, every_edge(octahedron), 0.6,
+                 "every edge of a skew octahedron: six apexes of four faces")]
+
+
+def skew_octahedron():
+    """A convex solid of eight triangles on six scattered points (every vertex an apex
+    of four faces, no two edges square)."""
+    points = [V(-8.019, -13.244, -2.484), V(4.204, 11.36, 1.097), V(-5.526, -7.848, 7.487),
+              V(16.348, 2.728, -12.333), V(-9.583, 16.0, 2.029), V(-17.321, -0.837, -11.632)]
+    triangles = [(0, 2, 5), (0, 3, 2), (0, 5, 3), (1, 2, 3), (1, 3, 4), (1, 4, 2), (2, 4, 5),
+                 (3, 5, 4)]
+    return Part.Solid(Part.Shell([Part.Face(Part.makePolygon(
+        [points[i] for i in t] + [points[t[0]]])) for t in triangles])).removeSplitter()
+
+
 def every_edge(shape):
     """Names of every edge between two faces (not the seams of closed faces)."""
     def between_two(e):

@@ -60,6 +60,14 @@ class SkewedCurvedCorners(CorpusChecks, unittest.TestCase):
     case_source = staticmethod(corpus.skewed_curved_cases)
 
 
+class SkewSolids(CorpusChecks, unittest.TestCase):
+    """Every edge of a skew octahedron in G2: with the patches' speed off the sides at
+    their collapsed corners left free, the curvature across one seam near it reached
+    r dk 1.6e-3 at the checker's 64 samples (CornerPatch._anchor_collapsed_corner)."""
+    continuity = "G2"
+    case_source = staticmethod(corpus.skew_solid_cases)
+
+
 def _blends(case):
     """The ChainBlends round_edges built for ``case`` (G2)."""
     module = importlib.import_module("DNurbsWorkbench.geometry.round_edges")
