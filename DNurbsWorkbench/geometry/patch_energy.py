@@ -170,9 +170,18 @@ def _free_block_factor(basis_u, basis_v, tension, rigidity, rows, cols):
     share it between patches; it is most of a corner patch's cost.
     """
     rows, cols = np.array(rows), np.array(cols)
-    Kff = sum(k * np.kron(A[np.ix_(rows, rows)], B[np.ix_(cols, cols)])
-              for k, A, B in _terms(basis_u, basis_v, tension, rigidity))
-    return sla.cho_factor(Kff)
+    # the Kronecker products written straight into the (i, j, i', j') layout of the
+    # sum, one scratch array for all terms: the same numbers as summing np.kron's,
+    # without its copies (a 48 x 48 skewed corner's block has 2300^2 entries)
+    ni, nj = rows.size, cols.size
+    Kff = np.zeros((ni, nj, ni, nj))
+    term = np.empty_like(Kff)
+    for k, A, B in _terms(basis_u, basis_v, tension, rigidity):
+        np.multiply(A[np.ix_(rows, rows)][:, None, :, None], B[np.ix_(cols, cols)][None, :, None, :],
+                    out=term)
+        term *= k
+        Kff += term
+    return sla.cho_factor(Kff.reshape(ni * nj, ni * nj), overwrite_a=True, check_finite=False)
 
 
 def relax_grid(basis_u, basis_v, tension, rigidity, poles, fixed, planes=()):
