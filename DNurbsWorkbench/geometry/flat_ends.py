@@ -291,8 +291,9 @@ def plan_skewed_corners(corners, chains, sources):
     degrees) for corner_faces.py.  Its blends get flat ends at its skewed contacts:
     at c_A too when another contact is skewed (an apex's corners), since blends
     with cubic terms across there bend the patch sharply round its collapsed point
-    (largest curvature x r 43 instead of 20 on the hexagonal apex); a corner skewed
-    only at c_A (a wedge's, a parallelogram prism's) needs none.
+    (largest curvature x r 43 instead of 20 on the hexagonal apex, measured before
+    corner_patch held the patch's speed off its sides there); a corner skewed only
+    at c_A (a wedge's, a parallelogram prism's) needs none.
     """
     out = {}
     for meeting in corners:
