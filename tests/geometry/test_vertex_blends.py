@@ -105,7 +105,7 @@ class ApexBlends(CorpusChecks, unittest.TestCase):
                 new = corpus.new_faces(case.shape, self.result(case))
                 self.assertEqual(len(new), expected[case.name])
 
-    # G2 (degree 11: cubic reparametrizations): largest curvature x r 3.4-19.6, against
+    # G2 (degree 11: cubic reparametrizations): largest curvature x r 4.4-18.4, against
     # 3.0 on a cube corner's G2 patch; collapsed at a narrower contact they reached
     # 11-360, with the blends' cubic terms left at the collapsed contact 43
     corner_degree = 11
