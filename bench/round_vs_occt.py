@@ -7,9 +7,10 @@
 The corpus has two groups: ``edges`` (separate edges and tangent chains, issue 5)
 and ``vertex`` (edges meeting at vertices: corner patches, miters, mixed
 vertices, apexes of four or more faces, issue 6; for equal radii at a box corner
-OCCT builds an exact sphere patch, G1 only; D-NURBS rounds apexes in G1 only and
-refuses them in G2).  With CASE names only those are run, and their rows replace
-the stored ones in the results (the summaries are made again from all rows).
+OCCT builds an exact sphere patch, G1 only; D-NURBS rounds skewed corners and
+apexes in G2 on blends with flat ends, flat_ends.py).  With CASE names only those
+are run, and their rows replace the stored ones in the results (the summaries are
+made again from all rows).
 
 Every (case, method) runs in its own subprocess (OpenCASCADE can crash), timed
 inside it around the rounding call only (best of N repeats, after a warm-up on
@@ -110,9 +111,11 @@ def worker(case_name, method, repeat):
 
 def all_cases():
     """Both groups of the corpus; each case gets ``group`` ("edges" or "vertex")."""
-    from tests.geometry.corpus import apex_cases, cases, vertex_cases
+    from tests.geometry.corpus import (apex_cases, cases, skew_solid_cases, skewed_curved_cases,
+                                       vertex_cases)
     out = []
-    for group, source in (("edges", cases), ("vertex", lambda: vertex_cases() + apex_cases())):
+    for group, source in (("edges", cases), ("vertex", lambda: vertex_cases() + apex_cases() +
+                                             skewed_curved_cases() + skew_solid_cases())):
         for case in source():
             case.group = group
             out.append(case)

@@ -38,7 +38,7 @@ import FreeCAD
 import Part
 
 from . import bernstein
-from .patch_energy import Basis1D, patch_energy, relax_grid
+from .patch_energy import Basis1D, apply_stiffness, patch_energy, relax_grid, relax_grids
 from .vec3 import norm, vec
 
 POLY_DEGREE = {"G1": 2, "G2": 3}        # degree of the reparametrization polynomials
@@ -95,9 +95,11 @@ class BlendEnd:
         return out
 
 
-def corner_basis(ends, continuity):
-    """The Basis1D along sides whose data come from ``ends`` (same side parameter)."""
-    degree = 5 + 2 * POLY_DEGREE[continuity] if continuity == "G2" else 5 + POLY_DEGREE["G1"]
+def corner_basis(ends, continuity, poly_degree=None):
+    """The Basis1D along sides whose data come from ``ends`` (same side parameter), for
+    reparametrization polynomials of ``poly_degree`` (default POLY_DEGREE)."""
+    m = poly_degree or POLY_DEGREE[continuity]
+    degree = 5 + 2 * m if continuity == "G2" else 5 + m
     mult = degree - CONTINUITY_AT_KNOTS[continuity]
     inner = set()
     for e in ends:
@@ -189,17 +191,23 @@ class CornerPatch:
     ab, ca start at c_A; bc starts at c_B.  plane : (point, normal) of face A when
     it is planar (the collapsed corner then holds curvature continuity too), else
     None.  ``surface`` is the Part.BSplineSurface once ``build`` has run.
-    shaped : (G1) the sides' blends have third rows too (an apex's corners): of
-    the reparametrizations that make the rows agree, the one of least energy.
+    shaped : of the reparametrizations that make the rows agree, the one of least
+    energy: (G1) where the sides' blends have third rows too (an apex's corners),
+    (G2) at skewed corners, where the least-norm one may fold.
+    poly_degree : degree of the reparametrization polynomials (default POLY_DEGREE).
+    At a skewed G2 corner the least-norm cubics turned negative (folded) where
+    quartics or quintics did not (a pentagonal apex, every edge of a square
+    pyramid); the energy descent avoids that with cubics on every corpus corner,
+    and corner_faces.py keeps the higher degrees as its fallback.
     """
 
     def __init__(self, ab, ca, bc, continuity, corner_normal, plane=None, tension=0.0,
-                 shaped=False):
+                 shaped=False, poly_degree=None):
         self.continuity = continuity
         self.shaped = shaped
-        self.bu = corner_basis([ab, ca], continuity)
-        self.bv = corner_basis([bc], continuity)
-        m = POLY_DEGREE[continuity]
+        m = poly_degree or POLY_DEGREE[continuity]
+        self.bu = corner_basis([ab, ca], continuity, m)
+        self.bv = corner_basis([bc], continuity, m)
         self.sides = [_Side(ab, self.bu, continuity, False, self.bv, m),
                       _Side(ca, self.bu, continuity, True, self.bv, m),
                       _Side(bc, self.bv, continuity, True, self.bu, m)]
@@ -207,9 +215,10 @@ class CornerPatch:
         self.normal_a = corner_normal
         self.plane = plane
         self.tension = tension
-        self.m = POLY_DEGREE[continuity]
+        self.m = m
         self.npoly = 2 if continuity == "G1" else 4
         self.scale = max(norm(ab.end - self.c_a), norm(ca.end - self.c_a), 1e-9)
+        self.anchors = None             # unknowns held at the reference (_conditions)
 
     # -- the reparametrization polynomials
     def _unpack(self, x):
@@ -306,9 +315,59 @@ class CornerPatch:
             x += [0.0] * (2 * (m + 1))
         return np.array(x)
 
-    def solve_rows(self, max_iter=30):
+    def _conditions(self, x, jacobian=False):
+        """The corner blocks' mismatch (``_mismatch``) and, with ``anchors``, those
+        unknowns' differences from their reference values."""
+        if self.anchors is None:
+            return self._mismatch(x, jacobian)
+        index, values = self.anchors
+        extra = x[index] - values
+        if not jacobian:
+            return np.concatenate((self._mismatch(x), extra))
+        r, J = self._mismatch(x, jacobian=True)
+        E = np.zeros((len(index), x.size))
+        E[np.arange(len(index)), index] = 1.0
+        return np.concatenate((r, extra)), np.vstack((J, E))
+
+    def _anchor_collapsed_corner(self):
+        """(G2 skewed corners) Hold a'(0) of the sides AB and CA, the speed at which
+        the patch leaves them at the collapsed corner, at the reference's (the linear
+        ramp).  Left free, the energy descent drove it nearly to zero while b'(0)
+        stayed: the patch's isolines then left the sides almost along them, and
+        near c_A its curvature across a side, computed in that parametrization, was
+        off by up to 5e-2 / r (roundoff over a near-degenerate Jacobian; 1.6e-3 / r
+        at the checker's last sample on a skew octahedron).  Holding b'(0) too bent
+        the patches more (largest curvature x r 23 instead of 18 on the hexagonal
+        apex)."""
+        layout = self._layout()
+        index = np.array([layout[side][0, 1] for side in (0, 1)])
+        self.anchors = (index, self._initial()[index])
+
+    def _correct(self, x, ref=None, max_iter=30):
+        """(x, residual): Gauss-Newton on the corner blocks' mismatch (and the anchors,
+        ``_conditions``) from ``x`` by least-norm steps; with ``ref`` the first step
+        goes to the least-norm change from ``ref`` instead."""
+        r = self._conditions(x)
+        previous = np.inf
+        for it in range(max_iter):
+            size = np.abs(r).max() * self.scale
+            if size <= 1e-4 * BLOCK_TOL or size > 0.5 * previous:
+                break                                   # converged, or no longer improving
+            previous = size
+            J = self._conditions(x, jacobian=True)[1]
+            if it == 0 and ref is not None:
+                # least ||x + dx - ref|| subject to J dx = -r
+                target = ref - x
+                dx = target + np.linalg.lstsq(J, -r - J @ target, rcond=1e-9)[0]
+            else:
+                dx = np.linalg.lstsq(J, -r, rcond=1e-9)[0]
+            x = x + dx
+            r = self._conditions(x)
+        return x, r
+
+    def solve_rows(self, max_iter=30, check_folds=True):
         """Choose the reparametrization polynomials; raise CornerFailure if the corner
-        rows cannot be made to agree.
+        rows cannot be made to agree (or, with ``check_folds``, they fold).
 
         The rows must agree where two sides meet: a few nonlinear equations (the G2
         rows are quadratic in a, b) in more unknowns than equations.  The first
@@ -316,28 +375,14 @@ class CornerPatch:
         polynomials; the following ones correct by least-norm steps.
         """
         ref = self._initial()
-        x = ref.copy()
-        r = self._mismatch(x)
-        previous = np.inf
-        for it in range(max_iter):
-            size = np.abs(r).max() * self.scale
-            if size <= 1e-4 * BLOCK_TOL or size > 0.5 * previous:
-                break                                   # converged, or no longer improving
-            previous = size
-            J = self._mismatch(x, jacobian=True)[1]
-            if it == 0:
-                # least ||x + dx - ref|| subject to J dx = -r
-                target = ref - x
-                dx = target + np.linalg.lstsq(J, -r - J @ target, rcond=1e-9)[0]
-            else:
-                dx = np.linalg.lstsq(J, -r, rcond=1e-9)[0]
-            x = x + dx
-            r = self._mismatch(x)
+        x, r = self._correct(ref.copy(), ref, max_iter)
         worst = float(np.abs(r).max()) * self.scale
+        if self.anchors is not None:
+            worst = float(np.abs(self._mismatch(x)).max()) * self.scale
         if worst > BLOCK_TOL:
             raise CornerFailure("the rows of the blends cannot be matched at the corner "
                                 "(%.2g mm)" % worst)
-        if self._folds(x):
+        if check_folds and self._folds(x):
             raise CornerFailure("the corner patch would fold back on itself")
         self.x = x
         self.mismatch = worst
@@ -345,15 +390,36 @@ class CornerPatch:
 
     # -- the net
     def build(self):
-        self.solve_rows()
+        descend = self.shaped and self.continuity == "G2"
+        if descend:
+            self._anchor_collapsed_corner()
+        self.solve_rows(check_folds=not descend)
         if self.shaped and self.continuity == "G1":
             self._shape_rows()
+        if descend:
+            self._descend_rows()
+            if self._folds(self.x):
+                raise CornerFailure("the corner patch would fold back on itself")
         self.poles = self._net(self.x)
         self.surface = self._part_surface()
         return self.surface
 
     def _net(self, x):
         """The relaxed net (nu, nv, 3) for the reparametrization unknowns ``x``."""
+        poles, fixed, planes = self._held(x)
+        self.fixed = fixed
+        return relax_grid(self.bu, self.bv, *self._densities(), poles, fixed, planes)
+
+    def _nets(self, xs):
+        """``_net`` of each of ``xs`` (the held poles are the same ones for every x):
+        one solve with a right-hand side per x."""
+        held = [self._held(x) for x in xs]
+        return relax_grids(self.bu, self.bv, *self._densities(), [h[0] for h in held],
+                           held[0][1], held[0][2])
+
+    def _held(self, x):
+        """(poles (nu, nv, 3) with the held ones set, held mask (nu, nv), flat-ring plane
+        constraints) for the reparametrization unknowns ``x``."""
         ab, ca, bc = self._rows(x)
         nu, nv = self.bu.count, self.bv.count
         r = len(ab)
@@ -383,8 +449,7 @@ class CornerPatch:
             for j in range(nv):
                 if not fixed[i, j]:
                     planes.append((i * nv + j, self.normal_a, float(self.normal_a.dot(self.c_a))))
-        self.fixed = fixed
-        return relax_grid(self.bu, self.bv, *self._densities(), poles, fixed, planes)
+        return poles, fixed, planes
 
     def _flat_rings(self):
         """Rings round the collapsed corner held in face A's plane: the first for G1
@@ -426,6 +491,51 @@ class CornerPatch:
         if worst > BLOCK_TOL or self._folds(x):
             return
         self.x, self.mismatch = x, worst
+
+    def _descend_rows(self, steps=8):
+        """(G2) Of the reparametrizations that make the corner blocks agree, go towards
+        the one whose relaxed patch has least energy (eq. 15).  The G2 rows are
+        quadratic in x, so the solutions are a curved family: each step minimises the
+        energy over the tangent directions x + N y (the relaxed net linearised in y, a
+        Gauss-Newton step), returns to the family by Gauss-Newton on the mismatch and
+        is kept when the energy went down.  Where the least-norm solution folds
+        (a skewed corner's, solve_rows) this unfolds it."""
+        tension, rigidity = self._densities()
+
+        def stiff(net):
+            return apply_stiffness(self.bu, self.bv, tension, rigidity, net)
+        x = self.x
+        base = self._net(x)
+        pull = stiff(base)
+        level = float(np.sum(base * pull))
+        for _ in range(steps):
+            J = self._conditions(x, jacobian=True)[1]
+            _, sv, vt = np.linalg.svd(J)
+            N = vt[int((sv > 1e-9 * sv[0]).sum()):].T
+            if N.shape[1] == 0:
+                break
+            h = 1e-6 * max(1.0, float(np.abs(x).max()))
+            columns = [(net - base) / h for net in self._nets([x + h * n for n in N.T])]
+            pulls = [stiff(c) for c in columns]
+            H = np.array([[float(np.sum(a * kb)) for kb in pulls] for a in columns])
+            g = np.array([float(np.sum(a * pull)) for a in columns])
+            step = N @ np.linalg.lstsq(H, -g, rcond=1e-12)[0]
+            for t in (1.0, 0.5, 0.25, 0.125):
+                trial, r = self._correct(x + t * step)
+                if np.abs(r).max() * self.scale > BLOCK_TOL:
+                    continue
+                worst = float(np.abs(self._mismatch(trial)).max()) * self.scale
+                if worst > BLOCK_TOL:
+                    continue
+                net = self._net(trial)
+                kn = stiff(net)
+                energy = float(np.sum(net * kn))
+                if energy < level * (1.0 - 1e-9):
+                    x, base, pull, level, self.mismatch = trial, net, kn, energy, worst
+                    break
+            else:
+                break
+        self.x = x
 
     def _folds(self, x):
         return any(bernstein.evaluate(p[0], np.linspace(0.02, 1.0, 50)).min() <= 0

@@ -13,6 +13,9 @@ Where selected edges meet at a vertex (vertex_plan.py): three of one kind get a
 corner patch (corner_patch.py); four or more of one kind, all the vertex's
 edges, get several corner patches joined by blends (apex_plan.py); mixed kinds
 are rounded in two passes (stages.py); anything else is refused naming the vertex.
+In G2 a corner whose blends' end sections meet skewed gets blends with "flat
+ends": at those sections' contacts their cubic terms across are the face's
+(flat_ends.py).
 """
 
 from dataclasses import dataclass, field
@@ -29,6 +32,7 @@ from .chain import ChainSource, build_chain
 from .dnurbs_blend import Shape, section_basis
 from .corner_faces import build_corner
 from .errors import RoundError
+from .flat_ends import flat_section_basis, plan_skewed_corners
 from .miter import keep_direction, miter_cut
 from .round_checks import check_arguments, check_edge_shape, radius_limit
 from .setback_faces import (apply_setback, check_setback, refuse_unless_corner,
@@ -54,6 +58,7 @@ class ChainBlend:
     relax: dict = field(default_factory=dict)
     contacts: list = field(default_factory=list)  # (Part.Edge, face, keep (3,))
     rows: str = None                              # continuity of its rows, if not the pass's
+    flats: list = field(default_factory=list)     # flat_ends.FlatEnd: skewed G2 corners' sections
 
     @property
     def name(self):
@@ -201,8 +206,7 @@ class _Plan:
                 out.append(meeting)
                 continue
             count = len(self.chains)
-            out += split_apex(self.solid, meeting, self.chains, self.settings.radius,
-                              self.settings.continuity)
+            out += split_apex(self.solid, meeting, self.chains, self.settings.radius)
             self.blends += [self._blend_of(c) for c in self.chains[count:]]
         if len(out) != len(self.meetings) and self.settings.continuity == "G1":
             # an apex's corners meet at other than right angles: there a G1 corner patch
@@ -223,8 +227,18 @@ class _Plan:
         st, solid_in, chains, blends = self.settings, self.solid, self.chains, self.blends
         for meeting in self.meetings:
             setup_corner(meeting, chains, st.radius)
-        for meeting in self.meetings if st.setback else ():
-            apply_setback(meeting, chains, st.setback)   # once every corner has its ball
+        if st.setback:
+            for meeting in self.meetings:
+                apply_setback(meeting, chains, st.setback)   # once every corner has its ball
+        elif st.continuity == "G2":
+            # a skewed corner patch exists only if its blends' end sections agree with
+            # the faces to higher order at its contacts (flat_ends.py); set-back corners
+            # are filled by two patches that need no such agreement
+            corners = [m for m in self.meetings if m.kind == "corner"]
+            sources = [b.source for b in blends]
+            for index, flats in plan_skewed_corners(corners, chains, sources).items():
+                blends[index].flats = flats
+                blends[index].vb = flat_section_basis(st.poles_across)
         for chain in chains:
             if isinstance(chain, Crossing):
                 continue                # checked when the apex was split

@@ -320,7 +320,53 @@ def vertex_cases():
         "block"), 1.5,
         "all 12 edges of a block on a plate: 4 convex corner patches on top, the base "
         "(concave) and the verticals (convex) rounded in two passes"))
+    out += skewed_corner_cases()
     return out
+
+
+def parallelogram_prism():
+    """A prism 20 mm high over a parallelogram with corners at 71.6 and 108.4 degrees."""
+    points = [(0, 0), (20, 0), (26, 18), (6, 18)]
+    wire = Part.makePolygon([V(x, y, 0) for x, y in points] + [V(0, 0, 0)])
+    return Part.Face(wire).extrude(V(0, 0, 20))
+
+
+def skewed_corner_cases():
+    """Trihedral corners whose blends' end sections meet at other than 90 degrees: in G2
+    their blends end flat to fourth order (flat_ends.py)."""
+    prism_shape = parallelogram_prism()
+    wedge_shape, _ = wedge(60)
+    return [
+        Case("prism_skewed_corner", prism_shape, at_vertex(prism_shape, V(26, 18, 20)), 2.0,
+             "three convex edges at a parallelogram prism's corner: the end sections meet at "
+             "71.6 degrees on the top face"),
+        Case("wedge_all_edges", wedge_shape, every_edge(wedge_shape), 2.0,
+             "every edge of a 60-degree triangular prism: six skewed corner patches"),
+    ]
+
+
+def tilted_top(solid, degrees, axis=V(1, 0, 0), height=20.0):
+    """``solid`` cut by a plane through (0, 0, height) tilted by ``degrees`` about ``axis``."""
+    cutter = Part.makeBox(100, 100, 50, V(-50, -50, height))
+    cutter.rotate(V(0, 0, height), axis, degrees)
+    return solid.cut(cutter).removeSplitter()
+
+
+def skewed_curved_cases():
+    """Skewed trihedral corners whose skewed contact lies on a curved face: the flat ends'
+    rows follow the face's own third and fourth order terms there.  G2 only (the G1
+    corner patch's twist rows disagree there, tests/geometry/test_round_errors.py)."""
+    cylinder = tilted_top(Part.makeCylinder(20, 30, V(0, 0, 0), V(0, 0, 1), 90), 15)
+    cone = tilted_top(Part.makeCone(20, 12, 30, V(0, 0, 0), V(0, 0, 1), 90), 15)
+    rim = [v.Point for v in cone.Vertexes
+           if abs(v.Point.y) < 1e-9 and v.Point.z > 19.9 and v.Point.x > 1][0]
+    return [
+        Case("tilted_cylinder_corner", cylinder, at_vertex(cylinder, V(20, 0, 20)), 2.0,
+             "a quarter cylinder under a top tilted by 15 degrees: its rim corner's end "
+             "sections meet at 75.1 degrees on the cylinder"),
+        Case("tilted_cone_corner", cone, at_vertex(cone, rim), 1.5,
+             "the same on a quarter cone"),
+    ]
 
 
 def pyramid(base, top):
@@ -346,8 +392,8 @@ def pyramid_pit():
 
 
 def apex_cases():
-    """Four or more rounded edges of one kind at a vertex (issue 6): G1 only (the corners
-    there are skewed; G2 is refused, tests/geometry/test_round_errors.py)."""
+    """Four or more rounded edges of one kind at a vertex (issue 6); the corners there are
+    skewed (in G2 their blends end flat to fourth order, flat_ends.py)."""
     out = []
     square = pyramid(regular_polygon(4, 10.0), V(0, 0, 12))
     out.append(Case("pyramid_apex", square, at_vertex(square, V(0, 0, 12)), 1.5,
@@ -376,6 +422,25 @@ def apex_cases():
     out.append(Case("pyramid_pit_bottom", pit, at_vertex(pit, V(1.5, -1, -9)), 1.5,
                     "the bottom of a pyramidal pit: four concave edges"))
     return out
+
+
+def skew_solid_cases():
+    """Every edge of a solid with no square corner anywhere (G2: 12 corner patches on
+    blends with flat ends; their patches bend up to 160 / r, G1's up to 97 / r)."""
+    octahedron = skew_octahedron()
+    return [Case("skew_octahedron_all_edges", octahedron, every_edge(octahedron), 0.6,
+                 "every edge of a skew octahedron: six apexes of four faces")]
+
+
+def skew_octahedron():
+    """A convex solid of eight triangles on six scattered points (every vertex an apex
+    of four faces, no two edges square)."""
+    points = [V(-8.019, -13.244, -2.484), V(4.204, 11.36, 1.097), V(-5.526, -7.848, 7.487),
+              V(16.348, 2.728, -12.333), V(-9.583, 16.0, 2.029), V(-17.321, -0.837, -11.632)]
+    triangles = [(0, 2, 5), (0, 3, 2), (0, 5, 3), (1, 2, 3), (1, 3, 4), (1, 4, 2), (2, 4, 5),
+                 (3, 5, 4)]
+    return Part.Solid(Part.Shell([Part.Face(Part.makePolygon(
+        [points[i] for i in t] + [points[t[0]]])) for t in triangles])).removeSplitter()
 
 
 def every_edge(shape):

@@ -179,13 +179,16 @@ class _Setbacks:
 class TestSetbacksG2(_Setbacks, unittest.TestCase):
     continuity = "G2"
 
-    def test_skewed_corner_needs_no_square_sections(self):
-        # without a setback a G2 corner patch needs square end sections (refused on
-        # the prism); with one the face curves continue the contact curves
-        name, shape, edges, radius, _, _ = self.cases[-1]
-        with self.assertRaisesRegex(RoundError, "square"):
-            round_edges(shape, edges, radius, "G2")
-        self.assertTrue(self.result(name).isValid())
+    def test_skewed_corner_with_and_without_setback(self):
+        # without a setback a skewed G2 corner patch needs blends that end flat against
+        # the faces (flat_ends.py); set back, two patches fill each corner instead and
+        # the face curves continue the contact curves: one face more per corner
+        name, shape, edges, radius, _, corners = self.cases[-1]
+        plain = round_edges(shape, edges, radius, "G2")
+        set_back = self.result(name)
+        self.assertTrue(plain.isValid())
+        self.assertTrue(set_back.isValid())
+        self.assertEqual(len(set_back.Faces) - len(plain.Faces), corners)
 
 
 class TestSetbacksG1(_Setbacks, unittest.TestCase):
