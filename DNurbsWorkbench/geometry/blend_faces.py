@@ -272,6 +272,14 @@ def build_faces(blend, extra_cuts=()):
     natural = _natural_face(blend, surface, extra_cuts)
     pieces = [natural] if natural is not None else \
         _split_pieces(blend, face, keeps, extra_cuts)
+    for end, cut in blend.cuts:
+        if not any(e.isSame(cut.edge) for p in pieces for e in p.Edges):
+            # the splitter did not cut along it: an end face meeting the blend so
+            # obliquely that the cut runs far along it (a quarter cylinder's rim under
+            # a steeply tilted top)
+            raise RoundError("the end face does not trim the blend cleanly here (its cut "
+                             "runs %.2g mm along the blend)" % abs(cut.t1 - cut.t0),
+                             end.vertex_name)
     if len(pieces) != len(chain.links):
         raise RoundError("the blend could not be cut into one face per edge (%d pieces for "
                          "%d edges)" % (len(pieces), len(chain.links)), blend.name)

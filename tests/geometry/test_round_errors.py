@@ -54,6 +54,22 @@ class TestRefusals(unittest.TestCase):
         self.assertIn(text, str(ctx.exception))
         return ctx.exception
 
+    def test_end_face_too_oblique_to_trim_the_blend(self):
+        # a quarter cylinder under a top tilted 35 degrees: at one end of the top rim
+        # the side plane cuts the blend along some 10 mm of it; refused naming the
+        # vertex, in both continuities (it was an IndexError from the assembly)
+        solid = corpus.tilted_top(Part.makeCylinder(20, 30, V(0, 0, 0), V(0, 0, 1), 90), 35)
+        rim = corpus.edges_where(solid, lambda e: e.Curve.TypeId == "Part::GeomEllipse",
+                                 "tilted rim")
+        for continuity in ("G1", "G2"):
+            err = self.assertRefused("does not trim the blend cleanly", solid, rim, 2.0,
+                                     continuity)
+            self.assertTrue(err.element.startswith("Vertex"), err.element)
+        # the bottom rim of the same solid rounds (its end faces are square to it)
+        bottom = corpus.edges_where(solid, lambda e: e.Curve.TypeId == "Part::GeomCircle" and
+                                    abs(e.BoundBox.ZMax) < 1e-9, "bottom rim")
+        self.assertTrue(round_edges(solid, bottom, 2.0, "G2").isValid())
+
     def test_two_blends_and_a_sharp_edge_of_the_other_kind(self):
         # the L's concave inner edge and one convex front edge meet the other convex
         # front edge, not selected: neither a miter nor a corner can close it
