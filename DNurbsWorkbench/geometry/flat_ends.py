@@ -279,6 +279,17 @@ def _angle(a, b, signed=False):
     return float(np.degrees(np.arccos(np.clip(cos if signed else abs(cos), -1.0, 1.0))))
 
 
+def skewed_on_curved(corners, chains, sources):
+    """Whether any of the ``corners`` (cut, ball set) meets skewed at a contact on a
+    curved face."""
+    for meeting in corners:
+        for k, leaving in _contacts(meeting, chains, sources):
+            if (len(leaving) == 2 and not _is_plane(meeting.faces[k]) and
+                    abs(_angle(leaving[0][4], leaving[1][4]) - 90.0) > SQUARE_TOL):
+                return True
+    return False
+
+
 def plan_skewed_corners(corners, chains, sources):
     """{chain index: [FlatEnd]} for the G2 ``corners`` (meetings of kind "corner",
     cut, ball set) whose end sections meet skewed.

@@ -32,7 +32,7 @@ from .chain import ChainSource, build_chain
 from .dnurbs_blend import Shape, section_basis
 from .corner_faces import build_corner
 from .errors import RoundError
-from .flat_ends import flat_section_basis, plan_skewed_corners
+from .flat_ends import flat_section_basis, plan_skewed_corners, skewed_on_curved
 from .miter import keep_direction, miter_cut
 from .round_checks import check_arguments, check_edge_shape, radius_limit
 from .setback_faces import (apply_setback, check_setback, refuse_unless_corner,
@@ -209,17 +209,24 @@ class _Plan:
             out += split_apex(self.solid, meeting, self.chains, self.settings.radius)
             self.blends += [self._blend_of(c) for c in self.chains[count:]]
         if len(out) != len(self.meetings) and self.settings.continuity == "G1":
-            # an apex's corners meet at other than right angles: there a G1 corner patch
-            # exists only where the blends' second fundamental forms agree at its
-            # corners (its twist poles are fixed by both sides), and the blends' own G1
-            # curvatures across differ.  Third rows held to the faces' curvature plus
-            # the rolling ball's (r dk = 1 at the contacts, as Part Fillet's) make
-            # them agree and keep the corners round; corners elsewhere in the pass
-            # meet these blends too
-            for blend in self.blends:
-                blend.rows = blend.source.continuity = "G2"
-                blend.source.ball_offset = -blend.source.side / self.settings.radius
+            self._hold_g2_rows(ball=True)
         self.meetings = out
+
+    def _hold_g2_rows(self, ball):
+        """Give every blend of the pass the G2 rows, to the faces' curvature plus the
+        rolling ball's if ``ball``."""
+        # an apex's corners meet at other than right angles: there a G1 corner patch
+        # exists only where the blends' second fundamental forms agree at its
+        # corners (its twist poles are fixed by both sides), and the blends' own G1
+        # curvatures across differ.  Third rows held to the faces' curvature plus
+        # the rolling ball's (r dk = 1 at the contacts, as Part Fillet's) make
+        # them agree and keep the corners round; corners elsewhere in the pass
+        # meet these blends too
+        for blend in self.blends:
+            blend.rows = blend.source.continuity = "G2"
+            if ball:
+                blend.source.ball_offset = -blend.source.side / self.settings.radius
+            blend.source._cache.clear()         # sections asked for before, in G1
 
     def round(self):
         """(solid, report) of this pass; RoundError when it cannot be done."""
@@ -230,15 +237,27 @@ class _Plan:
         if st.setback:
             for meeting in self.meetings:
                 apply_setback(meeting, chains, st.setback)   # once every corner has its ball
-        elif st.continuity == "G2":
+        else:
             # a skewed corner patch exists only if its blends' end sections agree with
             # the faces to higher order at its contacts (flat_ends.py); set-back corners
             # are filled by two patches that need no such agreement
             corners = [m for m in self.meetings if m.kind == "corner"]
             sources = [b.source for b in blends]
-            for index, flats in plan_skewed_corners(corners, chains, sources).items():
-                blends[index].flats = flats
-                blends[index].vb = flat_section_basis(st.poles_across)
+            flat = st.continuity == "G2"
+            if (st.continuity == "G1" and not any(b.rows for b in blends)
+                    and skewed_on_curved(corners, chains, sources)):
+                # skewed on a curved face a G1 corner has the apex's trouble, and the
+                # G2 corner's: there the blends get the G2 rows and flat ends.  Not the
+                # ball's curvature: it is added along the section plane, and where a
+                # contact curve on a curved face runs oblique to it the blend cannot
+                # meet it measured across the contact (r dk stalled at 6e-4 on the
+                # tilted rim)
+                self._hold_g2_rows(ball=False)
+                flat = True
+            if flat:
+                for index, flats in plan_skewed_corners(corners, chains, sources).items():
+                    blends[index].flats = flats
+                    blends[index].vb = flat_section_basis(st.poles_across)
         for chain in chains:
             if isinstance(chain, Crossing):
                 continue                # checked when the apex was split
@@ -264,7 +283,10 @@ class _Plan:
                                               st.tension)
             touch = touch + points
         else:
-            corners = [build_corner(m, blends, st.continuity, st.tension)
+            # a G1 corner planned skewed (flat_ends.py) folds even where the G2 one,
+            # between the same blends, does not (the tilted cylinder's)
+            corners = [build_corner(m, blends, "G2" if m.skew is not None else st.continuity,
+                                    st.tension)
                        for m in self.meetings if m.kind == "corner"]
         built = time.perf_counter()
         check_overlaps(solid_in, blends,

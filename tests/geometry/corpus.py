@@ -354,8 +354,8 @@ def tilted_top(solid, degrees, axis=V(1, 0, 0), height=20.0):
 
 def skewed_curved_cases():
     """Skewed trihedral corners whose skewed contact lies on a curved face: the flat ends'
-    rows follow the face's own third and fourth order terms there.  G2 only (the G1
-    corner patch's twist rows disagree there, tests/geometry/test_round_errors.py)."""
+    rows follow the face's own third and fourth order terms there.  In G1 too, where
+    they are rounded as in G2 (round_edges.py)."""
     cylinder = tilted_top(Part.makeCylinder(20, 30, V(0, 0, 0), V(0, 0, 1), 90), 15)
     cone = tilted_top(Part.makeCone(20, 12, 30, V(0, 0, 0), V(0, 0, 1), 90), 15)
     rim = [v.Point for v in cone.Vertexes

@@ -86,15 +86,16 @@ class TestRefusals(unittest.TestCase):
             self.assertIn(name, str(err))
         self.assertIn("select %s too" % wall, str(err))
 
-    def test_skewed_corner_on_a_curved_face_refused_in_g1(self):
+    def test_skewed_corner_on_a_curved_face_rounds_in_g1(self):
         # a quarter cylinder under a tilted top: the end sections meet at 75.1 degrees
-        # on the cylinder, where the G1 blends' curvatures across disagree with the
-        # face's and the corner blocks' twist rows cannot agree; G2 rounds it
-        # (test_vertex_blends.SkewedCurvedCorners)
+        # on the cylinder, where the G1 blends' curvatures across disagreed with the
+        # face's and the corner blocks' twist rows could not agree (refused, 1.4e-5
+        # mm); now rounded as in G2 (the corpus checks: test_vertex_blends)
         case = corpus.skewed_curved_cases()[0]
-        err = self.assertRefused("cannot be matched at the corner", case.shape, case.edges,
-                                 case.radius, "G1")
-        self.assertTrue(err.element.startswith("Vertex"))
+        report = {}
+        solid = round_edges(case.shape, case.edges, case.radius, "G1", report=report)
+        self.assertTrue(solid.isValid())
+        self.assertLessEqual(report["seams"]["gap"], 1e-7)
 
     def test_skewed_corner_closed_form_refused_in_g2(self):
         # the flat ends are rows of the relaxation: the closed-form sections have none

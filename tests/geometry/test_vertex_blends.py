@@ -55,9 +55,14 @@ class SkewedCorners(unittest.TestCase):
 
 
 class SkewedCurvedCorners(CorpusChecks, unittest.TestCase):
-    """Skewed corners whose skewed contact lies on a cylinder or a cone (G2 only)."""
+    """Skewed corners whose skewed contact lies on a cylinder or a cone."""
     continuity = "G2"
     case_source = staticmethod(corpus.skewed_curved_cases)
+
+
+class SkewedCurvedCornersG1(SkewedCurvedCorners):
+    """The same in G1, rounded as in G2 (round_edges.py)."""
+    continuity = "G1"
 
 
 class SkewSolids(CorpusChecks, unittest.TestCase):
