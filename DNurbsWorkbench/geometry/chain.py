@@ -194,6 +194,14 @@ class ChainSource:
         self.ball_offset = 0.0
         self._cache = {}
 
+    def hold_g2_rows(self, ball_offset=0.0):
+        """Make the sections hold G2 rows (to the faces' curvature plus ``ball_offset``)
+        in a G1 rounding: an apex's or a skewed corner's blends (round_edges).  The
+        sections already made for the G1 rows are dropped."""
+        self.continuity = "G2"
+        self.ball_offset = ball_offset
+        self._cache.clear()
+
     def link_index(self, s, prefer=None):
         links = self.chain.links
         if prefer is not None:

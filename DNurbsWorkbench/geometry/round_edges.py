@@ -223,10 +223,9 @@ class _Plan:
         # them agree and keep the corners round; corners elsewhere in the pass
         # meet these blends too
         for blend in self.blends:
-            blend.rows = blend.source.continuity = "G2"
-            if ball:
-                blend.source.ball_offset = -blend.source.side / self.settings.radius
-            blend.source._cache.clear()         # sections asked for before, in G1
+            blend.rows = "G2"
+            blend.source.hold_g2_rows(-blend.source.side / self.settings.radius if ball
+                                      else 0.0)
 
     def round(self):
         """(solid, report) of this pass; RoundError when it cannot be done."""
