@@ -240,7 +240,10 @@ class TestDynamicWeights(SculptModeTestCase):
         spring = mode.session.active
         rest = mode.session.model.evaluate(spring.u, spring.v)
         pulled = np.linalg.norm(spring.target - rest)
-        self.assertTrue(wait_steps(mode, 25))
+        # how many steps ran during the drag depends on the machine's timing (the solver
+        # steps on its own thread while the mouse moves), so give the slower dynamic-
+        # weight motion enough steps after it to get there on a loaded machine too
+        self.assertTrue(wait_steps(mode, 60))
         point = mode.session.model.evaluate(spring.u, spring.v)
         self.assertLess(np.linalg.norm(spring.target - point), 0.6 * pulled)
         weights = mode.session.p[3::4]
