@@ -6,6 +6,10 @@ face 2 (v = 1).  Sections are sampled at parameters t_k; every row of section
 control points is interpolated along t (degree 5), and samples are added where
 the surface, checked half-way between samples against the exact faces, misses
 the position / tangent-plane / curvature tolerances.
+
+The checks of one pass run as one compiled call (``_dnurbs.blend_boundary_errors``)
+when both faces are elementary surfaces (a C++ evaluator, OrientedSurface.analytic);
+other faces, and samples at which a normal vanishes, take ``boundary_errors``.
 """
 
 from dataclasses import dataclass, field
@@ -15,6 +19,7 @@ import numpy as np
 import FreeCAD
 import Part
 
+from .. import solver
 from .section import hermite_quintics
 from .spline_interp import compress_knots, interpolate, interpolation_basis
 from .vec3 import vec, cross
@@ -100,6 +105,99 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
     return worst
 
 
+@dataclass
+class BlendSpline:
+    """A blend surface as the non-rational B-spline arrays the compiled checks take.
+
+    poles : (nu, nv, 3); u_knots : solver convention (full vector, or the n + 1 flat
+    knots of one period when u_periodic); v_knots : full vector.
+    """
+    poles: np.ndarray
+    u_knots: list
+    u_degree: int
+    u_periodic: bool
+    v_knots: list
+    v_degree: int
+
+
+def _expand(values, mults):
+    return [float(k) for k, m in zip(values, mults) for _ in range(m)]
+
+
+def spline_of_basis(basis, poles, v_knots, v_degree):
+    """BlendSpline of ``make_surface(basis, poles, v_knots, v_degree)``."""
+    p = basis.degree
+    knots = basis.knots[p:p + basis.count + 1] if basis.periodic else basis.knots
+    return BlendSpline(np.asarray(poles, dtype=float), [float(k) for k in knots], p,
+                       bool(basis.periodic), _expand(*v_knots), v_degree)
+
+
+def spline_of_net(net, joined, v_occ, v_degree):
+    """BlendSpline of ``surface_from_net(net, joined, v_occ, v_degree)``."""
+    return BlendSpline(np.asarray(net, dtype=float), list(joined["knots"]), joined["degree"],
+                       bool(joined["periodic"]), _expand(*v_occ), v_degree)
+
+
+def spline_of_surface(surface):
+    """BlendSpline read off a Part.BSplineSurface, or None when it is rational or
+    periodic in v (not a blend surface)."""
+    if surface.isURational() or surface.isVRational() or surface.isVPeriodic():
+        return None
+    poles = np.array([[(p.x, p.y, p.z) for p in row] for row in surface.getPoles()])
+    values, mults = surface.getUKnots(), surface.getUMultiplicities()
+    periodic = surface.isUPeriodic()
+    # a periodic direction: the flat knots of one period, t_n = t_0 + T (solver.py)
+    u_knots = (_expand(values[:-1], mults[:-1]) + [float(values[-1])] if periodic
+               else _expand(values, mults))
+    return BlendSpline(poles, u_knots, surface.UDegree, periodic,
+                       _expand(surface.getVKnots(), surface.getVMultiplicities()),
+                       surface.VDegree)
+
+
+def _curvature_offset(source):
+    """What the sides' curvature functions add to the faces' normal curvature
+    (ChainSource.ball_offset; a RevolvedSource's is its base's), or None."""
+    for s in (source, getattr(source, "base", None)):
+        offset = getattr(s, "ball_offset", None)
+        if offset is not None:
+            return float(offset)
+    return None
+
+
+def _compiled_errors(spline, ts, sides, continuity, radius, source):
+    """(errors (m, 3), ok (m,)) of the compiled checks at ``ts``, or None when a face
+    is not elementary, the module is not built or the surface is not a BlendSpline."""
+    if spline is None or not ts:
+        return None
+    faces = [getattr(s, "analytic", None) for s in sides[:2]]
+    offset = _curvature_offset(source)
+    if faces[0] is None or faces[1] is None or offset is None:
+        return None
+    return solver._core().blend_boundary_errors(
+        spline.poles, spline.u_knots, spline.u_degree, spline.u_periodic, spline.v_knots,
+        spline.v_degree, ts, faces[0], faces[1], offset, float(radius), continuity == "G2")
+
+
+def midpoint_checks(surface, spline, ts, source, link, continuity):
+    """[(gap, angle, r_dk)] of ``surface`` at every t of ``ts`` (``boundary_errors``).
+
+    spline : the BlendSpline of ``surface`` (None: every check in Python).
+    The section at every t is made first, as the checks always did (its contact
+    starts the Python projections; a ball that cannot roll there still refuses).
+    """
+    found = _compiled_errors(spline, ts, source.sides(ts[0], link), continuity,
+                             source.radius, source) if ts else None
+    out = []
+    for k, tm in enumerate(ts):
+        section = source.section(tm, link)
+        if found is not None and found[1][k]:
+            out.append([float(e) for e in found[0][k]])
+        else:
+            out.append(boundary_errors(surface, tm, source.sides(tm, link), continuity,
+                                       source.radius, section))
+    return out
+
+
 def _surface_curvature(surface, u, v, direction, normal):
     """Normal curvature of ``surface`` at (u, v) along the tangent ``direction``
     (FreeCAD vectors), signed by ``normal``."""
@@ -143,11 +241,10 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
         surface = make_surface(basis, poles, v_knots, v_degree)
         bounded = params + ([t_hi] if periodic else [])
         new, worst = [], [0.0, 0.0, 0.0]
-        for a, b in zip(bounded[:-1], bounded[1:]):
-            tm = 0.5 * (a + b)
-            section = source.section(tm, link)
-            errs = boundary_errors(surface, tm, source.sides(tm, link), continuity, radius,
-                                   section)
+        mids = [0.5 * (a + b) for a, b in zip(bounded[:-1], bounded[1:])]
+        spline = spline_of_basis(basis, poles, v_knots, v_degree)
+        for tm, errs in zip(mids, midpoint_checks(surface, spline, mids, source, link,
+                                                  continuity)):
             worst = [max(w, e) for w, e in zip(worst, errs)]
             if errs[0] > tol.gap or errs[1] > tol.angle or errs[2] > tol.curvature:
                 new.append(tm)
@@ -178,16 +275,23 @@ def build_patch(source, link, t_lo, t_hi, periodic=False, continuity="G2", tol=N
     return patch
 
 
-def midpoint_errors(surface, patch, source, continuity):
-    """[(t_mid, (gap, angle, r_dk))] half-way between the patch's samples on ``surface``."""
+def midpoint_errors(surface, patch, source, continuity, spline=None):
+    """[(t_mid, (gap, angle, r_dk))] half-way between the patch's samples on ``surface``.
+
+    spline : ``surface``'s BlendSpline (``spline_of_net``) when the caller has it;
+        else it is read off ``surface``.
+    """
     params = list(patch.params) + ([patch.range[1]] if patch.closed else [])
-    out = []
-    for a, b in zip(params[:-1], params[1:]):
-        tm = 0.5 * (a + b)
-        section = source.section(tm, patch.link)
-        out.append((tm, boundary_errors(surface, tm, source.sides(tm, patch.link), continuity,
-                                        source.radius, section)))
-    return out
+    mids = [0.5 * (a + b) for a, b in zip(params[:-1], params[1:])]
+    if spline is None and mids and _compiled_errors_possible(source, patch.link, mids[0]):
+        spline = spline_of_surface(surface)
+    return list(zip(mids, midpoint_checks(surface, spline, mids, source, patch.link,
+                                          continuity)))
+
+
+def _compiled_errors_possible(source, link, t):
+    """True when both faces have a C++ evaluator (worth reading a spline for)."""
+    return all(getattr(s, "analytic", None) is not None for s in source.sides(t, link)[:2])
 
 
 def orientation_flipped(surface, patch):

@@ -48,6 +48,13 @@ public:
 
     SurfaceKind kind() const { return kind_; }
     double sign() const { return sign_; }
+    // The description as given (the closed-form projections need the frame).
+    const Eigen::Vector3d& origin() const { return o_; }
+    const Eigen::Vector3d& x_axis() const { return x_; }
+    const Eigen::Vector3d& y_axis() const { return y_; }
+    const Eigen::Vector3d& z_axis() const { return z_; }
+    double radius() const { return radius_; }
+    double second() const { return second_; }
 
     SurfaceDerivatives derivatives(double u, double v) const;
 
