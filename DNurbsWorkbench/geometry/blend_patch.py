@@ -13,6 +13,7 @@ other faces, and samples at which a normal vanishes, take ``boundary_errors``.
 """
 
 from dataclasses import dataclass, field
+import itertools
 import math
 
 import numpy as np
@@ -25,6 +26,7 @@ from .spline_interp import compress_knots, interpolate, interpolation_basis
 from .vec3 import vec, cross
 
 DEGREE_ALONG = 5
+_flat = itertools.chain.from_iterable
 
 
 @dataclass
@@ -143,7 +145,10 @@ def spline_of_surface(surface):
     periodic in v (not a blend surface)."""
     if surface.isURational() or surface.isVRational() or surface.isVPeriodic():
         return None
-    poles = np.array([[(p.x, p.y, p.z) for p in row] for row in surface.getPoles()])
+    nu, nv = surface.NbUPoles, surface.NbVPoles
+    # each FreeCAD.Vector iterates as (x, y, z): the fastest way to an array
+    poles = np.fromiter(_flat(_flat(surface.getPoles())),
+                        dtype=float, count=3 * nu * nv).reshape(nu, nv, 3)
     values, mults = surface.getUKnots(), surface.getUMultiplicities()
     periodic = surface.isUPeriodic()
     # a periodic direction: the flat knots of one period, t_n = t_0 + T (solver.py)

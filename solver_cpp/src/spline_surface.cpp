@@ -18,10 +18,8 @@ int basis_at(const KnotVector& kv, double& u, Ders& ders) {
     const int s = kv.find_span(u);
     const int p = kv.degree();
     const int order = p < 2 ? p : 2;
-    Eigen::MatrixXd d(order + 1, p + 1);
-    kv.evaluate(s, u, order, d);
     ders.setZero();
-    ders.topLeftCorner(order + 1, p + 1) = d;
+    kv.evaluate(s, u, order, ders.topLeftCorner(order + 1, p + 1));
     return s;
 }
 
