@@ -22,7 +22,7 @@ import os
 
 import numpy as np
 
-ABI_VERSION = 2
+ABI_VERSION = 3
 _core_module = None
 
 

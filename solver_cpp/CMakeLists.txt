@@ -16,7 +16,8 @@ add_library(dnurbs_core STATIC
     src/basis.cpp src/quadrature.cpp src/derivs.cpp src/model.cpp src/surface_jacobian.cpp src/material.cpp
     src/element.cpp src/element_matrices.cpp src/physics.cpp src/assembled_operator.cpp src/kronecker.cpp
     src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp
-    src/spatial.cpp src/analytic_surface.cpp src/ball_contact.cpp src/corner_ball.cpp)
+    src/spatial.cpp src/analytic_surface.cpp src/ball_contact.cpp src/corner_ball.cpp
+    src/bspline_surface.cpp src/foot_point.cpp src/seam_check.cpp)
 target_include_directories(dnurbs_core PUBLIC include)
 target_link_libraries(dnurbs_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Parallelism is ours (over elements); Eigen must not nest its own in small GEMMs.
@@ -43,7 +44,7 @@ endif()
 target_sources(dnurbs_core PRIVATE $<TARGET_OBJECTS:dnurbs_trimming>)
 target_link_libraries(dnurbs_core PRIVATE $<LINK_ONLY:CGAL::CGAL>)
 
-pybind11_add_module(_dnurbs bindings/module.cpp bindings/spatial.cpp bindings/trimming.cpp bindings/contact.cpp)
+pybind11_add_module(_dnurbs bindings/module.cpp bindings/spatial.cpp bindings/trimming.cpp bindings/contact.cpp bindings/seam_check.cpp)
 target_link_libraries(_dnurbs PRIVATE dnurbs_core)
 set_target_properties(_dnurbs PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/DNurbsWorkbench)
 

@@ -1,12 +1,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The last word before a rounded solid is returned: validity and every new seam.
 
-The seams are measured by the independent checker (continuity.py) against the
-limits of issue 5; a solid that misses them is refused, never returned.
+The seams are measured against the limits of issue 5 with the independent
+checker's definitions (continuity.py), by its compiled twin seam_check.py (the
+same numbers to round-off; a seam the compiled path cannot measure goes to
+continuity.py itself); a solid that misses them is refused, never returned.
 """
 
-from .continuity import shape_seams
 from .errors import RoundError
+from .seam_check import ShapeSeams
 
 # limits the result must meet at every new seam (the checker's numbers)
 SEAM_GAP = 1e-7          # mm
@@ -29,19 +31,19 @@ def validate(solid, blends, corners, radius, continuity, samples):
     if len(solid.Shells) != 1 or not solid.Shells[0].isClosed():
         raise RoundError("the rounded solid is not closed")
     worst = {"gap": 0.0, "angle": 0.0, "r_dk": 0.0, "r_dk_joints": 0.0}
-    faces = solid.Faces
+    shape = ShapeSeams(solid, samples, radius)
     groups = [b.pieces for b in blends] + [[c.face] for c in corners]
     for group in groups:
-        pieces = [f for f in faces if any(f.isSame(p) for p in group)]
-        if len(pieces) != len(group):
+        members = {shape.index_of(p) for p in group} - {None}
+        if len(members) != len(group):
             raise RoundError("a new face was lost while assembling the rounded solid")
-        for seam in shape_seams(solid, pieces, samples=samples, radius=radius):
+        for seam in shape.seams(sorted(members)):
             worst["gap"] = max(worst["gap"], seam["gap"])
             if not seam["smooth"]:
                 continue
             worst["angle"] = max(worst["angle"], seam["angle"])
             # a joint: both faces are pieces of this same chain's blend
-            joint = all(any(faces[i - 1].isSame(p) for p in group) for i in seam["faces"])
+            joint = all(i - 1 in members for i in seam["faces"])
             key = "r_dk_joints" if joint else "r_dk"
             worst[key] = max(worst[key], seam["r_dk"])
     if worst["gap"] > SEAM_GAP or worst["angle"] > SEAM_ANGLE or (

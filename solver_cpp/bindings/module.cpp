@@ -21,6 +21,7 @@ using namespace dnurbs;
 void register_spatial(py::module_& m);  // bindings/spatial.cpp
 void register_trimming(py::module_& m);  // bindings/trimming.cpp
 void register_contact(py::module_& m);   // bindings/contact.cpp
+void register_seam_check(py::module_& m);  // bindings/seam_check.cpp
 
 namespace {
 
@@ -94,10 +95,11 @@ PYBIND11_MODULE(_dnurbs, m) {
     // system and faulting them in again on the next step.
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    m.attr("ABI_VERSION") = 2;
+    m.attr("ABI_VERSION") = 3;
     register_spatial(m);
     register_trimming(m);
     register_contact(m);
+    register_seam_check(m);
     py::register_exception_translator([](std::exception_ptr ep) {
         try {
             if (ep) std::rethrow_exception(ep);

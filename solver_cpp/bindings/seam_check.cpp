@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// pybind11 glue of the B-spline surface evaluator and the seam measurement
+// (bspline_surface.hpp, foot_point.hpp, seam_check.hpp).  Shapes at this
+// boundary:
+//   poles_weights      nested sequence (nu, nv, 4): x, y, z, w per pole, as
+//                      Part.BSplineSurface.getPolesAndWeights() returns it
+//   knots, mults       OpenCASCADE's distinct knots and multiplicities
+//   derivatives        (6, 3) float: rows S, S_u, S_v, S_uu, S_uv, S_vv
+//   points, tangents   sequence of n 3-vectors (FreeCAD.Vector or sequences)
+//   starts_a, starts_b sequence of n 2-vectors (FreeCAD.Vector2d or sequences)
+// Bad input raises ValueError; a seam the compiled path cannot measure is a
+// status string ("no_foot", "degenerate", "non_finite"), never an exception.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "dnurbs/analytic_surface.hpp"
+#include "dnurbs/bspline_surface.hpp"
+#include "dnurbs/errors.hpp"
+#include "dnurbs/foot_point.hpp"
+#include "dnurbs/seam_check.hpp"
+
+namespace py = pybind11;
+using namespace dnurbs;
+
+namespace {
+
+using Rows6 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
+
+double as_double(PyObject* o, const char* what) {
+    const double x = PyFloat_AsDouble(o);
+    if (x == -1.0 && PyErr_Occurred()) {
+        PyErr_Clear();
+        throw InvalidArgument(std::string(what) + ": expected numbers");
+    }
+    return x;
+}
+
+// The first `dim` components of a vector: FreeCAD's Vector / Vector2d by their
+// x, y, z attributes, anything else as a sequence.
+void read_vector(py::handle item, int dim, double* out, const char* what) {
+    static const char* names[] = {"x", "y", "z"};
+    if (!PyTuple_Check(item.ptr()) && !PyList_Check(item.ptr()) && py::hasattr(item, "x")) {
+        for (int c = 0; c < dim; ++c) {
+            py::object value = item.attr(names[c]);
+            out[c] = as_double(value.ptr(), what);
+        }
+        return;
+    }
+    py::sequence seq = py::reinterpret_borrow<py::sequence>(item);
+    require(PySequence_Check(item.ptr()) && py::len(seq) >= size_t(dim),
+            std::string(what) + ": each entry must have " + std::to_string(dim) + " components");
+    for (int c = 0; c < dim; ++c) {
+        py::object value = seq[size_t(c)];
+        out[c] = as_double(value.ptr(), what);
+    }
+}
+
+template <int Dim>
+Eigen::Matrix<double, Eigen::Dynamic, Dim> read_vectors(py::handle seq, const char* what) {
+    require(PySequence_Check(seq.ptr()), std::string(what) + ": expected a sequence of vectors");
+    py::sequence s = py::reinterpret_borrow<py::sequence>(seq);
+    const size_t n = py::len(s);
+    Eigen::Matrix<double, Eigen::Dynamic, Dim> out(Eigen::Index(n), Dim);
+    double buf[3];
+    for (size_t k = 0; k < n; ++k) {
+        read_vector(s[k], Dim, buf, what);
+        for (int c = 0; c < Dim; ++c) out(Eigen::Index(k), c) = buf[c];
+    }
+    return out;
+}
+
+// OpenCASCADE's distinct knots and multiplicities -> the solver's flat knots
+// (basis.hpp; _convert_knots.occt_to_flat): all of them when open, one period
+// (the last knot once) when periodic.
+std::vector<double> flat_knots(const std::vector<double>& knots, const std::vector<int>& mults, bool periodic,
+                               const char* what) {
+    require(knots.size() >= 2 && mults.size() == knots.size(),
+            std::string(what) + ": knots and multiplicities must have the same length (>= 2)");
+    std::vector<double> flat;
+    const size_t last = periodic ? knots.size() - 1 : knots.size();
+    for (size_t i = 0; i < last; ++i) {
+        require(mults[i] >= 1, std::string(what) + ": multiplicities must be >= 1");
+        flat.insert(flat.end(), size_t(mults[i]), knots[i]);
+    }
+    if (periodic) flat.push_back(knots.back());
+    return flat;
+}
+
+BSplineSurface make_bspline(py::handle poles_weights, const std::vector<double>& knots_u,
+                            const std::vector<int>& mults_u, const std::vector<double>& knots_v,
+                            const std::vector<int>& mults_v, int degree_u, int degree_v, bool periodic_u,
+                            bool periodic_v) {
+    const char* what = "bspline surface: poles_weights";
+    require(PySequence_Check(poles_weights.ptr()), std::string(what) + ": expected a (nu, nv, 4) nested sequence");
+    py::sequence rows = py::reinterpret_borrow<py::sequence>(poles_weights);
+    const size_t nu = py::len(rows);
+    require(nu > 0, std::string(what) + ": no poles");
+    size_t nv = 0;
+    std::vector<Eigen::Vector4d> net;
+    for (size_t i = 0; i < nu; ++i) {
+        py::object row = rows[i];
+        require(PySequence_Check(row.ptr()), std::string(what) + ": expected a (nu, nv, 4) nested sequence");
+        py::sequence r = py::reinterpret_borrow<py::sequence>(row);
+        if (i == 0) nv = py::len(r);
+        require(py::len(r) == nv && nv > 0, std::string(what) + ": rows of different lengths");
+        for (size_t j = 0; j < nv; ++j) {
+            py::object item = r[j];
+            require(PySequence_Check(item.ptr()) && py::len(item) == 4,
+                    std::string(what) + ": each pole must be (x, y, z, w)");
+            Eigen::Vector4d q;
+            py::sequence c = py::reinterpret_borrow<py::sequence>(item);
+            for (int k = 0; k < 4; ++k) {
+                py::object value = c[size_t(k)];
+                q[k] = as_double(value.ptr(), what);
+            }
+            net.push_back(q);
+        }
+    }
+    Eigen::Matrix<double, Eigen::Dynamic, 3> poles(Eigen::Index(net.size()), 3);
+    Eigen::VectorXd weights(Eigen::Index(net.size()));
+    for (size_t k = 0; k < net.size(); ++k) {
+        poles.row(Eigen::Index(k)) = net[k].head<3>().transpose();
+        weights[Eigen::Index(k)] = net[k][3];
+    }
+    KnotVector ku, kv;
+    try {
+        ku = KnotVector(flat_knots(knots_u, mults_u, periodic_u, "bspline surface (u)"), degree_u, int(nu), periodic_u);
+        kv = KnotVector(flat_knots(knots_v, mults_v, periodic_v, "bspline surface (v)"), degree_v, int(nv), periodic_v);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(std::string("bspline surface: ") + e.what());
+    }
+    return BSplineSurface(std::move(ku), std::move(kv), poles, weights);
+}
+
+FaceSurface face_surface(py::handle s, const char* what) {
+    if (py::isinstance<AnalyticSurface>(s)) return FaceSurface(s.cast<const AnalyticSurface&>());
+    if (py::isinstance<BSplineSurface>(s)) return FaceSurface(s.cast<const BSplineSurface&>());
+    throw InvalidArgument(std::string(what) + ": expected an AnalyticSurface or a BSplineSurface");
+}
+
+const char* status_name(SeamStatus s) {
+    switch (s) {
+    case SeamStatus::Measured: return "measured";
+    case SeamStatus::NoFoot: return "no_foot";
+    case SeamStatus::Degenerate: return "degenerate";
+    case SeamStatus::NonFinite: return "non_finite";
+    }
+    return "non_finite";
+}
+
+}  // namespace
+
+void register_seam_check(py::module_& m) {
+    py::class_<BSplineSurface>(m, "BSplineSurface",
+                               "Part.BSplineSurface's evaluation (OpenCASCADE's pole numbering), rational or not")
+        .def(py::init(&make_bspline), py::arg("poles_weights"), py::arg("knots_u"), py::arg("mults_u"),
+             py::arg("knots_v"), py::arg("mults_v"), py::arg("degree_u"), py::arg("degree_v"),
+             py::arg("periodic_u") = false, py::arg("periodic_v") = false,
+             "poles_weights (nu, nv, 4) as getPolesAndWeights(); knots and mults as getUKnots() / "
+             "getUMultiplicities(); degree at most 5")
+        .def_property_readonly("rational", &BSplineSurface::rational)
+        .def("derivatives", [](const BSplineSurface& s, double u, double v) {
+            const SurfaceDerivatives d = s.derivatives(u, v);
+            Rows6 out;
+            out << d.s.transpose(), d.su.transpose(), d.sv.transpose(), d.suu.transpose(), d.suv.transpose(),
+                d.svv.transpose();
+            return out;
+        }, py::arg("u"), py::arg("v"), "(6, 3): S, S_u, S_v, S_uu, S_uv, S_vv");
+
+    m.def("foot_point", [](py::handle surface, const Eigen::Vector3d& x, double u, double v) -> py::object {
+        require(x.allFinite() && std::isfinite(u) && std::isfinite(v), "foot_point: point and start must be finite");
+        FootPoint f;
+        if (!foot_point(face_surface(surface, "foot_point"), x, u, v, f)) return py::none();
+        return py::make_tuple(f.u, f.v, Eigen::Vector3d(f.point));
+    }, py::arg("surface"), py::arg("x"), py::arg("u"), py::arg("v"),
+       "(u, v, foot (3,)) of x on the surface from the start (u, v), or None (not converged)");
+
+    m.def("measure_seam", [](py::handle surface_a, double sign_a, py::handle surface_b, double sign_b,
+                             py::handle points, py::handle tangents, py::handle starts_a, py::handle starts_b,
+                             double smooth_cos) {
+        SeamSamples s;
+        s.points = read_vectors<3>(points, "seam: points");
+        s.tangents = read_vectors<3>(tangents, "seam: tangents");
+        s.starts_a = read_vectors<2>(starts_a, "seam: starts_a");
+        s.starts_b = read_vectors<2>(starts_b, "seam: starts_b");
+        const SeamSide a{face_surface(surface_a, "seam: surface_a"), sign_a};
+        const SeamSide b{face_surface(surface_b, "seam: surface_b"), sign_b};
+        const SeamMeasure r = measure_seam(a, b, s, smooth_cos);
+        py::dict d;
+        d["status"] = status_name(r.status);
+        d["sample"] = r.sample;
+        d["gap"] = r.gap;
+        d["angle"] = r.angle;
+        d["smooth"] = r.smooth;
+        d["dk"] = r.smooth ? py::object(py::float_(r.dk)) : py::object(py::none());
+        d["kappa_a"] = r.kappa_a;
+        d["kappa_b"] = r.kappa_b;
+        return d;
+    }, py::arg("surface_a"), py::arg("sign_a"), py::arg("surface_b"), py::arg("sign_b"), py::arg("points"),
+       py::arg("tangents"), py::arg("starts_a"), py::arg("starts_b"), py::arg("smooth_cos"),
+       "dict: status, sample, gap (mm), angle (deg), smooth, dk (1/mm or None), kappa_a, kappa_b (per sample)");
+}
