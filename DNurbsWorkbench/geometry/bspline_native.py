@@ -5,7 +5,7 @@ The poles, weights, knots and multiplicities are read off the Part.BSplineSurfac
 as they are (OpenCASCADE's pole numbering, periodic or not, rational or not;
 solver_cpp/include/dnurbs/bspline_surface.hpp).  The description is then checked
 against FreeCAD at a point inside the surface's bounds; a surface it does not
-reproduce (or one of a degree above the core's limit) stays with the Python path
+reproduce (or a periodic one of a degree above the core's limit) stays with the Python path
 (None), so the C++ path is never wrong, at worst unused.
 """
 
@@ -17,7 +17,6 @@ from .. import solver
 # agree to round-off (1e-15) when the description is right
 _CHECK_TOL = 1e-10
 _CHECK_AT = (0.37, 0.61)   # fractions of the bounds: off every knot of a uniform net
-_MAX_DEGREE = 5            # the core's basis (basis.hpp, KnotVector::kMaxDegree)
 
 
 def _agrees(native, surface):
@@ -33,11 +32,9 @@ def _agrees(native, surface):
 
 def describe(surface):
     """``_dnurbs.BSplineSurface`` for a Part.BSplineSurface, or None: another
-    surface type, a degree above 5, the solver not built, or a description that
-    does not reproduce FreeCAD's evaluation."""
+    surface type, a periodic direction of degree above 5, the solver not built, or a
+    description that does not reproduce FreeCAD's evaluation."""
     if not isinstance(surface, Part.BSplineSurface) or not solver.available():
-        return None
-    if surface.UDegree > _MAX_DEGREE or surface.VDegree > _MAX_DEGREE:
         return None
     try:
         native = solver._core().BSplineSurface(

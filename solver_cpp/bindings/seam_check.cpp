@@ -127,14 +127,16 @@ BSplineSurface make_bspline(py::handle poles_weights, const std::vector<double>&
         poles.row(Eigen::Index(k)) = net[k].head<3>().transpose();
         weights[Eigen::Index(k)] = net[k][3];
     }
-    KnotVector ku, kv;
-    try {
-        ku = KnotVector(flat_knots(knots_u, mults_u, periodic_u, "bspline surface (u)"), degree_u, int(nu), periodic_u);
-        kv = KnotVector(flat_knots(knots_v, mults_v, periodic_v, "bspline surface (v)"), degree_v, int(nv), periodic_v);
-    } catch (const InvalidArgument& e) {
-        throw InvalidArgument(std::string("bspline surface: ") + e.what());
-    }
-    return BSplineSurface(std::move(ku), std::move(kv), poles, weights);
+    auto direction = [](const std::vector<double>& knots, const std::vector<int>& mults, int degree, size_t n,
+                        bool periodic, const char* name) {
+        try {
+            return SplineDirection(flat_knots(knots, mults, periodic, name), degree, int(n), periodic);
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(std::string(name) + ": " + e.what());
+        }
+    };
+    return BSplineSurface(direction(knots_u, mults_u, degree_u, nu, periodic_u, "bspline surface (u)"),
+                          direction(knots_v, mults_v, degree_v, nv, periodic_v, "bspline surface (v)"), poles, weights);
 }
 
 FaceSurface face_surface(py::handle s, const char* what) {
@@ -162,7 +164,7 @@ void register_seam_check(py::module_& m) {
              py::arg("knots_v"), py::arg("mults_v"), py::arg("degree_u"), py::arg("degree_v"),
              py::arg("periodic_u") = false, py::arg("periodic_v") = false,
              "poles_weights (nu, nv, 4) as getPolesAndWeights(); knots and mults as getUKnots() / "
-             "getUMultiplicities(); degree at most 5")
+             "getUMultiplicities(); degree at most 25, a periodic direction at most 5")
         .def_property_readonly("rational", &BSplineSurface::rational)
         .def("derivatives", [](const BSplineSurface& s, double u, double v) {
             const SurfaceDerivatives d = s.derivatives(u, v);

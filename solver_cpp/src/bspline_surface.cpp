@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dnurbs/bspline_surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -10,24 +11,95 @@ namespace dnurbs {
 
 namespace {
 
-using Basis = Eigen::Matrix<double, 3, KnotVector::kMaxDegree + 1>;
+// a / b with 0 / 0 = 0: a basis function over an empty knot interval vanishes
+double ratio(double a, double b) { return b == 0.0 ? 0.0 : a / b; }
 
-// Span of u and the non-zero basis functions' derivatives up to `order` there
-// (rows 0..order; the rows above are zero).
-int basis_at(const KnotVector& kv, double t, int order, Basis& ders) {
-    const double w = kv.wrap(t);
-    const int s = kv.find_span(w);
-    const int p = kv.degree();
-    const int n = std::min(order, p);
-    ders.setZero();
-    kv.evaluate(s, w, n, ders.block(0, 0, n + 1, p + 1));
-    return s;
+void check_open_knots(const std::vector<double>& t, int p, int n) {
+    require(int(t.size()) == n + p + 1, "knots: expected n + degree + 1 = " + std::to_string(n + p + 1) +
+                                            " values, got " + std::to_string(t.size()));
+    for (size_t i = 0; i < t.size(); ++i)
+        require(std::isfinite(t[i]) && (i == 0 || t[i] >= t[i - 1]), "knots: must be finite and non-decreasing");
+    require(t[size_t(n)] > t[size_t(p)], "knots: the parametric domain [t_p, t_n] is empty");
 }
 
 }  // namespace
 
-BSplineSurface::BSplineSurface(KnotVector u, KnotVector v, const Eigen::Matrix<double, Eigen::Dynamic, 3>& poles,
-                               const Eigen::VectorXd& weights)
+SplineDirection::SplineDirection(const std::vector<double>& knots, int degree, int n, bool periodic)
+    : small_(degree <= KnotVector::kMaxDegree), p_(degree), n_(n) {
+    require(degree >= 1 && degree <= kMaxDegree,
+            "degree: must be between 1 and " + std::to_string(kMaxDegree) + ", got " + std::to_string(degree));
+    if (small_) {
+        basis_ = KnotVector(knots, degree, n, periodic);
+        return;
+    }
+    require(!periodic, "degree: a periodic direction is limited to degree " +
+                           std::to_string(KnotVector::kMaxDegree));
+    require(n >= degree + 1, "poles: too few for degree " + std::to_string(degree));
+    check_open_knots(knots, degree, n);
+    t_ = knots;
+}
+
+int SplineDirection::span_of(double u) const {
+    // last non-empty span [t_s, t_s+1] of the domain with t_s <= u (the end
+    // spans beyond the domain's ends)
+    const auto first = t_.begin() + p_, last = t_.begin() + n_;
+    int s = int(std::upper_bound(first, last, u) - t_.begin()) - 1;
+    s = std::max(s, p_);
+    while (s > p_ && !(t_[size_t(s + 1)] > t_[size_t(s)])) --s;
+    while (!(t_[size_t(s + 1)] > t_[size_t(s)])) ++s;  // the first span itself may be empty
+    return s;
+}
+
+int SplineDirection::evaluate(double u, int order, Eigen::Matrix<double, 3, kMaxDegree + 1>& ders) const {
+    const int p = p_;
+    const int n = std::min(order, p);
+    ders.setZero();
+    if (small_) {
+        const double w = basis_.wrap(u);
+        const int s = basis_.find_span(w);
+        basis_.evaluate(s, w, n, ders.block(0, 0, n + 1, p + 1));
+        return s - p;
+    }
+    const int s = span_of(u);
+    const std::vector<double>& t = t_;
+    // low[q][r] = N_{s-q+r, q}(u), the degree-q functions alive in span s
+    double low[kMaxDegree + 1][kMaxDegree + 1];
+    double left[kMaxDegree + 1], right[kMaxDegree + 1];
+    low[0][0] = 1.0;
+    for (int q = 1; q <= p; ++q) {
+        left[q] = u - t[size_t(s + 1 - q)];
+        right[q] = t[size_t(s + q)] - u;
+        double carry = 0.0;
+        for (int r = 0; r < q; ++r) {
+            const double share = low[q - 1][r] / (right[r + 1] + left[q - r]);
+            low[q][r] = carry + right[r + 1] * share;
+            carry = left[q - r] * share;
+        }
+        low[q][q] = carry;
+    }
+    // N_{i,q} for any i (zero off span s)
+    auto N = [&](int q, int i) {
+        const int r = i - (s - q);
+        return (r < 0 || r > q) ? 0.0 : low[q][r];
+    };
+    // d/du N_{i,q} = q (N_{i,q-1} / (t_{i+q} - t_i) - N_{i+1,q-1} / (t_{i+q+1} - t_{i+1}))
+    auto dN = [&](int q, int i) {
+        return q * (ratio(N(q - 1, i), t[size_t(i + q)] - t[size_t(i)]) -
+                    ratio(N(q - 1, i + 1), t[size_t(i + q + 1)] - t[size_t(i + 1)]));
+    };
+    for (int r = 0; r <= p; ++r) {
+        const int i = s - p + r;
+        ders(0, r) = low[p][r];
+        if (n >= 1) ders(1, r) = dN(p, i);
+        if (n >= 2)
+            ders(2, r) = p * (ratio(dN(p - 1, i), t[size_t(i + p)] - t[size_t(i)]) -
+                              ratio(dN(p - 1, i + 1), t[size_t(i + p + 1)] - t[size_t(i + 1)]));
+    }
+    return s - p;
+}
+
+BSplineSurface::BSplineSurface(SplineDirection u, SplineDirection v,
+                               const Eigen::Matrix<double, Eigen::Dynamic, 3>& poles, const Eigen::VectorXd& weights)
     : u_(std::move(u)), v_(std::move(v)), nv_(v_.count()) {
     const Eigen::Index n = Eigen::Index(u_.count()) * nv_;
     require(poles.rows() == n, "bspline surface: expected " + std::to_string(n) + " poles (" +
@@ -36,37 +108,36 @@ BSplineSurface::BSplineSurface(KnotVector u, KnotVector v, const Eigen::Matrix<d
     require(weights.size() == n, "bspline surface: expected " + std::to_string(n) + " weights, got " +
                                      std::to_string(weights.size()));
     require(poles.allFinite(), "bspline surface: poles must be finite");
-    for (Eigen::Index k = 0; k < n; ++k)
-        require(std::isfinite(weights[k]) && weights[k] > 0, "bspline surface: weights must be finite and > 0");
-    pw_.resize(n, 4);
     for (Eigen::Index k = 0; k < n; ++k) {
-        pw_.block<1, 3>(k, 0) = poles.row(k) * weights[k];
-        pw_(k, 3) = weights[k];
+        require(std::isfinite(weights[k]) && weights[k] > 0, "bspline surface: weights must be finite and > 0");
         if (weights[k] != weights[0]) rational_ = true;
     }
     // equal weights: the polynomial surface, evaluated without the quotient
     // (as OpenCASCADE does), so the two agree to round-off
-    if (!rational_)
-        for (Eigen::Index k = 0; k < n; ++k) pw_.block<1, 4>(k, 0) << poles.row(k), 1.0;
+    pw_.resize(n, 4);
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const double w = rational_ ? weights[k] : 1.0;
+        pw_.block<1, 3>(k, 0) = poles.row(k) * w;
+        pw_(k, 3) = w;
+    }
 }
 
 void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives& out) const {
     require(std::isfinite(u) && std::isfinite(v), "bspline surface: parameters must be finite");
     require(order >= 0 && order <= 2, "bspline surface: derivative order must be 0, 1 or 2");
-    Basis nu, nv;
-    const int su = basis_at(u_, u, order, nu), sv = basis_at(v_, v, order, nv);
+    Eigen::Matrix<double, 3, SplineDirection::kMaxDegree + 1> nu, nv;
+    const int bu = u_.evaluate(u, order, nu), bv = v_.evaluate(v, order, nv);
     const int pu = u_.degree(), pv = v_.degree();
     // a[k][l]: d^k/du^k d^l/dv^l of the homogeneous sum (A, W), k + l <= order
     Eigen::Vector4d a[3][3];
     for (auto& row : a)
         for (auto& x : row) x.setZero();
     for (int r = 0; r <= pu; ++r) {
-        const int i = u_.pole_of(su - pu + r);
+        const Eigen::Index i = u_.pole_of(bu + r);
         // the v sums of this row of poles, per v derivative
         Eigen::Vector4d row[3] = {Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()};
         for (int c = 0; c <= pv; ++c) {
-            const int j = v_.pole_of(sv - pv + c);
-            const Eigen::Vector4d q = pw_.row(Eigen::Index(i) * nv_ + j).transpose();
+            const Eigen::Vector4d q = pw_.row(i * nv_ + v_.pole_of(bv + c)).transpose();
             for (int l = 0; l <= order; ++l) row[l] += nv(l, c) * q;
         }
         for (int k = 0; k <= order; ++k)
@@ -83,11 +154,11 @@ void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives&
         out.svv = a[0][2].head<3>();
         return;
     }
+    // quotient rule on S = A / W (The NURBS Book, eq. 4.20)
     const double w = a[0][0][3];
     const Eigen::Vector3d s = a[0][0].head<3>() / w;
     out.s = s;
     if (order < 1) return;
-    // quotient rule on S = A / W (The NURBS Book, eq. 4.20)
     const double wu = a[1][0][3], wv = a[0][1][3];
     out.su = (a[1][0].head<3>() - wu * s) / w;
     out.sv = (a[0][1].head<3>() - wv * s) / w;
