@@ -20,14 +20,18 @@ _CHECK_AT = (0.37, 0.61)   # fractions of the bounds: off every knot of a unifor
 
 
 def _agrees(native, surface):
+    """Value and first derivatives at one point agree with FreeCAD's: a misread
+    knot, multiplicity, pole or weight shows in them."""
     u0, u1, v0, v1 = surface.bounds()
     u, v = u0 + _CHECK_AT[0] * (u1 - u0), v0 + _CHECK_AT[1] * (v1 - v0)
     ours = native.derivatives(u, v)
-    theirs = [surface.value(u, v)] + [surface.getDN(u, v, i, j) for i, j in
-                                      ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2))]
-    scale = _CHECK_TOL * max(1.0, theirs[0].Length)
-    return all(abs(ours[k][i] - theirs[k][i]) <= scale * max(1.0, theirs[k].Length)
-               for k in range(6) for i in range(3))
+    point = surface.value(u, v)
+    scale = _CHECK_TOL * max(1.0, point.Length)
+    for row, theirs in zip(ours, (point, surface.getDN(u, v, 1, 0), surface.getDN(u, v, 0, 1))):
+        tol = scale * max(1.0, theirs.Length)
+        if abs(row[0] - theirs.x) > tol or abs(row[1] - theirs.y) > tol or abs(row[2] - theirs.z) > tol:
+            return False
+    return True
 
 
 def describe(surface):

@@ -41,6 +41,18 @@ def _native(face):
     return None, sign
 
 
+def _starts(curve, ts):
+    """(u, v) of the edge's curve on a face at the edge parameters ``ts``: a Line2d's
+    own arithmetic (Geom2d_Line: location + t direction, the same floating-point
+    operations, so the same numbers), any other curve by its own evaluation."""
+    if type(curve).__name__ == "Line2d":
+        location, direction = curve.Location, curve.Direction
+        x, y, dx, dy = location.x, location.y, direction.x, direction.y
+        return [(x + t * dx, y + t * dy) for t in ts]
+    value = curve.value
+    return [value(t) for t in ts]
+
+
 def _compiled(edge, face_a, face_b, side_a, side_b, samples):
     """The core's measurement dict, or None where the Python checker must measure."""
     (native_a, sign_a), (native_b, sign_b) = side_a, side_b
@@ -52,11 +64,10 @@ def _compiled(edge, face_a, face_b, side_a, side_b, samples):
     first, last = edge.ParameterRange
     # continuity.seam_continuity's samples, in its arithmetic
     ts = [first + (last - first) * (k + 0.5) / samples for k in range(samples)]
-    value_a, value_b = curve_a[0].value, curve_b[0].value
+    value, tangent = edge.valueAt, edge.tangentAt
     result = solver._core().measure_seam(
-        native_a, sign_a, native_b, sign_b, [edge.valueAt(t) for t in ts],
-        [edge.tangentAt(t) for t in ts], [value_a(t) for t in ts], [value_b(t) for t in ts],
-        _SMOOTH_COS)
+        native_a, sign_a, native_b, sign_b, [value(t) for t in ts], [tangent(t) for t in ts],
+        _starts(curve_a[0], ts), _starts(curve_b[0], ts), _SMOOTH_COS)
     return result if result["status"] == "measured" else None
 
 

@@ -31,44 +31,59 @@ namespace {
 
 using Rows6 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
 
-double as_double(PyObject* o, const char* what) {
+double as_double(PyObject* o, const std::string& what) {
     const double x = PyFloat_AsDouble(o);
     if (x == -1.0 && PyErr_Occurred()) {
         PyErr_Clear();
-        throw InvalidArgument(std::string(what) + ": expected numbers");
+        throw InvalidArgument(what + ": expected numbers");
     }
     return x;
 }
 
-// The first `dim` components of a vector: FreeCAD's Vector / Vector2d by their
-// x, y, z attributes, anything else as a sequence.
-void read_vector(py::handle item, int dim, double* out, const char* what) {
-    static const char* names[] = {"x", "y", "z"};
-    if (!PyTuple_Check(item.ptr()) && !PyList_Check(item.ptr()) && py::hasattr(item, "x")) {
-        for (int c = 0; c < dim; ++c) {
-            py::object value = item.attr(names[c]);
-            out[c] = as_double(value.ptr(), what);
-        }
+// The first `dim` components of a vector: a tuple or list, any other sequence
+// (FreeCAD's Vector, a numpy row), else by x, y, z attributes (Vector2d).  (The CPython calls
+// directly: a seam reads a few hundred of them.)
+void read_vector(PyObject* item, int dim, double* out, const std::string& what) {
+    static PyObject* names[3] = {PyUnicode_InternFromString("x"), PyUnicode_InternFromString("y"),
+                                 PyUnicode_InternFromString("z")};
+    if (PyTuple_Check(item) || PyList_Check(item)) {
+        if (!(PySequence_Fast_GET_SIZE(item) >= dim))
+            throw InvalidArgument(what + ": each entry must have " + std::to_string(dim) + " components");
+        for (int c = 0; c < dim; ++c) out[c] = as_double(PySequence_Fast_GET_ITEM(item, c), what);
         return;
     }
-    py::sequence seq = py::reinterpret_borrow<py::sequence>(item);
-    require(PySequence_Check(item.ptr()) && py::len(seq) >= size_t(dim),
-            std::string(what) + ": each entry must have " + std::to_string(dim) + " components");
+    // FreeCAD's Vector indexes faster than it looks up attributes; Vector2d only has
+    // the attributes
+    const bool indexed = PySequence_Check(item);
     for (int c = 0; c < dim; ++c) {
-        py::object value = seq[size_t(c)];
+        py::object value = py::reinterpret_steal<py::object>(indexed ? PySequence_GetItem(item, c)
+                                                                     : PyObject_GetAttr(item, names[c]));
+        if (!value) {
+            PyErr_Clear();
+            throw InvalidArgument(what + ": each entry must have " + std::to_string(dim) + " components");
+        }
         out[c] = as_double(value.ptr(), what);
     }
 }
 
+// A sequence as a borrowed list or tuple (PySequence_Fast).
+py::object fast_sequence(py::handle seq, const std::string& what) {
+    PyObject* fast = PySequence_Fast(seq.ptr(), "");
+    if (!fast) {
+        PyErr_Clear();
+        throw InvalidArgument(what + ": expected a sequence");
+    }
+    return py::reinterpret_steal<py::object>(fast);
+}
+
 template <int Dim>
-Eigen::Matrix<double, Eigen::Dynamic, Dim> read_vectors(py::handle seq, const char* what) {
-    require(PySequence_Check(seq.ptr()), std::string(what) + ": expected a sequence of vectors");
-    py::sequence s = py::reinterpret_borrow<py::sequence>(seq);
-    const size_t n = py::len(s);
+Eigen::Matrix<double, Eigen::Dynamic, Dim> read_vectors(py::handle seq, const std::string& what) {
+    py::object fast = fast_sequence(seq, what);
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(fast.ptr());
     Eigen::Matrix<double, Eigen::Dynamic, Dim> out(Eigen::Index(n), Dim);
     double buf[3];
-    for (size_t k = 0; k < n; ++k) {
-        read_vector(s[k], Dim, buf, what);
+    for (Py_ssize_t k = 0; k < n; ++k) {
+        read_vector(PySequence_Fast_GET_ITEM(fast.ptr(), k), Dim, buf, what);
         for (int c = 0; c < Dim; ++c) out(Eigen::Index(k), c) = buf[c];
     }
     return out;
@@ -84,7 +99,8 @@ std::vector<double> flat_knots(const std::vector<double>& knots, const std::vect
     std::vector<double> flat;
     const size_t last = periodic ? knots.size() - 1 : knots.size();
     for (size_t i = 0; i < last; ++i) {
-        require(mults[i] >= 1, std::string(what) + ": multiplicities must be >= 1");
+        if (!(mults[i] >= 1))
+            throw InvalidArgument(std::string(what) + ": multiplicities must be >= 1");
         flat.insert(flat.end(), size_t(mults[i]), knots[i]);
     }
     if (periodic) flat.push_back(knots.back());
@@ -95,29 +111,23 @@ BSplineSurface make_bspline(py::handle poles_weights, const std::vector<double>&
                             const std::vector<int>& mults_u, const std::vector<double>& knots_v,
                             const std::vector<int>& mults_v, int degree_u, int degree_v, bool periodic_u,
                             bool periodic_v) {
-    const char* what = "bspline surface: poles_weights";
-    require(PySequence_Check(poles_weights.ptr()), std::string(what) + ": expected a (nu, nv, 4) nested sequence");
-    py::sequence rows = py::reinterpret_borrow<py::sequence>(poles_weights);
-    const size_t nu = py::len(rows);
-    require(nu > 0, std::string(what) + ": no poles");
-    size_t nv = 0;
+    const std::string what = "bspline surface: poles_weights";
+    py::object rows = fast_sequence(poles_weights, what);
+    const Py_ssize_t nu = PySequence_Fast_GET_SIZE(rows.ptr());
+    require(nu > 0, what + ": no poles");
+    Py_ssize_t nv = 0;
     std::vector<Eigen::Vector4d> net;
-    for (size_t i = 0; i < nu; ++i) {
-        py::object row = rows[i];
-        require(PySequence_Check(row.ptr()), std::string(what) + ": expected a (nu, nv, 4) nested sequence");
-        py::sequence r = py::reinterpret_borrow<py::sequence>(row);
-        if (i == 0) nv = py::len(r);
-        require(py::len(r) == nv && nv > 0, std::string(what) + ": rows of different lengths");
-        for (size_t j = 0; j < nv; ++j) {
-            py::object item = r[j];
-            require(PySequence_Check(item.ptr()) && py::len(item) == 4,
-                    std::string(what) + ": each pole must be (x, y, z, w)");
+    for (Py_ssize_t i = 0; i < nu; ++i) {
+        py::object row = fast_sequence(PySequence_Fast_GET_ITEM(rows.ptr(), i), what);
+        if (i == 0) nv = PySequence_Fast_GET_SIZE(row.ptr());
+        if (!(PySequence_Fast_GET_SIZE(row.ptr()) == nv && nv > 0))
+            throw InvalidArgument(what + ": rows of different lengths");
+        for (Py_ssize_t j = 0; j < nv; ++j) {
+            py::object pole = fast_sequence(PySequence_Fast_GET_ITEM(row.ptr(), j), what);
+            if (!(PySequence_Fast_GET_SIZE(pole.ptr()) == 4))
+                throw InvalidArgument(what + ": each pole must be (x, y, z, w)");
             Eigen::Vector4d q;
-            py::sequence c = py::reinterpret_borrow<py::sequence>(item);
-            for (int k = 0; k < 4; ++k) {
-                py::object value = c[size_t(k)];
-                q[k] = as_double(value.ptr(), what);
-            }
+            for (int k = 0; k < 4; ++k) q[k] = as_double(PySequence_Fast_GET_ITEM(pole.ptr(), k), what);
             net.push_back(q);
         }
     }
@@ -135,8 +145,8 @@ BSplineSurface make_bspline(py::handle poles_weights, const std::vector<double>&
             throw InvalidArgument(std::string(name) + ": " + e.what());
         }
     };
-    return BSplineSurface(direction(knots_u, mults_u, degree_u, nu, periodic_u, "bspline surface (u)"),
-                          direction(knots_v, mults_v, degree_v, nv, periodic_v, "bspline surface (v)"), poles, weights);
+    return BSplineSurface(direction(knots_u, mults_u, degree_u, size_t(nu), periodic_u, "bspline surface (u)"),
+                          direction(knots_v, mults_v, degree_v, size_t(nv), periodic_v, "bspline surface (v)"), poles, weights);
 }
 
 FaceSurface face_surface(py::handle s, const char* what) {

@@ -19,10 +19,12 @@ std::string fmt(double x) {
 
 void check_knot_values(const std::vector<double>& t) {
     for (size_t i = 0; i < t.size(); ++i) {
-        require(std::isfinite(t[i]), "knots: value " + std::to_string(i) + " is not finite");
-        require(i == 0 || t[i] >= t[i - 1],
-                "knots: decreasing at index " + std::to_string(i) + " (" + fmt(t[i - 1]) + " > " +
-                    fmt(t[i]) + ")");
+        // messages built only on failure: fmt costs a stream per value (and t[i - 1]
+        // does not exist for i == 0)
+        if (!std::isfinite(t[i])) throw InvalidArgument("knots: value " + std::to_string(i) + " is not finite");
+        if (i > 0 && t[i] < t[i - 1])
+            throw InvalidArgument("knots: decreasing at index " + std::to_string(i) + " (" + fmt(t[i - 1]) +
+                                  " > " + fmt(t[i]) + ")");
     }
 }
 
@@ -66,9 +68,10 @@ KnotVector::KnotVector(const std::vector<double>& knots, int degree, int n, bool
             while (j < knots.size() && knots[j] == knots[i]) ++j;
             const int run = int(j - i);
             const bool end = i == 0 || j == knots.size();
-            require(run <= (end ? degree + 1 : degree),
-                    "knots: value " + fmt(knots[i]) + " has multiplicity " + std::to_string(run) + ", more than " +
-                        (end ? "degree + 1 at an end" : "the degree " + std::to_string(degree) + " allows inside"));
+            if (run > (end ? degree + 1 : degree))
+                throw InvalidArgument("knots: value " + fmt(knots[i]) + " has multiplicity " + std::to_string(run) +
+                                      ", more than " +
+                                      (end ? "degree + 1 at an end" : "the degree " + std::to_string(degree) + " allows inside"));
             i = j;
         }
         require(knots[n] > knots[degree], "knots: the parametric domain [t_p, t_n] is empty");
@@ -84,9 +87,10 @@ KnotVector::KnotVector(const std::vector<double>& knots, int degree, int n, bool
         require(knots[size_t(n - 1)] < knots[size_t(n)],
                 "knots: the last knot of the period must lie before t_n = t_0 + T");
         int run = max_run(knots, 0, size_t(n), &where);
-        require(run <= degree, "knots: a periodic knot (" + fmt(knots[where]) + ") has multiplicity " +
-                                   std::to_string(run) + ", more than the degree " +
-                                   std::to_string(degree) + " allows");
+        if (run > degree)
+            throw InvalidArgument("knots: a periodic knot (" + fmt(knots[where]) + ") has multiplicity " +
+                                  std::to_string(run) + ", more than the degree " + std::to_string(degree) +
+                                  " allows");
         // Put the last copy of t0 at ext index p, so that the first non-empty
         // span [t0, t1] is influenced by poles 0..p whatever the multiplicity
         // m0 of t0 (OpenCASCADE's numbering, docs/conversion.md).

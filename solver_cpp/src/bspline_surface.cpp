@@ -18,7 +18,8 @@ void check_open_knots(const std::vector<double>& t, int p, int n) {
     require(int(t.size()) == n + p + 1, "knots: expected n + degree + 1 = " + std::to_string(n + p + 1) +
                                             " values, got " + std::to_string(t.size()));
     for (size_t i = 0; i < t.size(); ++i)
-        require(std::isfinite(t[i]) && (i == 0 || t[i] >= t[i - 1]), "knots: must be finite and non-decreasing");
+        if (!(std::isfinite(t[i]) && (i == 0 || t[i] >= t[i - 1])))
+            throw InvalidArgument("knots: must be finite and non-decreasing");
     require(t[size_t(n)] > t[size_t(p)], "knots: the parametric domain [t_p, t_n] is empty");
 }
 
@@ -109,7 +110,8 @@ BSplineSurface::BSplineSurface(SplineDirection u, SplineDirection v,
                                      std::to_string(weights.size()));
     require(poles.allFinite(), "bspline surface: poles must be finite");
     for (Eigen::Index k = 0; k < n; ++k) {
-        require(std::isfinite(weights[k]) && weights[k] > 0, "bspline surface: weights must be finite and > 0");
+        if (!(std::isfinite(weights[k]) && weights[k] > 0))
+            throw InvalidArgument("bspline surface: weights must be finite and > 0");
         if (weights[k] != weights[0]) rational_ = true;
     }
     // equal weights: the polynomial surface, evaluated without the quotient
@@ -123,8 +125,10 @@ BSplineSurface::BSplineSurface(SplineDirection u, SplineDirection v,
 }
 
 void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives& out) const {
-    require(std::isfinite(u) && std::isfinite(v), "bspline surface: parameters must be finite");
-    require(order >= 0 && order <= 2, "bspline surface: derivative order must be 0, 1 or 2");
+    if (!(std::isfinite(u) && std::isfinite(v)))
+        throw InvalidArgument("bspline surface: parameters must be finite");
+    if (!(order >= 0 && order <= 2))
+        throw InvalidArgument("bspline surface: derivative order must be 0, 1 or 2");
     Eigen::Matrix<double, 3, SplineDirection::kMaxDegree + 1> nu, nv;
     const int bu = u_.evaluate(u, order, nu), bv = v_.evaluate(v, order, nv);
     const int pu = u_.degree(), pv = v_.degree();
