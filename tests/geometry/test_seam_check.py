@@ -94,6 +94,21 @@ class TestOnRoundedSolids(unittest.TestCase):
                     self.assertTrue(all(s["compiled"] for s in seams),
                                     [s["faces"] for s in seams if not s["compiled"]])
 
+    def test_placed_and_mirrored_solids(self):
+        # faces with a Location, and left-handed frames on a mirrored solid
+        for name in ("cylinder_rim", "cube_corner"):
+            case = CASES[name]
+            for mirrored in (False, True):
+                with self.subTest(case=name, mirrored=mirrored):
+                    shape = case.shape.copy()
+                    shape.Placement = FreeCAD.Placement(V(3, -2, 5), FreeCAD.Rotation(V(1, 2, 3), 37))
+                    if mirrored:
+                        shape = shape.mirror(V(1, 0, 0), V(1, 0.3, 0.2))
+                    solid = round_edges(shape, case.edges, case.radius, "G2", **case.options)
+                    faces = continuity.new_faces(shape, solid)
+                    seams = _compare(self, solid, faces, case.radius, r_dk_tol=1e-8)
+                    self.assertTrue(all(s["compiled"] for s in seams))
+
     def test_other_surfaces_fall_back_to_the_checker(self):
         # the extruded and revolved faces (SurfaceOfExtrusion / Revolution) have no C++
         # evaluator: their seams are continuity.py's own, the others compiled
