@@ -17,12 +17,12 @@ std::string fmt(double x) {
     return os.str();
 }
 
+// The messages below are built only on failure: formatting them for every knot
+// cost more than the rest of a small model's construction.
 void check_knot_values(const std::vector<double>& t) {
     for (size_t i = 0; i < t.size(); ++i) {
-        // messages built only on failure: fmt costs a stream per value (and t[i - 1]
-        // does not exist for i == 0)
         if (!std::isfinite(t[i])) throw InvalidArgument("knots: value " + std::to_string(i) + " is not finite");
-        if (i > 0 && t[i] < t[i - 1])
+        if (i > 0 && !(t[i] >= t[i - 1]))
             throw InvalidArgument("knots: decreasing at index " + std::to_string(i) + " (" + fmt(t[i - 1]) +
                                   " > " + fmt(t[i]) + ")");
     }
