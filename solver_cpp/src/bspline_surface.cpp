@@ -65,24 +65,18 @@ int SplineDirection::evaluate(double u, int order, Eigen::Matrix<double, 3, kMax
     const std::vector<double>& t = t_;
     // low[q][r] = N_{s-q+r, q}(u), the degree-q functions alive in span s
     double low[kMaxDegree + 1][kMaxDegree + 1];
-    double left[kMaxDegree + 1], right[kMaxDegree + 1];
-    low[0][0] = 1.0;
-    for (int q = 1; q <= p; ++q) {
-        left[q] = u - t[size_t(s + 1 - q)];
-        right[q] = t[size_t(s + q)] - u;
-        double carry = 0.0;
-        for (int r = 0; r < q; ++r) {
-            const double share = low[q - 1][r] / (right[r + 1] + left[q - r]);
-            low[q][r] = carry + right[r + 1] * share;
-            carry = left[q - r] * share;
-        }
-        low[q][q] = carry;
-    }
     // N_{i,q} for any i (zero off span s)
     auto N = [&](int q, int i) {
         const int r = i - (s - q);
         return (r < 0 || r > q) ? 0.0 : low[q][r];
     };
+    low[0][0] = 1.0;
+    // Cox-de Boor (The NURBS Book, eq. 2.5), degree by degree
+    for (int q = 1; q <= p; ++q)
+        for (int i = s - q; i <= s; ++i)
+            low[q][i - (s - q)] = ratio(u - t[size_t(i)], t[size_t(i + q)] - t[size_t(i)]) * N(q - 1, i) +
+                                  ratio(t[size_t(i + q + 1)] - u, t[size_t(i + q + 1)] - t[size_t(i + 1)]) *
+                                      N(q - 1, i + 1);
     // d/du N_{i,q} = q (N_{i,q-1} / (t_{i+q} - t_i) - N_{i+1,q-1} / (t_{i+q+1} - t_{i+1}))
     auto dN = [&](int q, int i) {
         return q * (ratio(N(q - 1, i), t[size_t(i + q)] - t[size_t(i)]) -

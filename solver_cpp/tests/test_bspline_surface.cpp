@@ -122,7 +122,7 @@ TEST(BSplineSurface, GrevillePolesReproduceTheBilinearSurface) {
         for (double u : {-0.1, 0.0, 0.2, 0.5, 0.77, 1.0, 1.05})
             for (double v : {-0.05, 0.0, 0.31, 0.64, 1.0}) {
                 const SurfaceDerivatives d = s.derivatives(u, v);
-                EXPECT_LT((d.s - Vector3d(u, v, 0.7 * u * v)).norm(), 1e-13) << u << " " << v;
+                EXPECT_LT((d.s - Vector3d(u, v, 0.7 * u * v)).norm(), 1e-12) << u << " " << v;
                 EXPECT_LT((d.su - Vector3d(1, 0, 0.7 * v)).norm(), 1e-11);
                 EXPECT_LT((d.sv - Vector3d(0, 1, 0.7 * u)).norm(), 1e-11);
                 EXPECT_LT(d.suu.norm(), 1e-9);

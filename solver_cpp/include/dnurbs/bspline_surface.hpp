@@ -21,7 +21,8 @@ namespace dnurbs {
 // One direction's basis.  Up to KnotVector::kMaxDegree it is the core's
 // KnotVector (open or periodic); above (corner patches are of degree 11) an
 // open knot vector of degree up to kMaxDegree here, whose functions come from
-// the lower degrees' (derivative formula of The NURBS Book, eq. 2.7).
+// the lower degrees' (Cox-de Boor, eq. 2.5, and the derivative formula, eq. 2.7,
+// of The NURBS Book).
 class SplineDirection {
 public:
     static constexpr int kMaxDegree = 25;  // OpenCASCADE's limit
