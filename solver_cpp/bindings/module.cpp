@@ -22,6 +22,7 @@ void register_spatial(py::module_& m);  // bindings/spatial.cpp
 void register_trimming(py::module_& m);  // bindings/trimming.cpp
 void register_contact(py::module_& m);   // bindings/contact.cpp
 void register_boundary_errors(py::module_& m);  // bindings/boundary_errors.cpp
+void register_seam_check(py::module_& m);  // bindings/seam_check.cpp
 
 namespace {
 
@@ -100,6 +101,7 @@ PYBIND11_MODULE(_dnurbs, m) {
     register_trimming(m);
     register_contact(m);
     register_boundary_errors(m);
+    register_seam_check(m);
     py::register_exception_translator([](std::exception_ptr ep) {
         try {
             if (ep) std::rethrow_exception(ep);
