@@ -11,7 +11,7 @@ face had to be rebuilt with copied edges.
 import FreeCAD
 import Part
 
-from . import brep_edit
+from . import brep_edit, direct_trim
 from .errors import RoundError
 from .topology import element_index
 
@@ -67,6 +67,10 @@ def assemble(shape, blends, corners=()):
     faces of the result when sewing copies them."""
     pairs = _splitting_pairs([(brep_edit.left_oriented(edge, face, keep), face)
                               for b in blends for edge, face, keep in b.contacts])
+    if direct_trim.applicable(blends, corners, pairs):
+        solid = _assembled_directly(shape, blends, pairs)
+        if solid is not None:
+            return solid
     try:
         return _assembled(shape, blends, corners, _split(shape, pairs))
     except RoundError as exc:
@@ -83,6 +87,34 @@ def assemble(shape, blends, corners=()):
         except (RoundError, Part.OCCError, LookupError):
             continue
     raise first
+
+
+def _assembled_directly(shape, blends, pairs):
+    """The solid with the planar faces trimmed directly (direct_trim) and the others
+    split by BRepFeat, or None (nothing changed) when that does not close up in the
+    base's own shell."""
+    planar = [(e, f) for e, f in pairs if direct_trim.is_planar(f)]
+    if not planar:
+        return None
+    pieces = [list(b.pieces) for b in blends]
+    others = [(e, f) for e, f in pairs if not direct_trim.is_planar(f)]
+    try:
+        faces = _split_partly(shape, others) if others else list(shape.Faces)
+        faces = direct_trim.trimmed_faces(faces, blends, planar)
+        return _assembled(shape, blends, (), faces, sew=False)
+    except (direct_trim.NotDirect, RoundError, Part.OCCError):
+        for b, p in zip(blends, pieces):
+            b.pieces = p
+        return None
+
+
+def _split_partly(shape, pairs):
+    """``_split`` when not every face is split: the splitter returns only the faces
+    near the split ones, so the others are added back as they were (where the split
+    did change one, the shell does not close and _reshaped says so)."""
+    faces = _split(shape, pairs)
+    have = {f.hashCode() for f in faces} | {f.hashCode() for _, f in pairs}
+    return faces + [f for f in shape.Faces if f.hashCode() not in have]
 
 
 def _split(shape, pairs):
@@ -150,9 +182,10 @@ def _split_face_by_face(shape, pairs):
     return faces
 
 
-def _assembled(shape, blends, corners, faces):
+def _assembled(shape, blends, corners, faces, sew=True):
     """The solid from the split ``faces`` (strips dropped, end faces rebuilt), the blend
-    pieces and the corner faces."""
+    pieces and the corner faces; RoundError when they do not close up in ``shape``'s
+    own shell and ``sew`` is false."""
     # hash codes identify a shape as isSame does (TShape and location): sets instead
     # of a pairwise isSame for every edge of every face
     chain_edges = {link.edge.hashCode() for b in blends for link in b.chain.links}
@@ -175,6 +208,8 @@ def _assembled(shape, blends, corners, faces):
     faces = kept + [p for b in blends for p in b.pieces] + [c.face for c in corners]
     solid = _reshaped(shape, faces)
     if solid is None:
+        if not sew:
+            raise RoundError("the trimmed faces do not close up in the solid's shell")
         solid = _made_solid(faces, blends, corners)
     # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
     # corner faces in the result again so that validation measures the right seams
