@@ -65,12 +65,13 @@ def assemble(shape, blends, corners=()):
     """One closed solid from ``shape``'s faces trimmed by the blends, the blend faces
     and the corner faces (CornerFace); pieces and corner faces are updated to the
     faces of the result when sewing copies them."""
-    pairs = _splitting_pairs([(brep_edit.left_oriented(edge, face, keep), face)
-                              for b in blends for edge, face, keep in b.contacts])
-    if direct_trim.applicable(blends, corners, pairs):
-        solid = _assembled_directly(shape, blends, pairs)
+    oriented = [(brep_edit.left_oriented(edge, face, keep), face)
+                for b in blends for edge, face, keep in b.contacts]
+    if direct_trim.applicable(blends, corners):
+        solid = _assembled_directly(shape, blends, oriented)
         if solid is not None:
             return solid
+    pairs = _splitting_pairs(oriented)
     try:
         return _assembled(shape, blends, corners, _split(shape, pairs))
     except RoundError as exc:
@@ -89,32 +90,58 @@ def assemble(shape, blends, corners=()):
     raise first
 
 
-def _assembled_directly(shape, blends, pairs):
+def _assembled_directly(shape, blends, oriented):
     """The solid with the planar faces trimmed directly (direct_trim) and the others
     split by BRepFeat, or None (nothing changed) when that does not close up in the
-    base's own shell."""
-    planar = [(e, f) for e, f in pairs if direct_trim.is_planar(f)]
+    base's own shell.
+
+    oriented : [(contact edge, face)], the kept side on each edge's left.
+    """
+    planar = [(e, f) for e, f in oriented if direct_trim.is_planar(f)]
     if not planar:
         return None
     pieces = [list(b.pieces) for b in blends]
-    others = [(e, f) for e, f in pairs if not direct_trim.is_planar(f)]
+    others = _splitting_pairs([(e, f) for e, f in oriented if not direct_trim.is_planar(f)])
     try:
-        faces = _split_partly(shape, others) if others else list(shape.Faces)
+        rounded = {link.edge.hashCode() for b in blends for link in b.chain.links}
+        faces = _split_partly(shape, others, rounded) if others else list(shape.Faces)
         faces = direct_trim.trimmed_faces(faces, blends, planar)
-        return _assembled(shape, blends, (), faces, sew=False)
+        return _assembled(shape, blends, (), _splitter_order(shape, faces, oriented), sew=False)
     except (direct_trim.NotDirect, RoundError, Part.OCCError):
         for b, p in zip(blends, pieces):
             b.pieces = p
         return None
 
 
-def _split_partly(shape, pairs):
-    """``_split`` when not every face is split: the splitter returns only the faces
-    near the split ones, so the others are added back as they were (where the split
-    did change one, the shell does not close and _reshaped says so)."""
+def _splitter_order(shape, faces, oriented):
+    """``faces`` in the order the splitter lists them: the faces along the contact
+    curves first, in the order of the faces of ``shape`` they were cut from, then
+    the others.  The new faces go into the solid in this order, and a later pass
+    takes the order of an edge's two faces for the sides of its blend (its v
+    direction)."""
+    index = {f.hashCode(): i for i, f in enumerate(shape.Faces)}
+    origin = {e.hashCode(): index.get(f.hashCode(), len(index)) for e, f in oriented}
+
+    def key(face):
+        found = [origin[e.hashCode()] for e in face.Edges if e.hashCode() in origin]
+        return (0, min(found)) if found else (1, 0)
+
+    return sorted(faces, key=key)
+
+
+def _split_partly(shape, pairs, rounded):
+    """``_split`` when not every face is split.  The splitter returns the faces it
+    reaches from the kept pieces, which need not be all: the others are added back
+    as they were unless the split divided one of their edges (then their new
+    version is among those returned, or the shell does not close and _reshaped
+    says so).  rounded : hash codes of the rounded edges (the splitter may copy
+    them into the strips it drops; the faces along them are trimmed anyway)."""
     faces = _split(shape, pairs)
     have = {f.hashCode() for f in faces} | {f.hashCode() for _, f in pairs}
-    return faces + [f for f in shape.Faces if f.hashCode() not in have]
+    kept_edges = {e.hashCode() for f in faces for e in f.Edges}
+    divided = {e.hashCode() for _, f in pairs for e in f.Edges} - kept_edges - rounded
+    return faces + [f for f in shape.Faces if f.hashCode() not in have and
+                    not any(e.hashCode() in divided for e in f.Edges)]
 
 
 def _split(shape, pairs):

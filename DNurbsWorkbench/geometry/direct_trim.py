@@ -21,9 +21,14 @@ edge before its rounded edge to a point of the edge after it.  Anything else
 left to the splitter.
 """
 
+import math
+
 import Part
 
 ON_EDGE = 1e-7          # mm; the contact curves end on the faces' edges this closely
+
+
+_NOTHING = Part.Compound([])     # a replacement by nothing removes the edge
 
 
 class NotDirect(Exception):
@@ -34,9 +39,9 @@ def is_planar(face):
     return type(face.Surface).__name__ == "Plane"
 
 
-def applicable(blends, corners, pairs):
-    """True when every blend ends on end faces (or is closed), no corner face is
-    built and every splitting curve is a single edge."""
+def applicable(blends, corners):
+    """True when every blend is closed or ends on end faces at both ends (no
+    corner faces, miters or corner sections)."""
     if corners:
         return False
     for b in blends:
@@ -44,7 +49,7 @@ def applicable(blends, corners, pairs):
         if not chain.closed and (len(b.cuts) != 2 or
                                  any(end.kind != "face" for end in chain.ends)):
             return False
-    return all(isinstance(edge, Part.Edge) for edge, _ in pairs)
+    return True
 
 
 def trimmed_faces(faces, blends, pairs):
@@ -61,6 +66,7 @@ def trimmed_faces(faces, blends, pairs):
             chain_edges[link.edge.hashCode()] = link.edge
     by_face = {}
     for edge, face in pairs:
+        face = _current(face, faces, chain_edges)
         by_face.setdefault(face.hashCode(), (face, []))[1].append(edge)
     cuts = {}                  # edge hash -> (edge, [(vertex, corner vertex, face hash)])
     swaps = {}                 # face hash -> [(rounded edge as in the wire, contact edge)]
@@ -82,11 +88,34 @@ def trimmed_faces(faces, blends, pairs):
         if not mapping:
             out.append(face)
             continue
+        swaps.pop(key, None)
         new = face.replaceShape(mapping)
         if len(new.Wires) != len(face.Wires) or not all(w.isClosed() for w in new.Wires):
             raise NotDirect("a trimmed face's wire does not close")
         out.append(new)
+    if swaps:
+        raise NotDirect("a face to trim is not among the faces")
     return out
+
+
+def _current(face, faces, chain_edges):
+    """``face``, or its version among ``faces`` when the splitter divided one of its
+    edges: the planar face on the same plane along the same rounded edge."""
+    key = face.hashCode()
+    if any(f.hashCode() == key for f in faces):
+        return face
+    along = {e.hashCode() for e in face.Edges} & set(chain_edges)
+    plane = face.Surface
+    found = [f for f in faces if is_planar(f) and
+             any(e.hashCode() in along for e in f.Edges) and _same_plane(plane, f.Surface)]
+    if len(found) != 1:
+        raise NotDirect("a face to trim was lost in the split")
+    return found[0]
+
+
+def _same_plane(a, b, tol=1e-9):
+    return abs(abs(a.Axis.dot(b.Axis)) - 1.0) < tol and \
+        abs((b.Position - a.Position).dot(a.Axis)) < tol * max(1.0, a.Position.Length)
 
 
 def _runs(face, contacts, chain_edges, cuts):
@@ -120,10 +149,15 @@ def _runs(face, contacts, chain_edges, cuts):
                 swapped = _swapped([edges[j] for j in run], unused)
                 swaps += swapped
                 before, after = edges[(run[0] - 1) % count], edges[i]
-                _mark(cuts, before, _start(swapped[0][1]),
-                      _end(before), key)
-                _mark(cuts, after, _end(swapped[-1][1]),
-                      _start(after), key)
+                start, end = _start(swapped[0][1]), _end(swapped[-1][1])
+                if start.isSame(_start(before)):
+                    swaps.append((before, _NOTHING))      # already split there (BRepFeat)
+                else:
+                    _mark(cuts, before, start, _end(before), key)
+                if end.isSame(_end(after)):
+                    swaps.append((after, _NOTHING))
+                else:
+                    _mark(cuts, after, end, _start(after), key)
                 run = []
     if unused:
         raise NotDirect("a contact curve runs along no rounded edge of its face")
@@ -155,14 +189,23 @@ def _end(edge):
 
 def _contact_of(rounded, contacts):
     """The contact edge among ``contacts`` that runs along the edge ``rounded`` (the
-    nearest to its middle), taken out of the list."""
+    nearest to it at the contact's middle), taken out of the list.  A wrong pick
+    does not join its neighbours or the edges around it (NotDirect)."""
     if not contacts:
         raise NotDirect("a rounded edge has no contact curve on its face")
-    first, last = rounded.ParameterRange
-    middle = Part.Vertex(rounded.valueAt(0.5 * (first + last)))
-    best = min(contacts, key=lambda c: c.distToShape(middle)[0])
+    best = contacts[0] if len(contacts) == 1 else \
+        min(contacts, key=lambda c: _off_edge(rounded, c))
     contacts.remove(best)
     return best
+
+
+def _off_edge(edge, other):
+    """Distance from ``other``'s middle to ``edge`` (its foot clamped to the edge)."""
+    a, b = other.ParameterRange
+    point = other.valueAt(0.5 * (a + b))
+    first, last = edge.ParameterRange
+    t = min(max(edge.Curve.parameter(point), first), last)
+    return (edge.valueAt(t) - point).Length
 
 
 def _same_way(rounded, contact):
@@ -200,6 +243,10 @@ def _pieces(edge, marks):
     strips = []
     for vertex, corner, face_key in marks:
         t = curve.parameter(vertex.Point)
+        if curve.isPeriodic() and not f < t < l:
+            period = curve.getPeriod() if hasattr(curve, "getPeriod") else curve.LastParameter - \
+                curve.FirstParameter
+            t += period * math.floor((l - t) / period)
         if not f < t < l or (curve.value(t) - vertex.Point).Length > ON_EDGE:
             raise NotDirect("a contact curve does not end on the edge it meets")
         if corner.isSame(first_v):
