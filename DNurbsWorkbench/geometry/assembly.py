@@ -237,7 +237,8 @@ def _assembled(shape, blends, corners, faces, sew=True):
     if solid is None:
         if not sew:
             raise RoundError("the trimmed faces do not close up in the solid's shell")
-        solid = _made_solid(faces, blends, corners)
+        solid = _sewn_into(shape, faces, blends, corners) or \
+            _made_solid(faces, blends, corners)
     # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
     # corner faces in the result again so that validation measures the right seams
     built = [p for b in blends for p in b.pieces] + [c.face for c in corners]
@@ -283,6 +284,34 @@ def _reshaped(shape, faces):
             len(shells[0].Faces) != len(faces):
         return None
     return solids[0]
+
+
+def _sewn_into(shape, faces, blends, corners):
+    """``shape`` with its shell replaced by ``faces`` sewn (the edges corner patches
+    and joined contact curves bring of their own are merged), or None.
+
+    Cheaper than a new shell and solid (_made_solid): Part.Shell sews with
+    ShapeUpgrade's defaults and checks every face, and Part.Solid classifies the
+    solid to orient it; together 7 ms on a cube corner, 2.4 ms for the sewing
+    alone.  The solid is oriented afterwards (_inside_out) and validated once
+    (validation.py)."""
+    if len(shape.Solids) != 1 or len(shape.Shells) != 1:
+        return None
+    pieces = [list(b.pieces) for b in blends]
+    patches = [c.face for c in corners]
+    try:
+        shell = _sewn(faces, blends, corners)
+        result = shape.replaceShape([(shape.Shells[0], shell)])
+    except (RoundError, Part.OCCError):
+        result = None
+    if result is not None and len(result.Solids) == 1 and len(result.Shells) == 1 and \
+            result.Shells[0].isClosed() and len(result.Faces) == len(faces):
+        return result.Solids[0]
+    for b, p in zip(blends, pieces):
+        b.pieces = p
+    for c, f in zip(corners, patches):
+        c.face = f
+    return None
 
 
 def _made_solid(faces, blends, corners):
@@ -371,10 +400,12 @@ def _sewn(faces, blends, corners=()):
         raise RoundError("the rounded faces do not close up (the blends may overlap each "
                          "other or run off their faces)")
     shell = shells[0]
+    # the shell's fingerprints once: Face.Surface copies a B-spline surface each time
+    keyed = [(f, _surface_key(f)) for f in shell.Faces]
     for b in blends:
-        b.pieces = [_matching_face(shell, p) for p in b.pieces]
+        b.pieces = [_matching_face(shell, p, keyed) for p in b.pieces]
     for c in corners:
-        c.face = _matching_face(shell, c.face)
+        c.face = _matching_face(shell, c.face, keyed)
     return shell
 
 
@@ -391,11 +422,14 @@ def _surface_key(face):
             round(last.x, 7), round(last.y, 7), round(last.z, 7))
 
 
-def _matching_face(shell, face):
+def _matching_face(shell, face, keyed=None):
     """The face of ``shell`` that is ``face`` after sewing: the same B-spline surface,
-    and where several faces share it (pieces of one blend) the same area and centre."""
+    and where several faces share it (pieces of one blend) the same area and centre.
+    keyed : [(face of ``shell``, its _surface_key)] when already computed."""
     key = _surface_key(face)
-    candidates = [c for c in shell.Faces if _surface_key(c) == key]
+    if keyed is None:
+        keyed = [(c, _surface_key(c)) for c in shell.Faces]
+    candidates = [c for c, k in keyed if k == key]
     if len(candidates) == 1:
         return candidates[0]
     area, centre = face.Area, face.CenterOfMass

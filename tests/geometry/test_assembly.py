@@ -61,6 +61,47 @@ class TestReplacedFaces(unittest.TestCase):
         self.assertIsNone(assembly._reshaped(box, list(box.Faces)))
 
 
+class TestSewnIntoTheSolid(unittest.TestCase):
+    """Corner patches bring edges of their own: the faces are sewn and the sewn
+    shell put into the base solid instead of a new shell and solid."""
+
+    def test_same_solid_as_a_new_shell(self):
+        for name in ("cube_corner", "box_top_edges", "quarter_cylinder_corner"):
+            case = {c.name: c for c in corpus.vertex_cases()}[name]
+            with self.subTest(case=name):
+                calls = []
+                original = assembly._sewn_into
+
+                def spy(*args):
+                    calls.append(original(*args))
+                    return calls[-1]
+
+                with mock.patch.object(assembly, "_sewn_into", side_effect=spy):
+                    fast = round_edges(case.shape, case.edges, case.radius, "G2")
+                self.assertTrue(calls and calls[-1] is not None)
+                with mock.patch.object(assembly, "_sewn_into", return_value=None):
+                    slow = round_edges(case.shape, case.edges, case.radius, "G2")
+                self.assertTrue(fast.isValid())
+                self.assertEqual(len(fast.Solids), 1)
+                self.assertTrue(fast.Shells[0].isClosed())
+                self.assertEqual(len(fast.Faces), len(slow.Faces))
+                self.assertEqual(len(fast.Edges), len(slow.Edges))
+                self.assertAlmostEqual(fast.Volume, slow.Volume, delta=1e-9 * slow.Volume)
+                self.assertAlmostEqual(fast.Area, slow.Area, delta=1e-9 * slow.Area)
+
+    def test_open_sewing_falls_back(self):
+        # sewing that leaves the shell open: the pieces are put back and a new shell
+        # (Part.Shell sews with ShapeUpgrade's defaults) makes the same solid
+        case = {c.name: c for c in corpus.vertex_cases()}["cube_corner"]
+        reference = round_edges(case.shape, case.edges, case.radius, "G2")
+        with mock.patch.object(assembly, "_sewn", side_effect=assembly.RoundError("open")):
+            result = round_edges(case.shape, case.edges, case.radius, "G2")
+        self.assertTrue(result.isValid())
+        self.assertAlmostEqual(result.Volume, reference.Volume, delta=1e-9 * reference.Volume)
+        box = Part.makeBox(10, 10, 10)
+        self.assertIsNone(assembly._sewn_into(Part.Compound([box, box.copy()]), [], [], []))
+
+
 def _natural_faces(shape, edges):
     """round_edges on ``shape``, with what each _natural_face call returned."""
     calls = []
