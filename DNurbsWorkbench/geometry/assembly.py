@@ -221,16 +221,21 @@ def _assembled(shape, blends, corners, faces, sew=True):
         if any(e.hashCode() in chain_edges for e in f.Edges):
             continue                                # the strip between edge and contact curve
         corners_of_f = {v.hashCode() for v in f.Vertexes}
+        joined = True
         for b in blends:
             for end, cut in b.cuts:
                 if end.vertex.hashCode() in corners_of_f:
                     blend_cut = [e for p in b.pieces for e in p.Edges if e.isSame(cut.edge)][0]
+                    if not joined:
+                        brep_edit.join_vertices(f)      # its wire is walked again
                     try:
-                        f = brep_edit.replace_corner(f, end.vertex, blend_cut)
+                        f, joined = brep_edit.replace_corner_unjoined(f, end.vertex, blend_cut)
                     except brep_edit.CornerMismatch as exc:
                         raise RoundError("cannot rebuild the end face (%s)" % exc,
                                          end.vertex_name) from None
                     corners_of_f = {v.hashCode() for v in f.Vertexes}
+        if not joined and not sew:
+            brep_edit.join_vertices(f)
         kept.append(f)
     faces = kept + [p for b in blends for p in b.pieces] + [c.face for c in corners]
     solid = _reshaped(shape, faces)

@@ -47,12 +47,13 @@ def left_oriented(edge, face, keep):
 
 
 def wire_start(edge):
-    """First vertex of an oriented edge as a wire walks it."""
-    return edge.Vertexes[0] if edge.Orientation != "Reversed" else edge.Vertexes[-1]
+    """First vertex of an oriented edge as a wire walks it (``Vertexes`` need not list
+    an edge's vertices in order: a box's edges list some backwards)."""
+    return edge.firstVertex(True)
 
 
 def wire_end(edge):
-    return edge.Vertexes[-1] if edge.Orientation != "Reversed" else edge.Vertexes[0]
+    return edge.lastVertex(True)
 
 
 def _coincide(v, w, tol=1e-7):
@@ -70,6 +71,22 @@ def replace_corner(face, vertex, cut):
     and vertex -> B, are replaced by ``cut`` running A -> B (``cut``'s end vertices
     must be A and B themselves, i.e. shared with the neighbouring faces).
     """
+    new, joined = replace_corner_unjoined(face, vertex, cut)
+    if not joined:
+        join_vertices(new)
+    return new
+
+
+def join_vertices(face):
+    """Join coincident vertices of ``face``'s wires in place (ShapeFix)."""
+    face.fix(1e-7, 1e-9, 1e-5)
+
+
+def replace_corner_unjoined(face, vertex, cut):
+    """(face, joined): ``replace_corner`` that leaves a planar face's wire with the
+    coincident vertices of a ``cut`` not shared with the split edges (joined False)
+    to a sewing that follows, which joins them as ShapeFix would (at 1.5 ms a face);
+    join_vertices before editing that face again."""
     for wire in face.Wires:
         if any(v.isSame(vertex) for v in wire.Vertexes):
             break
@@ -95,13 +112,12 @@ def replace_corner(face, vertex, cut):
     else:
         raise CornerMismatch("end curve does not meet the split edges")
     new = face.replaceShape([(e_in, oriented)]).removeShape([e_out])
-    if not shared:
-        # the split edges are copies (joined into a wire at a corner): the end curve
-        # meets them at coincident vertices of its own; ShapeFix joins them and the
-        # shell is sewn afterwards
-        new.fix(1e-7, 1e-9, 1e-5)
-    elif type(face.Surface).__name__ != "Plane":
+    if type(face.Surface).__name__ != "Plane":
         # the end curve has no curve on this surface yet (only a Geom plane needs none):
-        # ShapeFix adds it by projection, on the shared edge itself
-        new.fix(1e-7, 1e-9, 1e-5)
-    return new
+        # ShapeFix adds it by projection, on the shared edge itself (and joins the
+        # coincident vertices where the split edges are copies)
+        join_vertices(new)
+        return new, True
+    # the split edges may be copies (joined into a wire at a corner): then the end
+    # curve meets them at coincident vertices of its own
+    return new, shared

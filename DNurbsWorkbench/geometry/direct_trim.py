@@ -25,6 +25,8 @@ import math
 
 import Part
 
+from .brep_edit import wire_end, wire_start
+
 ON_EDGE = 1e-7          # mm; the contact curves end on the faces' edges this closely
 
 
@@ -132,8 +134,8 @@ def _runs(face, contacts, chain_edges, cuts):
         rounded = [e.hashCode() in chain_edges for e in edges]
         if all(rounded):
             swapped = _swapped(edges, unused)
-            if not _end(swapped[-1][1]).isSame(
-                    _start(swapped[0][1])):
+            if not wire_end(swapped[-1][1]).isSame(
+                    wire_start(swapped[0][1])):
                 raise NotDirect("the contact curves of a closed chain do not close")
             swaps += swapped
             continue
@@ -149,15 +151,15 @@ def _runs(face, contacts, chain_edges, cuts):
                 swapped = _swapped([edges[j] for j in run], unused)
                 swaps += swapped
                 before, after = edges[(run[0] - 1) % count], edges[i]
-                start, end = _start(swapped[0][1]), _end(swapped[-1][1])
-                if start.isSame(_start(before)):
+                start, end = wire_start(swapped[0][1]), wire_end(swapped[-1][1])
+                if start.isSame(wire_start(before)):
                     swaps.append((before, _NOTHING))      # already split there (BRepFeat)
                 else:
-                    _mark(cuts, before, start, _end(before), key)
-                if end.isSame(_end(after)):
+                    _mark(cuts, before, start, wire_end(before), key)
+                if end.isSame(wire_end(after)):
                     swaps.append((after, _NOTHING))
                 else:
-                    _mark(cuts, after, end, _start(after), key)
+                    _mark(cuts, after, end, wire_start(after), key)
                 run = []
     if unused:
         raise NotDirect("a contact curve runs along no rounded edge of its face")
@@ -172,19 +174,9 @@ def _swapped(run, contacts):
         if not _same_way(rounded, contact):
             raise NotDirect("a contact curve runs against its face's wire")
     for (_, c1), (_, c2) in zip(swapped[:-1], swapped[1:]):
-        if not _end(c1).isSame(_start(c2)):
+        if not wire_end(c1).isSame(wire_start(c2)):
             raise NotDirect("the contact curves of a chain do not join")
     return swapped
-
-
-def _start(edge):
-    """First vertex of an oriented edge as a wire walks it (``Vertexes`` need not
-    list an edge's vertices in order)."""
-    return edge.firstVertex(True)
-
-
-def _end(edge):
-    return edge.lastVertex(True)
 
 
 def _contact_of(rounded, contacts):
