@@ -11,6 +11,8 @@ import Part
 from DNurbsWorkbench.geometry import assembly, direct_trim, round_edges
 from tests.geometry import corpus
 
+V = FreeCAD.Vector
+
 # planes, cylinders, cones, tori, spheres, revolved and free-form faces; convex and
 # concave; closed rims, tangent chains, edges ending on curved faces, several edges
 DIRECT = ("box_edge", "box_two_edges", "cylinder_rim", "boss_on_plate", "pocket_floor",
@@ -49,7 +51,7 @@ def _rounded(case, continuity, direct):
 
 class TestSameSolidAsTheSplitter(unittest.TestCase):
     def _compare(self, name, continuity):
-        case = _case(name)
+        case = _case(name) if isinstance(name, str) else name
         fast, direct = _rounded(case, continuity, True)
         slow, _ = _rounded(case, continuity, False)
         self.assertTrue(direct, "the direct route was not taken")
@@ -71,6 +73,23 @@ class TestSameSolidAsTheSplitter(unittest.TestCase):
                      "bracket", "torus_on_plate"):
             with self.subTest(case=name):
                 self._compare(name, "G1")
+
+    def test_edges_cut_twice(self):
+        # a face between two rounded edges (its side edges cut at both ends), a face
+        # that is trimmed by one blend and an end face of another, holes' rims with
+        # a straight edge on the same face
+        box = Part.makeBox(20, 20, 20)
+        plate = Part.makeBox(60, 30, 6).cut(Part.makeCylinder(5, 6, V(15, 15, 0))).cut(
+            Part.makeCylinder(5, 6, V(45, 15, 0)))
+        for name, shape, edges, radius in (
+                ("opposite", box, corpus.edges_near(box, V(10, 0, 20)) +
+                 corpus.edges_near(box, V(10, 20, 20)), 3.0),
+                ("skew", box, corpus.edges_near(box, V(10, 0, 20)) +
+                 corpus.edges_near(box, V(0, 10, 0)), 3.0),
+                ("plate", plate, corpus.circle_edges(plate, 6, 5) +
+                 corpus.edges_near(plate, V(30, 0, 6)), 1.0)):
+            with self.subTest(shape=name):
+                self._compare(corpus.Case(name, shape, edges, radius, name), "G2")
 
     def test_passes_of_a_mixed_vertex(self):
         # the L bracket's inner edge, then the convex edges around its end: the
