@@ -11,7 +11,7 @@ face had to be rebuilt with copied edges.
 import FreeCAD
 import Part
 
-from . import brep_edit
+from . import brep_edit, direct_trim
 from .errors import RoundError
 from .topology import element_index
 
@@ -65,8 +65,13 @@ def assemble(shape, blends, corners=()):
     """One closed solid from ``shape``'s faces trimmed by the blends, the blend faces
     and the corner faces (CornerFace); pieces and corner faces are updated to the
     faces of the result when sewing copies them."""
-    pairs = _splitting_pairs([(brep_edit.left_oriented(edge, face, keep), face)
-                              for b in blends for edge, face, keep in b.contacts])
+    oriented = [(brep_edit.left_oriented(edge, face, keep), face)
+                for b in blends for edge, face, keep in b.contacts]
+    if direct_trim.applicable(blends, corners):
+        solid = _assembled_directly(shape, blends, oriented)
+        if solid is not None:
+            return solid
+    pairs = _splitting_pairs(oriented)
     try:
         return _assembled(shape, blends, corners, _split(shape, pairs))
     except RoundError as exc:
@@ -83,6 +88,60 @@ def assemble(shape, blends, corners=()):
         except (RoundError, Part.OCCError, LookupError):
             continue
     raise first
+
+
+def _assembled_directly(shape, blends, oriented):
+    """The solid with the planar faces trimmed directly (direct_trim) and the others
+    split by BRepFeat, or None (nothing changed) when that does not close up in the
+    base's own shell.
+
+    oriented : [(contact edge, face)], the kept side on each edge's left.
+    """
+    planar = [(e, f) for e, f in oriented if direct_trim.is_planar(f)]
+    if not planar:
+        return None
+    pieces = [list(b.pieces) for b in blends]
+    others = _splitting_pairs([(e, f) for e, f in oriented if not direct_trim.is_planar(f)])
+    try:
+        rounded = {link.edge.hashCode() for b in blends for link in b.chain.links}
+        faces = _split_partly(shape, others, rounded) if others else list(shape.Faces)
+        faces = direct_trim.trimmed_faces(faces, blends, planar)
+        return _assembled(shape, blends, (), _splitter_order(shape, faces, oriented), sew=False)
+    except (direct_trim.NotDirect, RoundError, Part.OCCError):
+        for b, p in zip(blends, pieces):
+            b.pieces = p
+        return None
+
+
+def _splitter_order(shape, faces, oriented):
+    """``faces`` in the order the splitter lists them: the faces along the contact
+    curves first, in the order of the faces of ``shape`` they were cut from, then
+    the others.  The new faces go into the solid in this order, and a later pass
+    takes the order of an edge's two faces for the sides of its blend (its v
+    direction)."""
+    index = {f.hashCode(): i for i, f in enumerate(shape.Faces)}
+    origin = {e.hashCode(): index.get(f.hashCode(), len(index)) for e, f in oriented}
+
+    def key(face):
+        found = [origin[e.hashCode()] for e in face.Edges if e.hashCode() in origin]
+        return (0, min(found)) if found else (1, 0)
+
+    return sorted(faces, key=key)
+
+
+def _split_partly(shape, pairs, rounded):
+    """``_split`` when not every face is split.  The splitter returns the faces it
+    reaches from the kept pieces, which need not be all: the others are added back
+    as they were unless the split divided one of their edges (then their new
+    version is among those returned, or the shell does not close and _reshaped
+    says so).  rounded : hash codes of the rounded edges (the splitter may copy
+    them into the strips it drops; the faces along them are trimmed anyway)."""
+    faces = _split(shape, pairs)
+    have = {f.hashCode() for f in faces} | {f.hashCode() for _, f in pairs}
+    kept_edges = {e.hashCode() for f in faces for e in f.Edges}
+    divided = {e.hashCode() for _, f in pairs for e in f.Edges} - kept_edges - rounded
+    return faces + [f for f in shape.Faces if f.hashCode() not in have and
+                    not any(e.hashCode() in divided for e in f.Edges)]
 
 
 def _split(shape, pairs):
@@ -150,9 +209,10 @@ def _split_face_by_face(shape, pairs):
     return faces
 
 
-def _assembled(shape, blends, corners, faces):
+def _assembled(shape, blends, corners, faces, sew=True):
     """The solid from the split ``faces`` (strips dropped, end faces rebuilt), the blend
-    pieces and the corner faces."""
+    pieces and the corner faces; RoundError when they do not close up in ``shape``'s
+    own shell and ``sew`` is false."""
     # hash codes identify a shape as isSame does (TShape and location): sets instead
     # of a pairwise isSame for every edge of every face
     chain_edges = {link.edge.hashCode() for b in blends for link in b.chain.links}
@@ -161,21 +221,29 @@ def _assembled(shape, blends, corners, faces):
         if any(e.hashCode() in chain_edges for e in f.Edges):
             continue                                # the strip between edge and contact curve
         corners_of_f = {v.hashCode() for v in f.Vertexes}
+        joined = True
         for b in blends:
             for end, cut in b.cuts:
                 if end.vertex.hashCode() in corners_of_f:
                     blend_cut = [e for p in b.pieces for e in p.Edges if e.isSame(cut.edge)][0]
+                    if not joined:
+                        brep_edit.join_vertices(f)      # its wire is walked again
                     try:
-                        f = brep_edit.replace_corner(f, end.vertex, blend_cut)
+                        f, joined = brep_edit.replace_corner_unjoined(f, end.vertex, blend_cut)
                     except brep_edit.CornerMismatch as exc:
                         raise RoundError("cannot rebuild the end face (%s)" % exc,
                                          end.vertex_name) from None
                     corners_of_f = {v.hashCode() for v in f.Vertexes}
+        if not joined and not sew:
+            brep_edit.join_vertices(f)
         kept.append(f)
     faces = kept + [p for b in blends for p in b.pieces] + [c.face for c in corners]
     solid = _reshaped(shape, faces)
     if solid is None:
-        solid = _made_solid(faces, blends, corners)
+        if not sew:
+            raise RoundError("the trimmed faces do not close up in the solid's shell")
+        solid = _sewn_into(shape, faces, blends, corners) or \
+            _made_solid(faces, blends, corners)
     # Part.Shell runs ShapeFix on the faces, which may copy them: find the blend and
     # corner faces in the result again so that validation measures the right seams
     built = [p for b in blends for p in b.pieces] + [c.face for c in corners]
@@ -221,6 +289,34 @@ def _reshaped(shape, faces):
             len(shells[0].Faces) != len(faces):
         return None
     return solids[0]
+
+
+def _sewn_into(shape, faces, blends, corners):
+    """``shape`` with its shell replaced by ``faces`` sewn (the edges corner patches
+    and joined contact curves bring of their own are merged), or None.
+
+    Cheaper than a new shell and solid (_made_solid): Part.Shell sews with
+    ShapeUpgrade's defaults and checks every face, and Part.Solid classifies the
+    solid to orient it; together 7 ms on a cube corner, 2.4 ms for the sewing
+    alone.  The solid is oriented afterwards (_inside_out) and validated once
+    (validation.py)."""
+    if len(shape.Solids) != 1 or len(shape.Shells) != 1:
+        return None
+    pieces = [list(b.pieces) for b in blends]
+    patches = [c.face for c in corners]
+    try:
+        shell = _sewn(faces, blends, corners)
+        result = shape.replaceShape([(shape.Shells[0], shell)])
+    except (RoundError, Part.OCCError):
+        result = None
+    if result is not None and len(result.Solids) == 1 and len(result.Shells) == 1 and \
+            result.Shells[0].isClosed() and len(result.Faces) == len(faces):
+        return result.Solids[0]
+    for b, p in zip(blends, pieces):
+        b.pieces = p
+    for c, f in zip(corners, patches):
+        c.face = f
+    return None
 
 
 def _made_solid(faces, blends, corners):
@@ -309,10 +405,12 @@ def _sewn(faces, blends, corners=()):
         raise RoundError("the rounded faces do not close up (the blends may overlap each "
                          "other or run off their faces)")
     shell = shells[0]
+    # the shell's fingerprints once: Face.Surface copies a B-spline surface each time
+    keyed = [(f, _surface_key(f)) for f in shell.Faces]
     for b in blends:
-        b.pieces = [_matching_face(shell, p) for p in b.pieces]
+        b.pieces = [_matching_face(shell, p, keyed) for p in b.pieces]
     for c in corners:
-        c.face = _matching_face(shell, c.face)
+        c.face = _matching_face(shell, c.face, keyed)
     return shell
 
 
@@ -329,11 +427,14 @@ def _surface_key(face):
             round(last.x, 7), round(last.y, 7), round(last.z, 7))
 
 
-def _matching_face(shell, face):
+def _matching_face(shell, face, keyed=None):
     """The face of ``shell`` that is ``face`` after sewing: the same B-spline surface,
-    and where several faces share it (pieces of one blend) the same area and centre."""
+    and where several faces share it (pieces of one blend) the same area and centre.
+    keyed : [(face of ``shell``, its _surface_key)] when already computed."""
     key = _surface_key(face)
-    candidates = [c for c in shell.Faces if _surface_key(c) == key]
+    if keyed is None:
+        keyed = [(c, _surface_key(c)) for c in shell.Faces]
+    candidates = [c for c, k in keyed if k == key]
     if len(candidates) == 1:
         return candidates[0]
     area, centre = face.Area, face.CenterOfMass
