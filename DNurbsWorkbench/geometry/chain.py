@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .edge_kind import EdgeSides
 from .errors import RoundError
 from .oriented_surface import OrientedSurface
 from .section import section_ends
@@ -41,6 +42,14 @@ class Link:
     s0: float = 0.0
     s1: float = 0.0
     spine: object = None
+    _sides: object = None
+
+    def sides(self):
+        """EdgeSides of the edge between ``faces`` (made on first use: the checks, the
+        ends and the spine all ask the edge's shape)."""
+        if self._sides is None:
+            self._sides = EdgeSides(self.edge, self.faces[0], self.faces[1])
+        return self._sides
 
     def t_of(self, s):
         a, b = self.edge.ParameterRange
@@ -160,9 +169,7 @@ def build_chain(shape, name, edge, names_by_index):
         start = _walk_vertex(links[0].edge, links[0].reversed)[0]
         stop = _walk_vertex(links[-1].edge, links[-1].reversed)[1]
         for link, vertex in ((links[0], start), (links[-1], stop)):
-            for end in edge_ends(shape, link.name, link.edge, link.faces):
-                if end.vertex.isSame(vertex):
-                    ends.append(end)
+            ends += edge_ends(shape, link.name, link.edge, link.faces, vertex, link.sides())
         if len(ends) != 2:
             raise RoundError("cannot find both ends of the chain", name)
     return Chain(links, closed, ends)
@@ -184,8 +191,12 @@ class ChainSource:
         self.continuity = continuity
         for link in chain.links:
             if link.spine is None:          # a crossing's spine comes made (apex_plan.py)
-                link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name)
-            link.surfaces = [OrientedSurface(f) for f in link.faces]
+                sides = link.sides()
+                link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name,
+                                   sides=sides)
+                link.surfaces = list(sides.surfaces)
+            else:
+                link.surfaces = [OrientedSurface(f) for f in link.faces]
         sides = {link.spine.side for link in chain.links}
         if len(sides) != 1:
             raise RoundError("the tangent chain through %s changes from convex to concave"

@@ -50,29 +50,63 @@ def inward_direction(face, surf, point, tangent, orientation, uv=None):
     return m / norm(m), n
 
 
-def on_face(face, edge, param):
-    """(u, v) of the edge's point at ``param`` from its curve on ``face`` (exact, and
-    far cheaper than projecting onto a B-spline face), None if it has none."""
+def curve_on(face, edge):
+    """The edge's curve on ``face`` (Part.Geom2d curve, sharing the edge's parameter
+    range), None if it has none."""
     try:
         found = face.curveOnSurface(edge)
     except Exception:
         return None
-    if found is None:
+    return None if found is None else found[0]
+
+
+def on_face(face, edge, param):
+    """(u, v) of the edge's point at ``param`` from its curve on ``face`` (exact, and
+    far cheaper than projecting onto a B-spline face), None if it has none."""
+    return _uv_at(curve_on(face, edge), param)
+
+
+def _uv_at(curve, param):
+    if curve is None:
         return None
-    curve = found[0]
-    # the curve on the face shares the edge's parameter range
     p = curve.value(param)
     return p.x, p.y
 
 
+class EdgeSides:
+    """The two faces along ``edge`` with what ``edge_shape`` asks of each: the oriented
+    surface, the edge's orientation in the face and its curve on the face, looked up
+    once (an edge's shape is asked at several points: five checks, the spine, its
+    first guesses, the end vertices).
+
+    s1, s2 : OrientedSurface of face1, face2 when the caller has them already.
+    """
+
+    def __init__(self, edge, face1, face2, s1=None, s2=None):
+        self.edge = edge
+        self.faces = (face1, face2)
+        self.surfaces = (s1 or OrientedSurface(face1), s2 or OrientedSurface(face2))
+        self.orientations = (face_orientation_of(face1, edge), face_orientation_of(face2, edge))
+        self.curves = (curve_on(face1, edge), curve_on(face2, edge))
+
+    def inward(self, k, point, tangent, param):
+        """(m, n) of face k (0 or 1) at the edge point ``point`` of parameter ``param``
+        with unit ``tangent``: ``inward_direction`` there."""
+        return inward_direction(self.faces[k], self.surfaces[k], point, tangent,
+                                self.orientations[k], _uv_at(self.curves[k], param))
+
+    def at(self, param):
+        """EdgeShape at edge curve parameter ``param``."""
+        edge = self.edge
+        point = vec(edge.valueAt(param))
+        tangent = vec(edge.tangentAt(param))
+        tangent /= norm(tangent)
+        m1, n1 = self.inward(0, point, tangent, param)
+        m2, n2 = self.inward(1, point, tangent, param)
+        return EdgeShape(point, tangent, m1, m2, n1, n2, bool(m1.dot(n2) < 0.0),
+                         angle(m1, m2))
+
+
 def edge_shape(edge, face1, face2, param):
     """EdgeShape of ``edge`` between ``face1`` and ``face2`` at curve parameter ``param``."""
-    point = vec(edge.valueAt(param))
-    tangent = vec(edge.tangentAt(param))
-    tangent /= norm(tangent)
-    s1, s2 = OrientedSurface(face1), OrientedSurface(face2)
-    m1, n1 = inward_direction(face1, s1, point, tangent, face_orientation_of(face1, edge),
-                              on_face(face1, edge, param))
-    m2, n2 = inward_direction(face2, s2, point, tangent, face_orientation_of(face2, edge),
-                              on_face(face2, edge, param))
-    return EdgeShape(point, tangent, m1, m2, n1, n2, bool(m1.dot(n2) < 0.0), angle(m1, m2))
+    return EdgeSides(edge, face1, face2).at(param)

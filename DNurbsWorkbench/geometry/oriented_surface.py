@@ -29,7 +29,10 @@ class OrientedSurface:
         self.face = face
         self.surface = face.Surface
         self.sign = -1.0 if face.Orientation == "Reversed" else 1.0
-        self.unbounded = type(self.surface).__name__ in _UNBOUNDED
+        kind = type(self.surface).__name__
+        self.unbounded = kind in _UNBOUNDED
+        # a plane's second derivatives are exactly zero: every normal curvature is 0
+        self.flat = kind == "Plane"
         self._analytic = False          # not asked yet (None: there is none)
 
     @property
@@ -104,6 +107,8 @@ class OrientedSurface:
 
     def normal_curvature(self, u, v, direction):
         """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w (3,), outward normal."""
+        if self.flat:
+            return 0.0
         (e, f, g), (l, m, n), su, sv = self._forms(u, v)
         w = FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
         p, q = su.dot(w), sv.dot(w)

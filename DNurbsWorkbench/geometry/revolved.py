@@ -38,15 +38,6 @@ def rotate(point, centre, axis, angle):
     return centre + p * c + cross(axis, p) * s + axis * axis.dot(p) * (1.0 - c)
 
 
-def _rotation(axis, angle):
-    """(3, 3) matrix turning by ``angle`` about the unit ``axis`` (Rodrigues)."""
-    c, s = math.cos(angle), math.sin(angle)
-    x, y, z = axis
-    return np.array(((c + x * x * (1 - c), x * y * (1 - c) - z * s, x * z * (1 - c) + y * s),
-                     (y * x * (1 - c) + z * s, c + y * y * (1 - c), y * z * (1 - c) - x * s),
-                     (z * x * (1 - c) - y * s, z * y * (1 - c) + x * s, c + z * z * (1 - c))))
-
-
 def symmetric(surface, points, centre, axis, tol):
     """True when ``surface`` (OrientedSurface) is unchanged by turns about the axis.
 
@@ -60,6 +51,19 @@ def symmetric(surface, points, centre, axis, tol):
             if norm(surface.value(u, v) - q) > tol:
                 return False
     return True
+
+
+def _turn_terms(e, centre, axis):
+    """(E, X, Q, C), each (6, 3), for turning the section ``e`` (SectionEnds): its
+    vectors p1 - c, n1, d1, p2 - c, n2, d2 turned by angle a about the unit ``axis``
+    through ``centre`` c are E cos a + X sin a + Q (1 - cos a) + C (Rodrigues:
+    X = axis x E, Q = axis (axis . E), C the centre on the points' rows)."""
+    E = np.array((e.p1 - centre, e.n1, e.d1, e.p2 - centre, e.n2, e.d2), dtype=float)
+    X = np.cross(axis, E)
+    Q = np.outer(E @ axis, axis)
+    C = np.zeros((6, 3))
+    C[0] = C[3] = centre
+    return E, X, Q, C
 
 
 class RevolvedSource:
@@ -79,6 +83,7 @@ class RevolvedSource:
         # build_patch asks for the same midpoint sections again on every refinement
         # pass and after the relaxation: turn each one once
         self._cache = {}
+        self._terms = _turn_terms(self.ends0, centre, axis)
 
     def link_index(self, s, prefer=None):
         return 0
@@ -88,11 +93,13 @@ class RevolvedSource:
         if found is not None:
             return found
         angle = (self.link.t_of(s) - self.t0) * self.sense
-        e, c = self.ends0, self.centre
-        # one rotation matrix for the six vectors (a section per sample of every rim)
-        p1, n1, d1, p2, n2, d2 = np.array((e.p1 - c, e.n1, e.d1, e.p2 - c, e.n2, e.d2)) @ \
-            _rotation(self.axis, angle).T
-        found = self._cache[s] = SectionEnds(p1 + c, n1, d1, e.k1, p2 + c, n2, d2, e.k2,
+        c, s_ = math.cos(angle), math.sin(angle)
+        # Rodrigues on the six vectors at once, its three terms made once
+        # (``_turn_terms``): a section per sample of every rim
+        E, X, Q, C = self._terms
+        p1, n1, d1, p2, n2, d2 = E * c + X * s_ + Q * (1.0 - c) + C
+        e = self.ends0
+        found = self._cache[s] = SectionEnds(p1, n1, d1, e.k1, p2, n2, d2, e.k2,
                                              e.a1, e.a2, e.ball_curvature)
         return found
 

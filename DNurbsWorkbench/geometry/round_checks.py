@@ -10,7 +10,6 @@ import numpy as np
 import Part
 
 from .contact import ContactFailure
-from .edge_kind import edge_shape
 from .errors import RadiusTooLarge, RoundError
 from .oriented_surface import OrientedSurface
 from .spine import Spine
@@ -36,11 +35,11 @@ def check_arguments(shape, radius, continuity):
 
 def check_edge_shape(link):
     """Dihedral angle and convexity along one edge."""
-    edge = link.edge
-    first, last = edge.ParameterRange
+    first, last = link.edge.ParameterRange
+    sides = link.sides()
     kinds = []
     for s in np.linspace(0.1, 0.9, 5):
-        shape = edge_shape(edge, link.faces[0], link.faces[1], first + s * (last - first))
+        shape = sides.at(first + s * (last - first))
         angle = math.degrees(shape.angle)
         if angle > 178.0:
             raise RoundError("the faces meet tangentially there (%.1f degrees); there is no "

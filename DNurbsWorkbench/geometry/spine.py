@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .contact import ContactFailure, solve_ball
-from .edge_kind import edge_shape
+from .edge_kind import EdgeSides
 from .oriented_surface import OrientedSurface
 from .vec3 import vec, norm
 
@@ -30,19 +30,23 @@ class Spine:
     not read from the faces, and ``shape`` is None.
     """
 
-    def __init__(self, edge, face1, face2, radius, name="Edge", side=None):
+    def __init__(self, edge, face1, face2, radius, name="Edge", side=None, sides=None):
         self.edge = edge
         self.curve = edge.Curve
         self.first, self.last = edge.ParameterRange
         self.closed = edge.isClosed()
-        self.s1, self.s2 = OrientedSurface(face1), OrientedSurface(face2)
         self.face1, self.face2 = face1, face2
         self.radius = float(radius)
         self.name = name
         if side is None:
-            self.shape = edge_shape(edge, face1, face2, 0.5 * (self.first + self.last))
+            # sides: the EdgeSides of edge, face1, face2 when the caller has it
+            self.sides = sides or EdgeSides(edge, face1, face2)
+            self.s1, self.s2 = self.sides.surfaces
+            self.shape = self.sides.at(0.5 * (self.first + self.last))
             self.side = 1.0 if self.shape.convex else -1.0
         else:
+            self.s1, self.s2 = OrientedSurface(face1), OrientedSurface(face2)
+            self.sides = None
             self.shape, self.side = None, float(side)
         self._params = []
         self._solutions = []
@@ -70,7 +74,7 @@ class Spine:
         if self.shape is None:
             return self._crossing_guess(t)
         tc = min(max(t, self.first), self.last)
-        shape = edge_shape(self.edge, self.face1, self.face2, tc)
+        shape = self.sides.at(tc)
         offset = self.radius / math.tan(0.5 * shape.angle)
         origin, _ = self.plane(t)
         q1 = origin + offset * shape.m1

@@ -45,14 +45,13 @@ class SplineBasis:
             params = lo + np.mod(params - lo, hi - lo)
         if not sparse:
             return self._dense(params)
-        full = BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True)
-        if not self.periodic:
-            return full.tocsr()
-        columns = np.arange(full.shape[1])
-        fold = sp.csr_matrix((np.ones(columns.size), (columns, columns % self.count)),
-                             shape=(columns.size, self.count))
-        out = full @ fold
-        return out.tocsr() if sparse else out.toarray()
+        if self.periodic:
+            # the folded dense matrix's nonzeros: the same entries, values and order as
+            # design_matrix folded by a sparse product (which drops the zero sums), so
+            # the sparse LU factors the same matrix, without building and multiplying
+            # two sparse matrices
+            return sp.csr_matrix(self._dense(params))
+        return BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True).tocsr()
 
     def _dense(self, params):
         """The dense matrix by evaluating a spline whose coefficients are the identity:

@@ -93,8 +93,11 @@ class EdgeEnd:
     beyond: bool = False        # a miter whose cut lies past the vertex (vertex_plan.py)
 
 
-def edge_ends(shape, name, edge, faces):
+def edge_ends(shape, name, edge, faces, only=None, sides=None):
     """EdgeEnd for each end of an open ``edge`` between ``faces`` ([] for a closed edge).
+
+    only : a Part.Vertex: the EdgeEnd at that end alone ([] if it is not one).
+    sides : the edge_kind.EdgeSides of ``edge`` between ``faces`` when the caller has it.
 
     An end runs into its end face only where the vertex is trihedral: exactly
     three edges and three faces, the third face transverse to the edge.  At other
@@ -105,6 +108,8 @@ def edge_ends(shape, name, edge, faces):
         return []
     ends = []
     for vertex in edge.Vertexes:
+        if only is not None and not vertex.isSame(only):
+            continue
         vname = "Vertex%d" % (element_index(shape, vertex, "Vertexes") + 1)
         vfaces = distinct(shape.ancestorsOfType(vertex, Part.Face))
         vedges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
@@ -118,8 +123,11 @@ def edge_ends(shape, name, edge, faces):
             ends.append(EdgeEnd(vertex, vname, None, param, refusal=refusal))
             continue
         end = EdgeEnd(vertex, vname, others[0], param)
-        for face in faces:
-            if _reentrant(face, edge, vertex, vedges):
+        if sides is None:
+            from .edge_kind import EdgeSides
+            sides = EdgeSides(edge, faces[0], faces[1])
+        for k, face in enumerate(faces):
+            if _reentrant(sides, k, vertex, vedges):
                 index = element_index(shape, face, "Faces")
                 # only an end the blend runs into its end face needs the face's corner
                 end.refusal = RoundError(
@@ -140,11 +148,11 @@ def _direction_from(edge, vertex):
     return v if abs(t - first) <= abs(t - last) else -v
 
 
-def _reentrant(face, edge, vertex, vedges):
-    """True when ``face``'s corner at ``vertex`` (between ``edge`` and its other edge
-    there) is wider than 180 degrees: its other edge turns away from the face's side."""
-    from .edge_kind import face_orientation_of, inward_direction, on_face
-    from .oriented_surface import OrientedSurface
+def _reentrant(sides, k, vertex, vedges):
+    """True when face ``k`` of ``sides`` (EdgeSides)'s corner at ``vertex`` (between
+    the edge and its other edge there) is wider than 180 degrees: its other edge turns
+    away from the face's side."""
+    face, edge = sides.faces[k], sides.edge
     face_edges = face.Edges                 # each access builds the list anew
     others = [e for e in vedges if not e.isSame(edge) and any(e.isSame(f) for f in face_edges)]
     if len(others) != 1:
@@ -155,8 +163,7 @@ def _reentrant(face, edge, vertex, vedges):
     tangent /= np.linalg.norm(tangent)
     # the vertex's parameters from the edge's curve on the face: exact, where a
     # projection onto a B-spline face costs about a millisecond
-    inward, _ = inward_direction(face, OrientedSurface(face), point, tangent,
-                                 face_orientation_of(face, edge), on_face(face, edge, t))
+    inward, _ = sides.inward(k, point, tangent, t)
     return float(_direction_from(others[0], vertex).dot(inward)) < -1e-6
 
 
