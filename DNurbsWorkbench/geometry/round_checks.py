@@ -11,6 +11,7 @@ import Part
 
 from .contact import ContactFailure
 from .errors import RadiusTooLarge, RoundError
+from .face_domain import FaceDomain
 from .oriented_surface import OrientedSurface
 from .spine import Spine
 
@@ -53,11 +54,11 @@ def check_edge_shape(link):
                          link.name)
 
 
-def _inside(face, surf, point, uv):
+def _inside(domain, surf, point, uv):
     """True when ``point`` (the contact, whose parameters ``uv`` Newton found on the
-    unbounded surface) lies on the trimmed face."""
+    unbounded surface) lies on the trimmed face (``domain``: its FaceDomain)."""
     u, v = surf.parameter(point, near=uv)
-    return face.isPartOfDomain(u, v)
+    return domain.contains(u, v)
 
 
 def _flat(surf):
@@ -71,7 +72,7 @@ def _beyond(point, face):
     return float((point - surface.value(u, v)).dot(surface.normal(u, v))) > 0.0
 
 
-def _fits(edge, faces, radius, probes, spine=None, end_faces=()):
+def _fits(edge, faces, radius, probes, spine=None, end_faces=(), domains=None):
     """True when the rolling ball of ``radius`` touches both faces inside them.
 
     A contact past one of ``end_faces`` (the faces that cut the blend at its ends)
@@ -83,15 +84,18 @@ def _fits(edge, faces, radius, probes, spine=None, end_faces=()):
     seen from inside the material) the ball must be smaller than the face's
     radius of curvature there: the offset surface S - side r n stays regular
     while 1 + side r kappa > 0 for both principal curvatures kappa.
+
+    domains : the faces' FaceDomain, when the caller asks again for other radii.
     """
+    domains = domains or [FaceDomain(f) for f in faces]
     if spine is None or spine.radius != radius:
         spine = Spine(edge, faces[0], faces[1], radius)
     try:
         for t in probes:
             ball = spine.contact(t)
-            for face, surf, p, uv in ((faces[0], spine.s1, ball.p1, ball.uv1),
-                                      (faces[1], spine.s2, ball.p2, ball.uv2)):
-                if not _inside(face, surf, p, uv) and \
+            for domain, surf, p, uv in ((domains[0], spine.s1, ball.p1, ball.uv1),
+                                        (domains[1], spine.s2, ball.p2, ball.uv2)):
+                if not _inside(domain, surf, p, uv) and \
                         not any(_beyond(p, end) for end in end_faces):
                     return False
                 if not _flat(surf) and min(1.0 + spine.side * radius * k
@@ -125,12 +129,13 @@ def radius_limit(link, radius, span=None, end_faces=()):
     hi = 0.02 if abs(last - b) < 1e-12 * max(1.0, abs(b)) or span is None else 0.0
     probes = first + (last - first) * np.linspace(lo, 1.0 - hi, 9)
     # the chain's own spine: its solved sections seed the blend's sampling later
-    if _fits(link.edge, link.faces, radius, probes, link.spine, end_faces):
+    domains = [FaceDomain(f) for f in link.faces]
+    if _fits(link.edge, link.faces, radius, probes, link.spine, end_faces, domains):
         return
     lo, hi = 0.0, radius
     for _ in range(14):
         mid = 0.5 * (lo + hi)
-        if _fits(link.edge, link.faces, mid, probes, None, end_faces):
+        if _fits(link.edge, link.faces, mid, probes, None, end_faces, domains):
             lo = mid
         else:
             hi = mid

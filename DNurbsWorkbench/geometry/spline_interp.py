@@ -108,7 +108,11 @@ def interpolation_basis(params, degree, periodic=False, period=None):
         return SplineBasis(p, full, n, True)
     if n < p + 1:
         raise ValueError("need at least degree + 1 samples")
-    inner = [params[j:j + p].mean() for j in range(1, n - p)]
+    # the averages params[j:j + p].mean(), j = 1 .. n - p - 1, summed in the same order
+    total = params[1:n - p].copy()
+    for k in range(1, p):
+        total += params[1 + k:n - p + k]
+    inner = total / p
     knots = np.concatenate([[params[0]] * (p + 1), inner, [params[-1]] * (p + 1)])
     return SplineBasis(p, knots, n, False)
 
