@@ -204,6 +204,7 @@ class ChainSource:
         self.side = sides.pop()
         self.ball_offset = 0.0
         self._cache = {}
+        self._curvatures = {}
 
     def hold_g2_rows(self, ball_offset=0.0):
         """Make the sections hold G2 rows (to the faces' curvature plus ``ball_offset``)
@@ -212,6 +213,7 @@ class ChainSource:
         self.continuity = "G2"
         self.ball_offset = ball_offset
         self._cache.clear()
+        self._curvatures.clear()
 
     def link_index(self, s, prefer=None):
         links = self.chain.links
@@ -223,9 +225,14 @@ class ChainSource:
         return len(links) - 1
 
     def curvatures(self, s, link):
-        """The normal-curvature functions (uv, point, direction) -> kappa of both faces."""
-        return [_face_curvature(surface, self.ball_offset)
-                for surface in self.chain.links[link].surfaces]
+        """The normal-curvature functions (uv, point, direction) -> kappa of both faces
+        of link ``link`` (made once per link: sampling and checking ask at every s)."""
+        found = self._curvatures.get(link)
+        if found is None:
+            found = self._curvatures[link] = tuple(
+                _face_curvature(surface, self.ball_offset)
+                for surface in self.chain.links[link].surfaces)
+        return found
 
     def section(self, s, link=None):
         i = self.link_index(s, link)

@@ -106,11 +106,13 @@ class OrientedSurface:
                  s.getDN(u, v, 0, 2).dot(n)), su, sv)
 
     def normal_curvature(self, u, v, direction):
-        """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w (3,), outward normal."""
+        """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w ((3,) or a
+        FreeCAD.Vector), outward normal."""
         if self.flat:
             return 0.0
         (e, f, g), (l, m, n), su, sv = self._forms(u, v)
-        w = FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
+        w = direction if isinstance(direction, FreeCAD.Vector) else \
+            FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
         p, q = su.dot(w), sv.dot(w)
         det = e * g - f * f
         a, b = (g * p - f * q) / det, (e * q - f * p) / det

@@ -38,7 +38,7 @@ class SplineBasis:
 
     def matrix(self, params, sparse=False):
         """(len(params), count) basis matrix at ``params`` (periodic: folded); dense,
-        or scipy.sparse CSR with ``sparse``."""
+        or with ``sparse`` a scipy.sparse matrix (CSC periodic, CSR open)."""
         params = np.atleast_1d(np.asarray(params, dtype=float))
         if self.periodic:
             lo, hi = self.domain
@@ -46,11 +46,7 @@ class SplineBasis:
         if not sparse:
             return self._dense(params)
         if self.periodic:
-            # the folded dense matrix's nonzeros: the same entries, values and order as
-            # design_matrix folded by a sparse product (which drops the zero sums), so
-            # the sparse LU factors the same matrix, without building and multiplying
-            # two sparse matrices
-            return sp.csr_matrix(self._dense(params))
+            return _nonzeros_csc(self._dense(params))
         return BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True).tocsr()
 
     def _dense(self, params):
@@ -73,6 +69,18 @@ class SplineBasis:
         """(knots, multiplicities) lists in OpenCASCADE's form."""
         p = self.degree
         return compress_knots(self.knots[p:p + self.count + 1] if self.periodic else self.knots)
+
+
+def _nonzeros_csc(dense):
+    """CSC of the nonzeros of the folded periodic ``dense`` matrix: the same entries,
+    values and order as design_matrix folded by a sparse product (which drops the
+    zero sums), so the sparse LU factors the same matrix, without building and
+    multiplying two sparse matrices and converting them (a quarter of the time)."""
+    nz = dense.T != 0.0
+    indptr = np.zeros(dense.shape[1] + 1, dtype=np.int32)
+    np.cumsum(nz.sum(axis=1), out=indptr[1:])
+    return sp.csc_matrix((dense.T[nz], np.nonzero(nz)[1].astype(np.int32), indptr),
+                         shape=dense.shape)
 
 
 def compress_knots(knots):
