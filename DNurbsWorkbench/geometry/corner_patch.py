@@ -139,6 +139,7 @@ class _Side:
         sign = -1.0 if at_one else 1.0
         self.c1 = 1.0 / (sign * n1[idx[1]])
         self.n2 = (n2[idx[0]], n2[idx[1]], n2[idx[2]])
+        self._jacobians = {}
 
     def rows_at(self, polys, sel, jacobian=False):
         """Rows 0, 1(, 2) at basis indices ``sel``: list of (len(sel), 3) arrays, and
@@ -154,11 +155,7 @@ class _Side:
         out = [row0, row1]
         jac = None
         if jacobian:
-            npoly, m1 = len(polys), E.shape[1]
-            jac = [np.zeros((len(sel), 3, npoly, m1)) for _ in range(self.rows)]
-            for c in range(3):
-                jac[1][:, c, 0] = self.c1 * (C @ (d["D"][:, c, None] * E))
-                jac[1][:, c, 1] = self.c1 * (C @ (d["Sp"][:, c, None] * E))
+            jac = [block.copy() for block in self._fixed_jacobian(sel, len(polys))]
         if self.rows == 3:
             G, Dd = vals[2][:, None], vals[3][:, None]
             second = (A * A * d["DD"] + 2 * A * B * d["DS"] + B * B * d["SS"]
@@ -170,10 +167,31 @@ class _Side:
                 for c in range(3):
                     da = 2 * A[:, 0] * d["DD"][:, c] + 2 * B[:, 0] * d["DS"][:, c]
                     db = 2 * A[:, 0] * d["DS"][:, c] + 2 * B[:, 0] * d["SS"][:, c]
-                    for k, f in enumerate((da, db, d["D"][:, c], d["Sp"][:, c])):
+                    for k, f in enumerate((da, db)):
                         jac[2][:, c, k] = (C @ (f[:, None] * E)) / n22
                     jac[2][:, c, :2] -= n21 / n22 * jac[1][:, c, :2]
         return out, jac
+
+    def _fixed_jacobian(self, sel, npoly):
+        """The parts of ``rows_at``'s Jacobian that do not depend on the polynomials:
+        row 1's whole, row 2's by g and d (the Gauss-Newton steps ask again at the
+        same ``sel``; the same arithmetic, made once)."""
+        key = (tuple(int(i) for i in sel), npoly)
+        found = self._jacobians.get(key)
+        if found is not None:
+            return found
+        C, d, E = self.colloc[sel], self.data, self.E
+        jac = [np.zeros((len(sel), 3, npoly, E.shape[1])) for _ in range(self.rows)]
+        for c in range(3):
+            jac[1][:, c, 0] = self.c1 * (C @ (d["D"][:, c, None] * E))
+            jac[1][:, c, 1] = self.c1 * (C @ (d["Sp"][:, c, None] * E))
+        if self.rows == 3:
+            n22 = self.n2[2]
+            for c in range(3):
+                for k, f in ((2, d["D"][:, c]), (3, d["Sp"][:, c])):
+                    jac[2][:, c, k] = (C @ (f[:, None] * E)) / n22
+        self._jacobians[key] = jac
+        return jac
 
     def rows_full(self, polys):
         return self.rows_at(polys, np.arange(self.basis.count))[0]
@@ -268,7 +286,8 @@ class CornerPatch:
         bc1, jbc1 = self.sides[2].rows_at(polys[2], np.array([mv - l for l in range(r)]),
                                           jacobian)
         res, jac = [], []
-        layout = self._layout() if jacobian else None
+        if jacobian:
+            held_columns = [(idx[idx >= 0], idx >= 0) for idx in self._layout()]
         for k in range(r):
             for l in range(r):
                 res.append(ab[l][k] - bc0[k][l])
@@ -279,10 +298,10 @@ class CornerPatch:
                               ((1, jca[l][k], 1.0), (2, jbc1[k][l], -1.0))):
                     J = np.zeros((3, x.size))
                     for side, block, sign in pairs:
-                        idx = layout[side]
-                        held = idx >= 0
-                        for c in range(3):
-                            np.add.at(J[c], idx[held], sign * block[c][held])
+                        # each side's unknowns are distinct (_layout), so adding by
+                        # fancy index is np.add.at, all three coordinates at once
+                        columns, held = held_columns[side]
+                        J[:, columns] += sign * block[:, held]
                     jac.append(J)
         res = np.concatenate(res) / self.scale
         if not jacobian:
