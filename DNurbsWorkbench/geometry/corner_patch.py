@@ -83,15 +83,20 @@ class BlendEnd:
         """Dict of (len(xs), 3) arrays S, D, Sp, DD, DS, SS at side parameters ``xs``."""
         dw = -1.0 if self.flip else 1.0
         s, sig, surf = self.s_end, self.sigma, self.surface
-        out = {k: np.empty((len(xs), 3)) for k in ("S", "D", "Sp", "DD", "DS", "SS")}
-        for k, x in enumerate(xs):
+        rows = {k: [] for k in ("S", "D", "Sp", "DD", "DS", "SS")}
+        for x in xs:
             w = self.w(x)
-            out["S"][k] = vec(surf.value(s, w))
-            out["D"][k] = sig * vec(surf.getDN(s, w, 1, 0))
-            out["Sp"][k] = dw * vec(surf.getDN(s, w, 0, 1))
-            out["DD"][k] = vec(surf.getDN(s, w, 2, 0))
-            out["DS"][k] = sig * dw * vec(surf.getDN(s, w, 1, 1))
-            out["SS"][k] = vec(surf.getDN(s, w, 0, 2))
+            for key, (i, j) in (("D", (1, 0)), ("Sp", (0, 1)), ("DD", (2, 0)),
+                                ("DS", (1, 1)), ("SS", (0, 2))):
+                rows[key].append(tuple(surf.getDN(s, w, i, j)))
+            rows["S"].append(tuple(surf.value(s, w)))
+        # the signs scale whole columns: the same products as row by row
+        scale = {"D": sig, "Sp": dw, "DS": sig * dw}
+        out = {}
+        for key, values in rows.items():
+            out[key] = np.array(values, dtype=float).reshape(len(xs), 3)
+            if key in scale:
+                out[key] = scale[key] * out[key]
         return out
 
 
@@ -564,7 +569,8 @@ class CornerPatch:
         uk, um = self.bu.occ()
         vk, vm = self.bv.occ()
         surf = Part.BSplineSurface()
-        rows = [[FreeCAD.Vector(*p) for p in row] for row in self.poles]
+        # Python floats: a FreeCAD.Vector from a numpy row costs five times more
+        rows = [[FreeCAD.Vector(*p) for p in row] for row in self.poles.tolist()]
         surf.buildFromPolesMultsKnots(rows, um, vm, uk, vk, False, False,
                                       self.bu.degree, self.bv.degree)
         return surf

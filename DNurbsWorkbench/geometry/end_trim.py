@@ -92,7 +92,7 @@ class EndCut:
             vs = sorted(vs + new)
         knots, mults = basis.occ_knots()
         curve = Part.Geom2d.BSplineCurve2d()
-        curve.buildFromPolesMultsKnots([FreeCAD.Base.Vector2d(*p) for p in poles],
+        curve.buildFromPolesMultsKnots([FreeCAD.Base.Vector2d(*p) for p in poles.tolist()],
                                        mults, knots, False, basis.degree)
         self.curve2d = curve
         self.t0, self.t1 = float(ts[0.0]), float(ts[1.0])

@@ -345,6 +345,7 @@ class SetbackCorner:
         uk, um = bu.occ()
         vk, vm = bv.occ()
         surf = Part.BSplineSurface()
-        rows = [[FreeCAD.Vector(*p) for p in row] for row in poles]
+        # Python floats: a FreeCAD.Vector from a numpy row costs five times more
+        rows = [[FreeCAD.Vector(*p) for p in row] for row in np.asarray(poles).tolist()]
         surf.buildFromPolesMultsKnots(rows, um, vm, uk, vk, False, False, bu.degree, bv.degree)
         return surf
