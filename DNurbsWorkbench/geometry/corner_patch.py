@@ -169,12 +169,13 @@ class _Side:
             row2 = (C @ second - n20 * row0 - n21 * row1) / n22
             out.append(row2)
             if jacobian:
+                # d second / da, d second / db, all three coordinates at once
+                da = 2 * A * d["DD"] + 2 * B * d["DS"]
+                db = 2 * A * d["DS"] + 2 * B * d["SS"]
                 for c in range(3):
-                    da = 2 * A[:, 0] * d["DD"][:, c] + 2 * B[:, 0] * d["DS"][:, c]
-                    db = 2 * A[:, 0] * d["DS"][:, c] + 2 * B[:, 0] * d["SS"][:, c]
-                    for k, f in enumerate((da, db)):
+                    for k, f in enumerate((da[:, c], db[:, c])):
                         jac[2][:, c, k] = (C @ (f[:, None] * E)) / n22
-                    jac[2][:, c, :2] -= n21 / n22 * jac[1][:, c, :2]
+                jac[2][:, :, :2] -= n21 / n22 * jac[1][:, :, :2]
         return out, jac
 
     def _fixed_jacobian(self, sel, npoly):
@@ -451,16 +452,16 @@ class CornerPatch:
         count = np.zeros((nu, nv))
         fixed = np.zeros((nu, nv), dtype=bool)
 
-        def put(i, j, p):
-            poles[i, j] += p
-            count[i, j] += 1
-            fixed[i, j] = True
+        # whole rows at once, in the order pole by pole took them: every pole sums
+        # its contributions (where sides' rows share it) in the same order
         for l in range(r):
-            for i in range(nu):
-                put(i, l, ab[l][i])
-                put(i, nv - 1 - l, ca[l][i])
-            for j in range(nv):
-                put(nu - 1 - l, j, bc[l][j])
+            for j, rows in ((l, ab[l]), (nv - 1 - l, ca[l])):
+                poles[:, j] += rows
+                count[:, j] += 1
+                fixed[:, j] = True
+            poles[nu - 1 - l, :] += bc[l]
+            count[nu - 1 - l, :] += 1
+            fixed[nu - 1 - l, :] = True
         for j in range(nv):
             poles[0, j] = self.c_a * max(count[0, j], 1)
             count[0, j] = max(count[0, j], 1)
