@@ -185,17 +185,36 @@ def _natural_face(blend, surface, extra_cuts):
     face = Part.Face(piece)
     if blend.flipped:
         face.reverse()
+    edges = face.Edges
     for end, cut in blend.cuts:
         t = limits[0 if end is chain.ends[0] else 1]
-        cut.edge = min(face.Edges, key=lambda e: _off_isoline(face, e, t))
+        cut.edge = _nearest_isoline_edge(face, edges, t)
     return face
 
 
-def _off_isoline(face, edge, t):
-    """How far ``edge`` of ``face`` lies from the isoline u = t (parameter units)."""
+def _nearest_isoline_edge(face, edges, t):
+    """The first of ``edges`` of ``face`` lying nearest the isoline u = t: least
+    ``_off_isoline``, as min() picks it; an edge's samples stop once one is off by more
+    than the best edge's (its distance can then only be larger)."""
+    best, best_off = None, None
+    for edge in edges:
+        off = _off_isoline(face, edge, t, best_off)
+        if off is not None and (best_off is None or off < best_off):
+            best, best_off = edge, off
+    return best
+
+
+def _off_isoline(face, edge, t, beyond=None):
+    """How far ``edge`` of ``face`` lies from the isoline u = t (parameter units), the
+    largest at three samples; None as soon as one exceeds ``beyond``."""
     first, last = edge.ParameterRange
-    return max(abs(brep_edit.uv_on_face(face, edge, s)[0] - t)
-               for s in (first, 0.5 * (first + last), last))
+    worst = None
+    for s in (first, 0.5 * (first + last), last):
+        off = abs(brep_edit.uv_on_face(face, edge, s)[0] - t)
+        worst = off if worst is None else max(worst, off)
+        if beyond is not None and worst > beyond:
+            return None
+    return worst
 
 
 def _isoline_edge(surface, u):
