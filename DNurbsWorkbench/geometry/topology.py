@@ -21,6 +21,24 @@ def element_index(shape, sub, kind):
     return None
 
 
+class ElementIndex:
+    """``element_index`` for many sub-shapes of one shape: the list read once and
+    bucketed by hash code (isSame shapes share it; isSame decides within a bucket, so
+    the answer is the first isSame element, as ``element_index`` finds it)."""
+
+    def __init__(self, shape, kind):
+        self.items = getattr(shape, kind)
+        self.buckets = {}
+        for i, item in enumerate(self.items):
+            self.buckets.setdefault(item.hashCode(), []).append(i)
+
+    def __call__(self, sub):
+        for i in self.buckets.get(sub.hashCode(), ()):
+            if self.items[i].isSame(sub):
+                return i
+        return None
+
+
 def resolve_edges(shape, edges):
     """List of (name, Part.Edge) for ``edges`` given as names or Part.Edge objects."""
     out = []

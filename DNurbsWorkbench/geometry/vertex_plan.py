@@ -33,7 +33,7 @@ from .corner_ball import corner_ball, section_through
 from .edge_kind import edge_shape
 from .errors import RoundError
 from .oriented_surface import OrientedSurface
-from .topology import distinct, element_index
+from .topology import ElementIndex, distinct, element_index
 from .vec3 import norm, vec
 
 
@@ -59,10 +59,6 @@ class VertexMeeting:
     skew: list = None                               # and its end sections' angles (flat_ends.py)
 
 
-def _vertex_key(shape, vertex):
-    return element_index(shape, vertex, "Vertexes")
-
-
 def _end_link(chain, which):
     return chain.links[0] if which == 0 else chain.links[-1]
 
@@ -73,17 +69,18 @@ def meetings(shape, chains):
     Raises RoundError where chains meet other than end to end (a chain's inner
     joint touched by another chain) or where the vertex is not trihedral.
     """
+    vertex_key = ElementIndex(shape, "Vertexes")     # asked for every end and vertex
     found = {}
     for i, chain in enumerate(chains):
         for which, end in enumerate(chain.ends):
-            key = _vertex_key(shape, end.vertex)
+            key = vertex_key(end.vertex)
             meeting = found.setdefault(key, VertexMeeting(end.vertex, end.vertex_name))
             meeting.ends.append(ChainEnd(i, which))
     touching = {}
     for i, chain in enumerate(chains):
         for link in chain.links:
             for vertex in link.edge.Vertexes:
-                key = _vertex_key(shape, vertex)
+                key = vertex_key(vertex)
                 is_end = key in found and any(e.index == i for e in found[key].ends)
                 touching.setdefault(key, {})[i] = (is_end, vertex, link.name)
     for key, by_chain in touching.items():

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The edge's local shape (EdgeSides, edge_shape) against the prisms' known dihedral
 angles, the chain's ends (one EdgeEnd per end, the re-entrant check) against the
-solid's topology read directly, and the error for a face the edge does not bound."""
+solid's topology read directly, the error for a face the edge does not bound, and
+the bucketed ElementIndex against the linear element_index."""
 
 import math
 import unittest
@@ -12,7 +13,7 @@ import Part
 
 from DNurbsWorkbench.geometry.chain import build_chain
 from DNurbsWorkbench.geometry.edge_kind import EdgeSides, edge_shape
-from DNurbsWorkbench.geometry.topology import edge_faces
+from DNurbsWorkbench.geometry.topology import ElementIndex, edge_faces, element_index
 from tests.geometry import corpus
 
 V = FreeCAD.Vector
@@ -96,6 +97,28 @@ class ChainEndsTest(unittest.TestCase):
                 hits += 1
             self.assertEqual(len(faces), 2)
         self.assertGreater(hits, 0)
+
+
+class ElementIndexTest(unittest.TestCase):
+    def test_same_as_element_index(self):
+        """The bucketed index answers as the linear search, for every sub-shape of a
+        solid (found in another solid's lists too: isSame is what counts), and None for
+        shapes not in it (a copy, another solid's vertex)."""
+        solid = corpus.build_round_bracket()
+        other = Part.makeBox(3, 3, 3)
+        for kind in ("Vertexes", "Edges", "Faces"):
+            index = ElementIndex(solid, kind)
+            for i, sub in enumerate(getattr(solid, kind)):
+                self.assertEqual(index(sub), i)
+                self.assertEqual(index(sub), element_index(solid, sub, kind))
+            for sub in getattr(other, kind) + [getattr(solid, kind)[0].copy()]:
+                self.assertIsNone(index(sub))
+                self.assertIsNone(element_index(solid, sub, kind))
+        # the vertices of edges and faces are the solid's own
+        index = ElementIndex(solid, "Vertexes")
+        for edge in solid.Edges:
+            for vertex in edge.Vertexes:
+                self.assertEqual(index(vertex), element_index(solid, vertex, "Vertexes"))
 
 
 if __name__ == "__main__":
