@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .edge_kind import EdgeSides
 from .errors import RoundError
 from .oriented_surface import OrientedSurface
 from .section import section_ends
@@ -41,6 +42,14 @@ class Link:
     s0: float = 0.0
     s1: float = 0.0
     spine: object = None
+    _sides: object = None
+
+    def sides(self):
+        """EdgeSides of the edge between ``faces`` (made on first use: the checks, the
+        ends and the spine all ask the edge's shape)."""
+        if self._sides is None:
+            self._sides = EdgeSides(self.edge, self.faces[0], self.faces[1])
+        return self._sides
 
     def t_of(self, s):
         a, b = self.edge.ParameterRange
@@ -160,9 +169,7 @@ def build_chain(shape, name, edge, names_by_index):
         start = _walk_vertex(links[0].edge, links[0].reversed)[0]
         stop = _walk_vertex(links[-1].edge, links[-1].reversed)[1]
         for link, vertex in ((links[0], start), (links[-1], stop)):
-            for end in edge_ends(shape, link.name, link.edge, link.faces):
-                if end.vertex.isSame(vertex):
-                    ends.append(end)
+            ends += edge_ends(shape, link.name, link.edge, link.faces, vertex, link.sides())
         if len(ends) != 2:
             raise RoundError("cannot find both ends of the chain", name)
     return Chain(links, closed, ends)
@@ -184,8 +191,12 @@ class ChainSource:
         self.continuity = continuity
         for link in chain.links:
             if link.spine is None:          # a crossing's spine comes made (apex_plan.py)
-                link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name)
-            link.surfaces = [OrientedSurface(f) for f in link.faces]
+                sides = link.sides()
+                link.spine = Spine(link.edge, link.faces[0], link.faces[1], radius, link.name,
+                                   sides=sides)
+                link.surfaces = list(sides.surfaces)
+            else:
+                link.surfaces = [OrientedSurface(f) for f in link.faces]
         sides = {link.spine.side for link in chain.links}
         if len(sides) != 1:
             raise RoundError("the tangent chain through %s changes from convex to concave"
@@ -193,6 +204,7 @@ class ChainSource:
         self.side = sides.pop()
         self.ball_offset = 0.0
         self._cache = {}
+        self._curvatures = {}
 
     def hold_g2_rows(self, ball_offset=0.0):
         """Make the sections hold G2 rows (to the faces' curvature plus ``ball_offset``)
@@ -201,6 +213,7 @@ class ChainSource:
         self.continuity = "G2"
         self.ball_offset = ball_offset
         self._cache.clear()
+        self._curvatures.clear()
 
     def link_index(self, s, prefer=None):
         links = self.chain.links
@@ -212,9 +225,14 @@ class ChainSource:
         return len(links) - 1
 
     def curvatures(self, s, link):
-        """The normal-curvature functions (uv, point, direction) -> kappa of both faces."""
-        return [_face_curvature(surface, self.ball_offset)
-                for surface in self.chain.links[link].surfaces]
+        """The normal-curvature functions (uv, point, direction) -> kappa of both faces
+        of link ``link`` (made once per link: sampling and checking ask at every s)."""
+        found = self._curvatures.get(link)
+        if found is None:
+            found = self._curvatures[link] = tuple(
+                _face_curvature(surface, self.ball_offset)
+                for surface in self.chain.links[link].surfaces)
+        return found
 
     def section(self, s, link=None):
         i = self.link_index(s, link)

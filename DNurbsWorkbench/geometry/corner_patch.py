@@ -83,15 +83,20 @@ class BlendEnd:
         """Dict of (len(xs), 3) arrays S, D, Sp, DD, DS, SS at side parameters ``xs``."""
         dw = -1.0 if self.flip else 1.0
         s, sig, surf = self.s_end, self.sigma, self.surface
-        out = {k: np.empty((len(xs), 3)) for k in ("S", "D", "Sp", "DD", "DS", "SS")}
-        for k, x in enumerate(xs):
+        rows = {k: [] for k in ("S", "D", "Sp", "DD", "DS", "SS")}
+        for x in xs:
             w = self.w(x)
-            out["S"][k] = vec(surf.value(s, w))
-            out["D"][k] = sig * vec(surf.getDN(s, w, 1, 0))
-            out["Sp"][k] = dw * vec(surf.getDN(s, w, 0, 1))
-            out["DD"][k] = vec(surf.getDN(s, w, 2, 0))
-            out["DS"][k] = sig * dw * vec(surf.getDN(s, w, 1, 1))
-            out["SS"][k] = vec(surf.getDN(s, w, 0, 2))
+            for key, (i, j) in (("D", (1, 0)), ("Sp", (0, 1)), ("DD", (2, 0)),
+                                ("DS", (1, 1)), ("SS", (0, 2))):
+                rows[key].append(tuple(surf.getDN(s, w, i, j)))
+            rows["S"].append(tuple(surf.value(s, w)))
+        # the signs scale whole columns: the same products as row by row
+        scale = {"D": sig, "Sp": dw, "DS": sig * dw}
+        out = {}
+        for key, values in rows.items():
+            out[key] = np.array(values, dtype=float).reshape(len(xs), 3)
+            if key in scale:
+                out[key] = scale[key] * out[key]
         return out
 
 
@@ -139,6 +144,7 @@ class _Side:
         sign = -1.0 if at_one else 1.0
         self.c1 = 1.0 / (sign * n1[idx[1]])
         self.n2 = (n2[idx[0]], n2[idx[1]], n2[idx[2]])
+        self._jacobians = {}
 
     def rows_at(self, polys, sel, jacobian=False):
         """Rows 0, 1(, 2) at basis indices ``sel``: list of (len(sel), 3) arrays, and
@@ -154,11 +160,7 @@ class _Side:
         out = [row0, row1]
         jac = None
         if jacobian:
-            npoly, m1 = len(polys), E.shape[1]
-            jac = [np.zeros((len(sel), 3, npoly, m1)) for _ in range(self.rows)]
-            for c in range(3):
-                jac[1][:, c, 0] = self.c1 * (C @ (d["D"][:, c, None] * E))
-                jac[1][:, c, 1] = self.c1 * (C @ (d["Sp"][:, c, None] * E))
+            jac = [block.copy() for block in self._fixed_jacobian(sel, len(polys))]
         if self.rows == 3:
             G, Dd = vals[2][:, None], vals[3][:, None]
             second = (A * A * d["DD"] + 2 * A * B * d["DS"] + B * B * d["SS"]
@@ -167,13 +169,35 @@ class _Side:
             row2 = (C @ second - n20 * row0 - n21 * row1) / n22
             out.append(row2)
             if jacobian:
+                # d second / da, d second / db, all three coordinates at once
+                da = 2 * A * d["DD"] + 2 * B * d["DS"]
+                db = 2 * A * d["DS"] + 2 * B * d["SS"]
                 for c in range(3):
-                    da = 2 * A[:, 0] * d["DD"][:, c] + 2 * B[:, 0] * d["DS"][:, c]
-                    db = 2 * A[:, 0] * d["DS"][:, c] + 2 * B[:, 0] * d["SS"][:, c]
-                    for k, f in enumerate((da, db, d["D"][:, c], d["Sp"][:, c])):
+                    for k, f in enumerate((da[:, c], db[:, c])):
                         jac[2][:, c, k] = (C @ (f[:, None] * E)) / n22
-                    jac[2][:, c, :2] -= n21 / n22 * jac[1][:, c, :2]
+                jac[2][:, :, :2] -= n21 / n22 * jac[1][:, :, :2]
         return out, jac
+
+    def _fixed_jacobian(self, sel, npoly):
+        """The parts of ``rows_at``'s Jacobian that do not depend on the polynomials:
+        row 1's whole, row 2's by g and d (the Gauss-Newton steps ask again at the
+        same ``sel``; the same arithmetic, made once)."""
+        key = (tuple(int(i) for i in sel), npoly)
+        found = self._jacobians.get(key)
+        if found is not None:
+            return found
+        C, d, E = self.colloc[sel], self.data, self.E
+        jac = [np.zeros((len(sel), 3, npoly, E.shape[1])) for _ in range(self.rows)]
+        for c in range(3):
+            jac[1][:, c, 0] = self.c1 * (C @ (d["D"][:, c, None] * E))
+            jac[1][:, c, 1] = self.c1 * (C @ (d["Sp"][:, c, None] * E))
+        if self.rows == 3:
+            n22 = self.n2[2]
+            for c in range(3):
+                for k, f in ((2, d["D"][:, c]), (3, d["Sp"][:, c])):
+                    jac[2][:, c, k] = (C @ (f[:, None] * E)) / n22
+        self._jacobians[key] = jac
+        return jac
 
     def rows_full(self, polys):
         return self.rows_at(polys, np.arange(self.basis.count))[0]
@@ -268,7 +292,8 @@ class CornerPatch:
         bc1, jbc1 = self.sides[2].rows_at(polys[2], np.array([mv - l for l in range(r)]),
                                           jacobian)
         res, jac = [], []
-        layout = self._layout() if jacobian else None
+        if jacobian:
+            held_columns = [(idx[idx >= 0], idx >= 0) for idx in self._layout()]
         for k in range(r):
             for l in range(r):
                 res.append(ab[l][k] - bc0[k][l])
@@ -279,10 +304,10 @@ class CornerPatch:
                               ((1, jca[l][k], 1.0), (2, jbc1[k][l], -1.0))):
                     J = np.zeros((3, x.size))
                     for side, block, sign in pairs:
-                        idx = layout[side]
-                        held = idx >= 0
-                        for c in range(3):
-                            np.add.at(J[c], idx[held], sign * block[c][held])
+                        # each side's unknowns are distinct (_layout), so adding by
+                        # fancy index is np.add.at, all three coordinates at once
+                        columns, held = held_columns[side]
+                        J[:, columns] += sign * block[:, held]
                     jac.append(J)
         res = np.concatenate(res) / self.scale
         if not jacobian:
@@ -427,16 +452,16 @@ class CornerPatch:
         count = np.zeros((nu, nv))
         fixed = np.zeros((nu, nv), dtype=bool)
 
-        def put(i, j, p):
-            poles[i, j] += p
-            count[i, j] += 1
-            fixed[i, j] = True
+        # whole rows at once, in the order pole by pole took them: every pole sums
+        # its contributions (where sides' rows share it) in the same order
         for l in range(r):
-            for i in range(nu):
-                put(i, l, ab[l][i])
-                put(i, nv - 1 - l, ca[l][i])
-            for j in range(nv):
-                put(nu - 1 - l, j, bc[l][j])
+            for j, rows in ((l, ab[l]), (nv - 1 - l, ca[l])):
+                poles[:, j] += rows
+                count[:, j] += 1
+                fixed[:, j] = True
+            poles[nu - 1 - l, :] += bc[l]
+            count[nu - 1 - l, :] += 1
+            fixed[nu - 1 - l, :] = True
         for j in range(nv):
             poles[0, j] = self.c_a * max(count[0, j], 1)
             count[0, j] = max(count[0, j], 1)
@@ -545,7 +570,8 @@ class CornerPatch:
         uk, um = self.bu.occ()
         vk, vm = self.bv.occ()
         surf = Part.BSplineSurface()
-        rows = [[FreeCAD.Vector(*p) for p in row] for row in self.poles]
+        # Python floats: a FreeCAD.Vector from a numpy row costs five times more
+        rows = [[FreeCAD.Vector(*p) for p in row] for row in self.poles.tolist()]
         surf.buildFromPolesMultsKnots(rows, um, vm, uk, vk, False, False,
                                       self.bu.degree, self.bv.degree)
         return surf

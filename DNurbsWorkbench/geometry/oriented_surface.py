@@ -29,7 +29,10 @@ class OrientedSurface:
         self.face = face
         self.surface = face.Surface
         self.sign = -1.0 if face.Orientation == "Reversed" else 1.0
-        self.unbounded = type(self.surface).__name__ in _UNBOUNDED
+        kind = type(self.surface).__name__
+        self.unbounded = kind in _UNBOUNDED
+        # a plane's second derivatives are exactly zero: every normal curvature is 0
+        self.flat = kind == "Plane"
         self._analytic = False          # not asked yet (None: there is none)
 
     @property
@@ -103,9 +106,13 @@ class OrientedSurface:
                  s.getDN(u, v, 0, 2).dot(n)), su, sv)
 
     def normal_curvature(self, u, v, direction):
-        """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w (3,), outward normal."""
+        """kappa = II(w, w) / I(w, w) for the tangent ``direction`` w ((3,) or a
+        FreeCAD.Vector), outward normal."""
+        if self.flat:
+            return 0.0
         (e, f, g), (l, m, n), su, sv = self._forms(u, v)
-        w = FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
+        w = direction if isinstance(direction, FreeCAD.Vector) else \
+            FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
         p, q = su.dot(w), sv.dot(w)
         det = e * g - f * f
         a, b = (g * p - f * q) / det, (e * q - f * p) / det

@@ -38,21 +38,16 @@ class SplineBasis:
 
     def matrix(self, params, sparse=False):
         """(len(params), count) basis matrix at ``params`` (periodic: folded); dense,
-        or scipy.sparse CSR with ``sparse``."""
+        or with ``sparse`` a scipy.sparse matrix (CSC periodic, CSR open)."""
         params = np.atleast_1d(np.asarray(params, dtype=float))
         if self.periodic:
             lo, hi = self.domain
             params = lo + np.mod(params - lo, hi - lo)
         if not sparse:
             return self._dense(params)
-        full = BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True)
-        if not self.periodic:
-            return full.tocsr()
-        columns = np.arange(full.shape[1])
-        fold = sp.csr_matrix((np.ones(columns.size), (columns, columns % self.count)),
-                             shape=(columns.size, self.count))
-        out = full @ fold
-        return out.tocsr() if sparse else out.toarray()
+        if self.periodic:
+            return _nonzeros_csc(self._dense(params))
+        return BSpline.design_matrix(params, self.knots, self.degree, extrapolate=True).tocsr()
 
     def _dense(self, params):
         """The dense matrix by evaluating a spline whose coefficients are the identity:
@@ -74,6 +69,18 @@ class SplineBasis:
         """(knots, multiplicities) lists in OpenCASCADE's form."""
         p = self.degree
         return compress_knots(self.knots[p:p + self.count + 1] if self.periodic else self.knots)
+
+
+def _nonzeros_csc(dense):
+    """CSC of the nonzeros of the folded periodic ``dense`` matrix: the same entries,
+    values and order as design_matrix folded by a sparse product (which drops the
+    zero sums), so the sparse LU factors the same matrix, without building and
+    multiplying two sparse matrices and converting them (a quarter of the time)."""
+    nz = dense.T != 0.0
+    indptr = np.zeros(dense.shape[1] + 1, dtype=np.int32)
+    np.cumsum(nz.sum(axis=1), out=indptr[1:])
+    return sp.csc_matrix((dense.T[nz], np.nonzero(nz)[1].astype(np.int32), indptr),
+                         shape=dense.shape)
 
 
 def compress_knots(knots):
@@ -109,7 +116,11 @@ def interpolation_basis(params, degree, periodic=False, period=None):
         return SplineBasis(p, full, n, True)
     if n < p + 1:
         raise ValueError("need at least degree + 1 samples")
-    inner = [params[j:j + p].mean() for j in range(1, n - p)]
+    # the averages params[j:j + p].mean(), j = 1 .. n - p - 1, summed in the same order
+    total = params[1:n - p].copy()
+    for k in range(1, p):
+        total += params[1 + k:n - p + k]
+    inner = total / p
     knots = np.concatenate([[params[0]] * (p + 1), inner, [params[-1]] * (p + 1)])
     return SplineBasis(p, knots, n, False)
 
