@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // pybind11 glue of the blend boundary checks (boundary_errors.hpp).
 // Shapes at this boundary:
-//   poles     (nu, nv, 3) float, the blend's net (non-rational)
+//   poles     (nu, nv, 3) float, the blend's net (non-rational: unit weights
+//             of the core's BSplineSurface, bspline_surface.hpp)
 //   u_knots   solver convention (basis.hpp): the full vector, or the n + 1 flat
 //             knots of one period when u_periodic; v_knots the full vector
 //   t         (m,) float, the spine parameters checked
@@ -28,22 +29,27 @@ namespace {
 
 using Net = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-KnotVector basis(const std::vector<double>& knots, int degree, int count, bool periodic, const char* name) {
+SplineDirection direction(const std::vector<double>& knots, int degree, int count, bool periodic, const char* name) {
     try {
-        return KnotVector(knots, degree, count, periodic);
+        return SplineDirection(knots, degree, count, periodic);
     } catch (const InvalidArgument& e) {
         throw InvalidArgument(std::string("blend_boundary_errors: ") + e.what() + " (direction " + name + ")");
     }
 }
 
-SplineSurface blend_surface(const Net& poles, const std::vector<double>& u_knots, int u_degree, bool u_periodic,
-                            const std::vector<double>& v_knots, int v_degree) {
+// The blend net as the core's B-spline surface: unit weights (its polynomial
+// path), sums relative to the span's first pole (bspline_surface.hpp).
+BSplineSurface blend_surface(const Net& poles, const std::vector<double>& u_knots, int u_degree, bool u_periodic,
+                             const std::vector<double>& v_knots, int v_degree) {
     require(poles.ndim() == 3 && poles.shape(2) == 3, "blend_boundary_errors: poles must be (nu, nv, 3)");
     const int nu = int(poles.shape(0)), nv = int(poles.shape(1));
-    KnotVector u = basis(u_knots, u_degree, nu, u_periodic, "u");
-    KnotVector v = basis(v_knots, v_degree, nv, false, "v");
-    SplineSurface::Poles p = Eigen::Map<const SplineSurface::Poles>(poles.data(), Eigen::Index(nu) * nv, 3);
-    return SplineSurface(std::move(u), std::move(v), std::move(p));
+    using RowPoles = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    const Eigen::Map<const RowPoles> p(poles.data(), Eigen::Index(nu) * nv, 3);
+    require(p.allFinite(), "blend_boundary_errors: poles contain NaN or infinite values");
+    SplineDirection u = direction(u_knots, u_degree, nu, u_periodic, "u");
+    SplineDirection v = direction(v_knots, v_degree, nv, false, "v");
+    return BSplineSurface(std::move(u), std::move(v), p, Eigen::VectorXd::Ones(p.rows()),
+                          BSplineSurface::Sums::SpanRelative);
 }
 
 }  // namespace
@@ -53,7 +59,7 @@ void register_boundary_errors(py::module_& m) {
                                       bool u_periodic, const std::vector<double>& v_knots, int v_degree,
                                       const std::vector<double>& t, const AnalyticSurface& face1,
                                       const AnalyticSurface& face2, double offset, double radius, bool g2) {
-        const SplineSurface blend = blend_surface(poles, u_knots, u_degree, u_periodic, v_knots, v_degree);
+        const BSplineSurface blend = blend_surface(poles, u_knots, u_degree, u_periodic, v_knots, v_degree);
         for (double tk : t) require(std::isfinite(tk), "blend_boundary_errors: t contains NaN or infinite values");
         require(std::isfinite(offset), "blend_boundary_errors: offset must be finite");
         require(std::isfinite(radius) && radius >= 0, "blend_boundary_errors: radius must be finite and >= 0");

@@ -40,7 +40,7 @@ bool normal_curvature(const SurfaceDerivatives& d, const Vector3d& w, const Vect
 }
 
 // The errors of one side: v = 0 against face 0, v = 1 against face 1.
-bool side_error(const SplineSurface& blend, double t, int side, const BoundaryCheck& check, BoundaryError& worst) {
+bool side_error(const BSplineSurface& blend, double t, int side, const BoundaryCheck& check, BoundaryError& worst) {
     const AnalyticSurface& face = *check.face[side];
     const SurfaceDerivatives b = blend.derivatives(t, double(side));
     const Eigen::Vector2d uv = foot_parameters(face, b.s);
@@ -63,13 +63,13 @@ bool side_error(const SplineSurface& blend, double t, int side, const BoundaryCh
 
 }  // namespace
 
-BoundaryError boundary_error(const SplineSurface& blend, double t, const BoundaryCheck& check) {
+BoundaryError boundary_error(const BSplineSurface& blend, double t, const BoundaryCheck& check) {
     BoundaryError worst;
     worst.ok = side_error(blend, t, 0, check, worst) && side_error(blend, t, 1, check, worst);
     return worst;
 }
 
-std::vector<BoundaryError> boundary_errors(const SplineSurface& blend, const std::vector<double>& t,
+std::vector<BoundaryError> boundary_errors(const BSplineSurface& blend, const std::vector<double>& t,
                                            const BoundaryCheck& check) {
     std::vector<BoundaryError> out;
     out.reserve(t.size());

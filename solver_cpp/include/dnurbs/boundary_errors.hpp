@@ -4,7 +4,7 @@
 // the spine parameters t_k for faces that are elementary surfaces.
 //
 // At u = t the boundary v = 0 lies on face 1 and v = 1 on face 2.  Per side:
-//   x      = S(t, v), its foot point on the face (closed form,
+//   x      = S(t, v) (bspline_surface.hpp), its foot point on the face (closed form,
 //            surface_projection.hpp) and the face's outward unit normal n_f;
 //   gap    = |x - foot|;
 //   angle  = angle(n_b, n_f), n_b = S_u x S_v / |.| turned to agree with n_f;
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "dnurbs/analytic_surface.hpp"
-#include "dnurbs/spline_surface.hpp"
+#include "dnurbs/bspline_surface.hpp"
 
 namespace dnurbs {
 
@@ -35,10 +35,10 @@ struct BoundaryCheck {
     bool g2 = false;
 };
 
-BoundaryError boundary_error(const SplineSurface& blend, double t, const BoundaryCheck& check);
+BoundaryError boundary_error(const BSplineSurface& blend, double t, const BoundaryCheck& check);
 
 // One BoundaryError per parameter of t.
-std::vector<BoundaryError> boundary_errors(const SplineSurface& blend, const std::vector<double>& t,
+std::vector<BoundaryError> boundary_errors(const BSplineSurface& blend, const std::vector<double>& t,
                                            const BoundaryCheck& check);
 
 }  // namespace dnurbs

@@ -9,6 +9,21 @@
 //
 // Outside an open direction's domain the end span's polynomial is continued,
 // as OpenCASCADE evaluates there; a periodic direction is wrapped.
+//
+// The one B-spline surface evaluator of the core: the faces of the runtime
+// seam check (seam_check.hpp, rational or not, from Part.BSplineSurface) and
+// the blend nets of the build's sampling checks (boundary_errors.hpp, unit
+// weights, degree 5 along the spine, periodic or not) both use it.  Equal
+// weights take the polynomial path, without the quotient.
+//
+// Sums: OpenCASCADE's by default, sum N M P as it stands, so the seam check's
+// feet (foot_point.hpp) follow the checker's FreeCAD evaluation step for step;
+// or, with Sums::SpanRelative, over P - P_ref, P_ref the span's first pole.  The
+// basis functions sum to one and their derivatives to zero, so that is the same
+// surface, but its round-off scales with the span's size instead of the
+// distance to the origin (the derivatives of a short span carry 1 / h
+// factors): the blend checks, whose short spans are measured against 1e-7 mm
+// and 1e-7 rad tolerances, sum so.
 #pragma once
 #include <Eigen/Dense>
 #include <vector>
@@ -49,12 +64,14 @@ private:
 
 class BSplineSurface {
 public:
+    enum class Sums { AsOpenCascade, SpanRelative };
+
     // poles: (nu * nv, 3), row i * nv + j = P_ij (v index fastest, as
     // Part.BSplineSurface.getPoles() nests them); weights: (nu * nv,) in the
     // same order.  Throws InvalidArgument for sizes that do not match the
     // directions' pole counts, non-finite poles, or weights not finite > 0.
     BSplineSurface(SplineDirection u, SplineDirection v, const Eigen::Matrix<double, Eigen::Dynamic, 3>& poles,
-                   const Eigen::VectorXd& weights);
+                   const Eigen::VectorXd& weights, Sums sums = Sums::AsOpenCascade);
 
     bool rational() const { return rational_; }
 
@@ -68,11 +85,19 @@ public:
     }
 
 private:
+    using Ders = Eigen::Matrix<double, 3, SplineDirection::kMaxDegree + 1>;
+    void polynomial(const Ders& nu, int bu, const Ders& nv, int bv, int order, SurfaceDerivatives& out) const;
+    void quotient(const Ders& nu, int bu, const Ders& nv, int bv, int order, SurfaceDerivatives& out) const;
+    Eigen::Vector3d reference(int bu, int bv) const;  // P_ref, or zero (AsOpenCascade)
+
     SplineDirection u_, v_;
     int nv_ = 0;
-    // homogeneous poles (w x, w y, w z, w), row i * nv + j
-    Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> pw_;
+    // poles P_ij and weights w_ij, row i * nv + j (kept apart: the sums may
+    // run over P - P_ref)
+    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> poles_;
+    Eigen::VectorXd weights_;
     bool rational_ = false;
+    Sums sums_;
 };
 
 }  // namespace dnurbs
