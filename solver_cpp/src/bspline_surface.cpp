@@ -54,7 +54,7 @@ int SplineDirection::span_of(double u) const {
 int SplineDirection::evaluate(double u, int order, Eigen::Matrix<double, 3, kMaxDegree + 1>& ders) const {
     const int p = p_;
     const int n = std::min(order, p);
-    ders.setZero();
+    ders.leftCols(p + 1).setZero();  // the columns read (r <= degree)
     if (small_) {
         const double w = basis_.wrap(u);
         const int s = basis_.find_span(w);
@@ -109,10 +109,49 @@ BSplineSurface::BSplineSurface(SplineDirection u, SplineDirection v,
             throw InvalidArgument("bspline surface: weights must be finite and > 0");
         if (weights[k] != weights[0]) rational_ = true;
     }
-    poles_ = poles;
     // equal weights: the polynomial surface, evaluated without the quotient
     // (as OpenCASCADE does), so the two agree to round-off
-    if (rational_) weights_ = weights;
+    const bool homogeneous = rational_ && sums_ == Sums::AsOpenCascade;
+    pw_.resize(n, 4);
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const double w = rational_ ? weights[k] : 1.0;
+        pw_.block<1, 3>(k, 0) = homogeneous ? Eigen::RowVector3d(poles.row(k) * w) : Eigen::RowVector3d(poles.row(k));
+        pw_(k, 3) = w;
+    }
+}
+
+// P - 0 and 0 + S are exact: with a zero reference the sums are OpenCASCADE's.
+Eigen::Vector4d BSplineSurface::reference(int bu, int bv) const {
+    Eigen::Vector4d ref = Eigen::Vector4d::Zero();
+    if (sums_ == Sums::SpanRelative)
+        ref.head<3>() = pw_.block<1, 3>(Eigen::Index(u_.pole_of(bu)) * nv_ + v_.pole_of(bv), 0).transpose();
+    return ref;
+}
+
+template <int Order>
+void BSplineSurface::sums(const Ders& nu, int bu, const Ders& nv, int bv, const Eigen::Vector4d& ref,
+                          Eigen::Vector4d (&a)[3][3]) const {
+    const int pu = u_.degree(), pv = v_.degree();
+    // span-relative rational: the weights enter here, q = (w (P - P_ref), w)
+    const bool weigh = rational_ && sums_ == Sums::SpanRelative;
+    for (int k = 0; k <= Order; ++k)
+        for (int l = 0; k + l <= Order; ++l) a[k][l].setZero();
+    // the span's pole columns, once (a periodic direction wraps them)
+    Eigen::Index column[SplineDirection::kMaxDegree + 1];
+    for (int c = 0; c <= pv; ++c) column[c] = v_.pole_of(bv + c);
+    for (int r = 0; r <= pu; ++r) {
+        const Eigen::Index i = Eigen::Index(u_.pole_of(bu + r)) * nv_;
+        // the v sums of this row of poles, per v derivative
+        Eigen::Vector4d row[Order + 1];
+        for (auto& x : row) x.setZero();
+        for (int c = 0; c <= pv; ++c) {
+            Eigen::Vector4d q = pw_.row(i + column[c]).transpose() - ref;
+            if (weigh) q.head<3>() *= q[3];
+            for (int l = 0; l <= Order; ++l) row[l] += nv(l, c) * q;
+        }
+        for (int k = 0; k <= Order; ++k)
+            for (int l = 0; k + l <= Order; ++l) a[k][l] += nu(k, r) * row[l];
+    }
 }
 
 void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives& out) const {
@@ -122,73 +161,30 @@ void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives&
         throw InvalidArgument("bspline surface: derivative order must be 0, 1 or 2");
     Ders nu, nv;
     const int bu = u_.evaluate(u, order, nu), bv = v_.evaluate(v, order, nv);
-    if (rational_)
-        quotient(nu, bu, nv, bv, order, out);
-    else
-        polynomial(nu, bu, nv, bv, order, out);
-}
-
-// P - 0 and 0 + S are exact: with a zero reference the sums are OpenCASCADE's.
-Eigen::Vector3d BSplineSurface::reference(int bu, int bv) const {
-    if (sums_ == Sums::AsOpenCascade) return Eigen::Vector3d::Zero();
-    return poles_.row(Eigen::Index(u_.pole_of(bu)) * nv_ + v_.pole_of(bv)).transpose();
-}
-
-void BSplineSurface::polynomial(const Ders& nu, int bu, const Ders& nv, int bv, int order,
-                                SurfaceDerivatives& out) const {
-    const int pu = u_.degree(), pv = v_.degree();
-    const Eigen::Vector3d ref = reference(bu, bv);
-    // a[k][l]: d^k/du^k d^l/dv^l of S - P_ref, k + l <= order
-    Eigen::Vector3d a[3][3];
-    for (auto& row : a)
-        for (auto& x : row) x.setZero();
-    for (int r = 0; r <= pu; ++r) {
-        const Eigen::Index i = u_.pole_of(bu + r);
-        // the v sums of this row of poles, per v derivative
-        Eigen::Vector3d row[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-        for (int c = 0; c <= pv; ++c) {
-            const Eigen::Vector3d q = poles_.row(i * nv_ + v_.pole_of(bv + c)).transpose() - ref;
-            for (int l = 0; l <= order; ++l) row[l] += nv(l, c) * q;
-        }
-        for (int k = 0; k <= order; ++k)
-            for (int l = 0; k + l <= order; ++l) a[k][l] += nu(k, r) * row[l];
-    }
-    out.s = ref + a[0][0];
-    if (order < 1) return;
-    out.su = a[1][0];
-    out.sv = a[0][1];
-    if (order < 2) return;
-    out.suu = a[2][0];
-    out.suv = a[1][1];
-    out.svv = a[0][2];
-}
-
-void BSplineSurface::quotient(const Ders& nu, int bu, const Ders& nv, int bv, int order,
-                              SurfaceDerivatives& out) const {
-    const int pu = u_.degree(), pv = v_.degree();
-    const Eigen::Vector3d ref = reference(bu, bv);
-    // a[k][l]: d^k/du^k d^l/dv^l of the homogeneous sum (A, W) over
-    // (w (P - P_ref), w), k + l <= order; S = P_ref + A / W
+    const Eigen::Vector4d ref = reference(bu, bv);
+    // a[k][l]: d^k/du^k d^l/dv^l of the sums (A, W); S = P_ref + A / W (A
+    // alone when polynomial: W = 1)
     Eigen::Vector4d a[3][3];
-    for (auto& row : a)
-        for (auto& x : row) x.setZero();
-    for (int r = 0; r <= pu; ++r) {
-        const Eigen::Index i = u_.pole_of(bu + r);
-        Eigen::Vector4d row[3] = {Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()};
-        for (int c = 0; c <= pv; ++c) {
-            const Eigen::Index k = i * nv_ + v_.pole_of(bv + c);
-            const double w = weights_[k];
-            Eigen::Vector4d q;
-            q << w * (poles_.row(k).transpose() - ref), w;
-            for (int l = 0; l <= order; ++l) row[l] += nv(l, c) * q;
-        }
-        for (int k = 0; k <= order; ++k)
-            for (int l = 0; k + l <= order; ++l) a[k][l] += nu(k, r) * row[l];
+    switch (order) {
+    case 0: sums<0>(nu, bu, nv, bv, ref, a); break;
+    case 1: sums<1>(nu, bu, nv, bv, ref, a); break;
+    default: sums<2>(nu, bu, nv, bv, ref, a); break;
+    }
+    if (!rational_) {
+        out.s = ref.head<3>() + a[0][0].head<3>();
+        if (order < 1) return;
+        out.su = a[1][0].head<3>();
+        out.sv = a[0][1].head<3>();
+        if (order < 2) return;
+        out.suu = a[2][0].head<3>();
+        out.suv = a[1][1].head<3>();
+        out.svv = a[0][2].head<3>();
+        return;
     }
     // quotient rule on S - P_ref = A / W (The NURBS Book, eq. 4.20)
     const double w = a[0][0][3];
     const Eigen::Vector3d s = a[0][0].head<3>() / w;
-    out.s = ref + s;
+    out.s = ref.head<3>() + s;
     if (order < 1) return;
     const double wu = a[1][0][3], wv = a[0][1][3];
     out.su = (a[1][0].head<3>() - wu * s) / w;

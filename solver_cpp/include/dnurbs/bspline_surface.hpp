@@ -86,16 +86,20 @@ public:
 
 private:
     using Ders = Eigen::Matrix<double, 3, SplineDirection::kMaxDegree + 1>;
-    void polynomial(const Ders& nu, int bu, const Ders& nv, int bv, int order, SurfaceDerivatives& out) const;
-    void quotient(const Ders& nu, int bu, const Ders& nv, int bv, int order, SurfaceDerivatives& out) const;
-    Eigen::Vector3d reference(int bu, int bv) const;  // P_ref, or zero (AsOpenCascade)
+    // the sums a[k][l] = d^k/du^k d^l/dv^l sum N M q, k + l <= Order, over the
+    // rows q of pw_ less `ref` (the order a compile-time bound: the sums stay
+    // in registers)
+    template <int Order>
+    void sums(const Ders& nu, int bu, const Ders& nv, int bv, const Eigen::Vector4d& ref,
+              Eigen::Vector4d (&a)[3][3]) const;
+    Eigen::Vector4d reference(int bu, int bv) const;  // (P_ref, 0), or zero (AsOpenCascade)
 
     SplineDirection u_, v_;
     int nv_ = 0;
-    // poles P_ij and weights w_ij, row i * nv + j (kept apart: the sums may
-    // run over P - P_ref)
-    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> poles_;
-    Eigen::VectorXd weights_;
+    // row i * nv + j: (P_ij, 1) when polynomial or summed span-relative
+    // (rational: P_ij, w_ij; the weights applied in the sums), else the
+    // homogeneous (w P, w)
+    Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> pw_;
     bool rational_ = false;
     Sums sums_;
 };

@@ -8,6 +8,12 @@
 // the distance falls (so it ends at a minimum, never at a saddle), done when a
 // step moves the point by less than 1e-12 (1 + |x|) mm; a start already that
 // close to x is the foot.  Both then find the same foot to round-off.
+//
+// Why beside surface_projection.hpp (closed-form feet on elementary surfaces,
+// ElSLib's, used by the blend checks of boundary_errors.hpp): the seam check
+// (seam_check.hpp) must reproduce the checker, which iterates on every face,
+// B-spline faces included, from the edge's own curve on the face; the closed
+// form would agree only to the iteration's tolerance and has no B-spline case.
 #pragma once
 #include <Eigen/Dense>
 

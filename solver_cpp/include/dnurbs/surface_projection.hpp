@@ -13,6 +13,15 @@
 //             v = the angle of the point about the meridian circle's centre
 // with angles in [0, 2 pi).  This is the orthogonal projection wherever the
 // nearest point is unique (everywhere near the surface, off its axis).
+//
+// Why a second foot point beside foot_point.hpp: the two follow two different
+// Python references to round-off.  This one is the blend build's
+// (geometry/blend_patch.py, boundary_errors: OrientedSurface.parameter, i.e.
+// Surface.parameter on an elementary face) and is used by boundary_errors.hpp;
+// it needs no start and no iteration, but exists only for elementary surfaces.
+// foot_point.hpp is the continuity checker's Gauss-Newton from a start, on any
+// face (B-spline faces too), used by seam_check.hpp; on an elementary face it
+// reaches the same foot only to the iteration's tolerance.
 #pragma once
 #include <Eigen/Dense>
 
