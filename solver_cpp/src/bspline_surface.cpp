@@ -54,7 +54,7 @@ int SplineDirection::span_of(double u) const {
 int SplineDirection::evaluate(double u, int order, Eigen::Matrix<double, 3, kMaxDegree + 1>& ders) const {
     const int p = p_;
     const int n = std::min(order, p);
-    ders.setZero();
+    ders.leftCols(p + 1).setZero();  // the columns read (r <= degree)
     if (small_) {
         const double w = basis_.wrap(u);
         const int s = basis_.find_span(w);
@@ -94,8 +94,9 @@ int SplineDirection::evaluate(double u, int order, Eigen::Matrix<double, 3, kMax
 }
 
 BSplineSurface::BSplineSurface(SplineDirection u, SplineDirection v,
-                               const Eigen::Matrix<double, Eigen::Dynamic, 3>& poles, const Eigen::VectorXd& weights)
-    : u_(std::move(u)), v_(std::move(v)), nv_(v_.count()) {
+                               const Eigen::Matrix<double, Eigen::Dynamic, 3>& poles, const Eigen::VectorXd& weights,
+                               Sums sums)
+    : u_(std::move(u)), v_(std::move(v)), nv_(v_.count()), sums_(sums) {
     const Eigen::Index n = Eigen::Index(u_.count()) * nv_;
     require(poles.rows() == n, "bspline surface: expected " + std::to_string(n) + " poles (" +
                                    std::to_string(u_.count()) + " x " + std::to_string(nv_) + "), got " +
@@ -110,11 +111,46 @@ BSplineSurface::BSplineSurface(SplineDirection u, SplineDirection v,
     }
     // equal weights: the polynomial surface, evaluated without the quotient
     // (as OpenCASCADE does), so the two agree to round-off
+    const bool homogeneous = rational_ && sums_ == Sums::AsOpenCascade;
     pw_.resize(n, 4);
     for (Eigen::Index k = 0; k < n; ++k) {
         const double w = rational_ ? weights[k] : 1.0;
-        pw_.block<1, 3>(k, 0) = poles.row(k) * w;
+        pw_.block<1, 3>(k, 0) = homogeneous ? Eigen::RowVector3d(poles.row(k) * w) : Eigen::RowVector3d(poles.row(k));
         pw_(k, 3) = w;
+    }
+}
+
+// P - 0 and 0 + S are exact: with a zero reference the sums are OpenCASCADE's.
+Eigen::Vector4d BSplineSurface::reference(int bu, int bv) const {
+    Eigen::Vector4d ref = Eigen::Vector4d::Zero();
+    if (sums_ == Sums::SpanRelative)
+        ref.head<3>() = pw_.block<1, 3>(Eigen::Index(u_.pole_of(bu)) * nv_ + v_.pole_of(bv), 0).transpose();
+    return ref;
+}
+
+template <int Order>
+void BSplineSurface::sums(const Ders& nu, int bu, const Ders& nv, int bv, const Eigen::Vector4d& ref,
+                          Eigen::Vector4d (&a)[3][3]) const {
+    const int pu = u_.degree(), pv = v_.degree();
+    // span-relative rational: the weights enter here, q = (w (P - P_ref), w)
+    const bool weigh = rational_ && sums_ == Sums::SpanRelative;
+    for (int k = 0; k <= Order; ++k)
+        for (int l = 0; k + l <= Order; ++l) a[k][l].setZero();
+    // the span's pole columns, once (a periodic direction wraps them)
+    Eigen::Index column[SplineDirection::kMaxDegree + 1];
+    for (int c = 0; c <= pv; ++c) column[c] = v_.pole_of(bv + c);
+    for (int r = 0; r <= pu; ++r) {
+        const Eigen::Index i = Eigen::Index(u_.pole_of(bu + r)) * nv_;
+        // the v sums of this row of poles, per v derivative
+        Eigen::Vector4d row[Order + 1];
+        for (auto& x : row) x.setZero();
+        for (int c = 0; c <= pv; ++c) {
+            Eigen::Vector4d q = pw_.row(i + column[c]).transpose() - ref;
+            if (weigh) q.head<3>() *= q[3];
+            for (int l = 0; l <= Order; ++l) row[l] += nv(l, c) * q;
+        }
+        for (int k = 0; k <= Order; ++k)
+            for (int l = 0; k + l <= Order; ++l) a[k][l] += nu(k, r) * row[l];
     }
 }
 
@@ -123,26 +159,19 @@ void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives&
         throw InvalidArgument("bspline surface: parameters must be finite");
     if (!(order >= 0 && order <= 2))
         throw InvalidArgument("bspline surface: derivative order must be 0, 1 or 2");
-    Eigen::Matrix<double, 3, SplineDirection::kMaxDegree + 1> nu, nv;
+    Ders nu, nv;
     const int bu = u_.evaluate(u, order, nu), bv = v_.evaluate(v, order, nv);
-    const int pu = u_.degree(), pv = v_.degree();
-    // a[k][l]: d^k/du^k d^l/dv^l of the homogeneous sum (A, W), k + l <= order
+    const Eigen::Vector4d ref = reference(bu, bv);
+    // a[k][l]: d^k/du^k d^l/dv^l of the sums (A, W); S = P_ref + A / W (A
+    // alone when polynomial: W = 1)
     Eigen::Vector4d a[3][3];
-    for (auto& row : a)
-        for (auto& x : row) x.setZero();
-    for (int r = 0; r <= pu; ++r) {
-        const Eigen::Index i = u_.pole_of(bu + r);
-        // the v sums of this row of poles, per v derivative
-        Eigen::Vector4d row[3] = {Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()};
-        for (int c = 0; c <= pv; ++c) {
-            const Eigen::Vector4d q = pw_.row(i * nv_ + v_.pole_of(bv + c)).transpose();
-            for (int l = 0; l <= order; ++l) row[l] += nv(l, c) * q;
-        }
-        for (int k = 0; k <= order; ++k)
-            for (int l = 0; k + l <= order; ++l) a[k][l] += nu(k, r) * row[l];
+    switch (order) {
+    case 0: sums<0>(nu, bu, nv, bv, ref, a); break;
+    case 1: sums<1>(nu, bu, nv, bv, ref, a); break;
+    default: sums<2>(nu, bu, nv, bv, ref, a); break;
     }
     if (!rational_) {
-        out.s = a[0][0].head<3>();
+        out.s = ref.head<3>() + a[0][0].head<3>();
         if (order < 1) return;
         out.su = a[1][0].head<3>();
         out.sv = a[0][1].head<3>();
@@ -152,10 +181,10 @@ void BSplineSurface::evaluate(double u, double v, int order, SurfaceDerivatives&
         out.svv = a[0][2].head<3>();
         return;
     }
-    // quotient rule on S = A / W (The NURBS Book, eq. 4.20)
+    // quotient rule on S - P_ref = A / W (The NURBS Book, eq. 4.20)
     const double w = a[0][0][3];
     const Eigen::Vector3d s = a[0][0].head<3>() / w;
-    out.s = s;
+    out.s = ref.head<3>() + s;
     if (order < 1) return;
     const double wu = a[1][0][3], wv = a[0][1][3];
     out.su = (a[1][0].head<3>() - wu * s) / w;
