@@ -17,6 +17,7 @@ path (None), so the C++ path is never wrong, at worst unused.
 
 import math
 
+from . import call_cache
 from .. import solver
 
 KINDS = ("Plane", "Cylinder", "Cone", "Sphere", "Toroid")
@@ -82,7 +83,18 @@ def describe(surface, sign):
     if kind not in KINDS or not solver.available():
         return None
     try:
-        o, x, y, z, radius, second = _frame(surface, kind)
+        frame = _frame(surface, kind)
+    except (ValueError, ZeroDivisionError, ArithmeticError):
+        return None
+    # the frame, radii and sign define the surface: within one rounding the faces
+    # the contacts, the end cuts and the seam check describe share one evaluator
+    return call_cache.per_key("analytic", (kind, frame, sign),
+                              lambda: _checked(kind, frame, sign, surface))
+
+
+def _checked(kind, frame, sign, surface):
+    o, x, y, z, radius, second = frame
+    try:
         native = solver._core().AnalyticSurface(kind, o, x, y, z, radius, second, sign)
     except (ValueError, ZeroDivisionError, ArithmeticError):
         return None

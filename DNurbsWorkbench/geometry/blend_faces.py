@@ -209,8 +209,9 @@ def _off_isoline(face, edge, t, beyond=None):
     largest at three samples; None as soon as one exceeds ``beyond``."""
     first, last = edge.ParameterRange
     worst = None
+    uv_at = brep_edit.uv_reader(face, edge)
     for s in (first, 0.5 * (first + last), last):
-        off = abs(brep_edit.uv_on_face(face, edge, s)[0] - t)
+        off = abs(uv_at(s)[0] - t)
         worst = off if worst is None else max(worst, off)
         if beyond is not None and worst > beyond:
             return None
@@ -260,6 +261,24 @@ def _between_corners(blend):
     return surface
 
 
+def _whole_face(blend, surface):
+    face = Part.Face(surface)
+    if blend.flipped:
+        face.reverse()
+    return face
+
+
+def _keeps(surface, ends):
+    """[(EndCut, keep (3,))] for the cuts at the chain's ends [(EndCut, s_end)]: the
+    blend's direction along it at the cut, pointing into the part to keep."""
+    keeps = []
+    for cut, s_end in ends:
+        t_cut = 0.5 * (cut.t0 + cut.t1)
+        s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
+        keeps.append((cut, s_u if s_end == 0.0 else -s_u))
+    return keeps
+
+
 def build_faces(blend, extra_cuts=()):
     """Trim the blend at the chain ends, cut it at the joints: one face per link.
 
@@ -271,10 +290,7 @@ def build_faces(blend, extra_cuts=()):
         surface = _between_corners(blend)
         if surface is None:
             return              # built only for the corners to continue (no face)
-    face = Part.Face(surface)
-    if blend.flipped:
-        face.reverse()
-    keeps = []
+    ends = []
     for end, s_end in zip(chain.ends, (0.0, chain.length)):
         if end.kind != "face":
             continue                  # a corner section (natural boundary) or a miter
@@ -285,14 +301,13 @@ def build_faces(blend, extra_cuts=()):
             raise RoundError("the blend cannot be cut by the end face (%s)" % exc,
                              end.vertex_name) from None
         blend.cuts.append((end, cut))
-        t_cut = 0.5 * (cut.t0 + cut.t1)
-        s_u = np.array(tuple(surface.getDN(t_cut, 0.5, 1, 0)))
-        keeps.append((cut, s_u if s_end == 0.0 else -s_u))
+        ends.append((cut, s_end))
     natural = _natural_face(blend, surface, extra_cuts)
     pieces = [natural] if natural is not None else \
-        _split_pieces(blend, face, keeps, extra_cuts)
+        _split_pieces(blend, _whole_face(blend, surface), _keeps(surface, ends), extra_cuts)
+    piece_edges = [p.Edges for p in pieces]          # each access builds the list anew
     for end, cut in blend.cuts:
-        if not any(e.isSame(cut.edge) for p in pieces for e in p.Edges):
+        if not any(e.isSame(cut.edge) for edges in piece_edges for e in edges):
             # the splitter did not cut along it: an end face meeting the blend so
             # obliquely that the cut runs far along it (a quarter cylinder's rim under
             # a steeply tilted top)
@@ -303,8 +318,8 @@ def build_faces(blend, extra_cuts=()):
         raise RoundError("the blend could not be cut into one face per edge (%d pieces for "
                          "%d edges)" % (len(pieces), len(chain.links)), blend.name)
     cut_edges = [cut.edge for _, cut in blend.cuts] + [edge for edge, _ in extra_cuts]
-    for piece in pieces:
-        for edge in piece.Edges:
+    for piece, edges in zip(pieces, piece_edges):
+        for edge in edges:
             if any(edge.isSame(c) for c in cut_edges):
                 continue
             t = 0.5 * (edge.FirstParameter + edge.LastParameter)

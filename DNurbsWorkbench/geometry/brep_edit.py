@@ -25,11 +25,21 @@ from .vec3 import vec, cross
 def uv_on_face(face, edge, t):
     """(u, v) of ``edge``'s point at parameter t on ``face``: from the edge's curve on
     the face when it has one (exact and cheap), else by projection."""
+    return uv_reader(face, edge)(t)
+
+
+def uv_reader(face, edge):
+    """``uv_on_face(face, edge, t)`` as a function of t, the edge's curve on the face
+    looked up once (each lookup builds a Python curve)."""
     on_face = face.curveOnSurface(edge)
     if on_face is not None:
-        point = on_face[0].value(t)
-        return point.x, point.y
-    return face.Surface.parameter(edge.valueAt(t))
+        value = on_face[0].value
+
+        def from_curve(t):
+            point = value(t)
+            return point.x, point.y
+        return from_curve
+    return lambda t: face.Surface.parameter(edge.valueAt(t))
 
 
 def left_oriented(edge, face, keep):

@@ -21,10 +21,10 @@ import numpy as np
 
 from .edge_kind import EdgeSides
 from .errors import RoundError
-from .oriented_surface import OrientedSurface
+from .call_cache import oriented
 from .section import section_ends
 from .spine import Spine
-from .topology import (edge_ends, edge_faces, element_index, tangent_continuations,
+from .topology import (edge_ends, edge_faces, index_in, tangent_continuations,
                        uv_of_vertex)
 
 
@@ -93,8 +93,9 @@ def _normal_at(face, vertex):
 
 def _walk_vertex(edge, reversed_):
     """(start vertex, end vertex) of ``edge`` walked forward or reversed."""
-    first = min(edge.Vertexes, key=lambda v: abs(edge.parameterAt(v) - edge.ParameterRange[0]))
-    last = [v for v in edge.Vertexes if not v.isSame(first)] or [first]
+    vertexes, start = edge.Vertexes, edge.ParameterRange[0]
+    first = min(vertexes, key=lambda v: abs(edge.parameterAt(v) - start))
+    last = [v for v in vertexes if not v.isSame(first)] or [first]
     return (last[0], first) if reversed_ else (first, last[0])
 
 
@@ -145,9 +146,9 @@ def build_chain(shape, name, edge, names_by_index):
                     break
                 if len(nexts) > 1:
                     raise RoundError("the tangent chain through %s branches here" % name,
-                                     "Vertex%d" % (element_index(shape, vertex, "Vertexes") + 1))
+                                     "Vertex%d" % (index_in(shape, vertex, "Vertexes") + 1))
                 nxt = nexts[0]
-                index = element_index(shape, nxt, "Edges")
+                index = index_in(shape, nxt, "Edges")
                 nname = names_by_index.get(index, "Edge%d" % (index + 1))
                 nfaces = edge_faces(shape, nname, nxt)
                 rev = _orient_next(nxt, vertex)
@@ -196,7 +197,7 @@ class ChainSource:
                                    sides=sides)
                 link.surfaces = list(sides.surfaces)
             else:
-                link.surfaces = [OrientedSurface(f) for f in link.faces]
+                link.surfaces = [oriented(f) for f in link.faces]
         sides = {link.spine.side for link in chain.links}
         if len(sides) != 1:
             raise RoundError("the tangent chain through %s changes from convex to concave"

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .oriented_surface import OrientedSurface
+from .call_cache import oriented
 from .vec3 import vec, cross, norm, angle
 
 
@@ -85,7 +85,7 @@ class EdgeSides:
     def __init__(self, edge, face1, face2, s1=None, s2=None):
         self.edge = edge
         self.faces = (face1, face2)
-        self.surfaces = (s1 or OrientedSurface(face1), s2 or OrientedSurface(face2))
+        self.surfaces = (s1 or oriented(face1), s2 or oriented(face2))
         self.orientations = (face_orientation_of(face1, edge), face_orientation_of(face2, edge))
         self.curves = (curve_on(face1, edge), curve_on(face2, edge))
 

@@ -13,8 +13,8 @@ import numpy as np
 import FreeCAD
 import Part
 
-from .oriented_surface import OrientedSurface
-from .spline_interp import interpolate, interpolation_basis
+from .call_cache import oriented
+from .spline_interp import SPARSE_FROM, interpolate, interpolation_basis
 
 
 
@@ -52,6 +52,24 @@ def _root(surface, end, v, t, tol, max_iter=50):
     raise ArithmeticError("the blend does not cross the end face")
 
 
+# the cut's first samples in v (np.linspace's values, as the march has always used)
+_FIRST_SAMPLES = tuple(np.linspace(0.0, 1.0, 6))
+
+
+def _through(basis, params, values, mids):
+    """(poles (count, 2) interpolating ``values`` (N, 2) at ``params``, their curve's
+    points (len(mids), 2) at ``mids``): spline_interp.interpolate's dense solve with
+    the basis evaluated once at the samples and the midpoints together (each row is
+    its parameter's own de Boor values, the same numbers either way)."""
+    n = len(params)
+    if n >= SPARSE_FROM:
+        poles = interpolate(basis, params, values)
+        return poles, basis.matrix(mids) @ poles
+    rows = basis.matrix(np.concatenate([np.asarray(params, dtype=float), mids]))
+    poles = np.linalg.solve(rows[:n], values)
+    return poles, rows[n:] @ poles
+
+
 class EndCut:
     """The cut of ``surface`` (Part.BSplineSurface, v in [0, 1]) by ``face``.
 
@@ -63,9 +81,8 @@ class EndCut:
     def __init__(self, surface, face, t_guess, tol=1e-9, max_samples=200, fixed=None):
         """fixed : {v: t} cut parameters known beforehand (where the blend only touches
         the face tangentially and Newton's method cannot find them accurately)."""
-        end = _Distance(OrientedSurface(face))
-        count = 6
-        vs = list(np.linspace(0.0, 1.0, count))
+        end = _Distance(oriented(face))
+        vs = list(_FIRST_SAMPLES)
         ts = dict(fixed or {})
         # march from the free end: where the cut is fixed (a miter fading out at p_T)
         # the surfaces touch and Newton's method has no slope to start from
@@ -77,10 +94,10 @@ class EndCut:
                     ts[v] = _root(surface, end, v, guess, tol * 0.1)
                 guess = ts[v]
             basis = interpolation_basis(vs, 5)
-            poles = interpolate(basis, vs, np.c_[[ts[v] for v in vs], vs])
-            worst, new = 0.0, []
             mids = 0.5 * (np.array(vs[:-1]) + np.array(vs[1:]))
-            for sm, (t, v) in zip(mids, basis.matrix(mids) @ poles):
+            poles, at_mids = _through(basis, vs, np.array([(ts[v], v) for v in vs]), mids)
+            worst, new = 0.0, []
+            for sm, (t, v) in zip(mids, at_mids):
                 g, _ = end(surface.value(t, v))
                 worst = max(worst, abs(g))
                 if abs(g) > tol:

@@ -18,6 +18,8 @@ the edges' tolerances, so an outside point is always asked to OpenCASCADE.
 
 import math
 
+from .call_cache import oriented
+
 # points closer than this to a boundary curve (parameter units, relative to the
 # face's size) are left to OpenCASCADE: far above the round-off of both polygons
 MARGIN = 1e-7
@@ -61,7 +63,7 @@ def _boundary(face):
     """(segments [(u0, v0, u1, v1)], circles [(cu, cv, radius)]) of a plane face's
     boundary curves on the face, or (None, None) when another kind of face or curve
     (an arc, a spline) bounds it."""
-    if type(face.Surface).__name__ != "Plane":
+    if not oriented(face).flat:            # the call's shared copy of face.Surface
         return None, None
     segments, circles = [], []
     for edge in face.Edges:

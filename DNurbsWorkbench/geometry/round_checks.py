@@ -12,7 +12,7 @@ import Part
 from .contact import ContactFailure
 from .errors import RadiusTooLarge, RoundError
 from .face_domain import FaceDomain
-from .oriented_surface import OrientedSurface
+from .call_cache import oriented, per_face
 from .spine import Spine
 
 CONTINUITIES = ("G1", "G2")
@@ -56,8 +56,10 @@ def check_edge_shape(link):
 
 def _inside(domain, surf, point, uv):
     """True when ``point`` (the contact, whose parameters ``uv`` Newton found on the
-    unbounded surface) lies on the trimmed face (``domain``: its FaceDomain)."""
-    u, v = surf.parameter(point, near=uv)
+    unbounded surface) lies on the trimmed face (``domain``: its FaceDomain).  On a
+    plane those are the parameters already (the projection gives them back to
+    round-off); other surfaces wrap them into the face's period or refine them."""
+    u, v = (float(uv[0]), float(uv[1])) if surf.flat else surf.parameter(point, near=uv)
     return domain.contains(u, v)
 
 
@@ -67,7 +69,7 @@ def _flat(surf):
 
 def _beyond(point, face):
     """True when ``point`` lies outside the solid across ``face``'s surface."""
-    surface = OrientedSurface(face)
+    surface = oriented(face)
     u, v = surface.parameter(point)
     return float((point - surface.value(u, v)).dot(surface.normal(u, v))) > 0.0
 
@@ -129,7 +131,7 @@ def radius_limit(link, radius, span=None, end_faces=()):
     hi = 0.02 if abs(last - b) < 1e-12 * max(1.0, abs(b)) or span is None else 0.0
     probes = first + (last - first) * np.linspace(lo, 1.0 - hi, 9)
     # the chain's own spine: its solved sections seed the blend's sampling later
-    domains = [FaceDomain(f) for f in link.faces]
+    domains = [per_face("domain", f, FaceDomain) for f in link.faces]
     if _fits(link.edge, link.faces, radius, probes, link.spine, end_faces, domains):
         return
     lo, hi = 0.0, radius

@@ -23,6 +23,7 @@ import time
 
 import Part
 
+from . import call_cache
 from ._blas import one_blas_thread
 from .apex_plan import Crossing, split_apex
 from .assembly import assemble, check_overlaps, explain_shared
@@ -38,7 +39,7 @@ from .round_checks import check_arguments, check_edge_shape, radius_limit
 from .setback_faces import (apply_setback, check_setback, refuse_unless_corner,
                             setback_corners)
 from .stages import round_in_stages
-from .topology import element_index, resolve_edges
+from .topology import index_in, resolve_edges
 from .validation import validate as validate_result
 from .vertex_plan import classify, meetings, setup_corner
 
@@ -134,7 +135,7 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
                          options.get("poles_across", 8), validate, seam_samples, setback)
     solid_in = shape.Solids[0]
     named = resolve_edges(solid_in, edges)
-    with one_blas_thread():
+    with one_blas_thread(), call_cache.one_call():
         plan = _Plan(solid_in, named, settings)
         if not plan.sequence:
             solid, info = plan.round()
@@ -170,7 +171,7 @@ class _Plan:
 
     def __init__(self, solid, named, settings, forbidden=()):
         self.solid, self.settings = solid, settings
-        names_by_index = {element_index(solid, e, "Edges"): n for n, e in named}
+        names_by_index = {index_in(solid, e, "Edges"): n for n, e in named}
         chains = []
         for name, edge in named:
             if any(link.edge.isSame(edge) for c in chains for link in c.links):

@@ -18,7 +18,7 @@ use: it shares no code with this module or with the construction.
 
 import math
 
-from . import continuity
+from . import call_cache, continuity
 from .analytic_surface import KINDS as _ANALYTIC, describe as _describe_analytic
 from .bspline_native import describe as _describe_bspline
 from .. import solver
@@ -30,7 +30,12 @@ _SMOOTH_COS = math.cos(math.radians(1.0))
 
 
 def _native(face):
-    """(C++ evaluator or None, orientation sign) of a face's surface."""
+    """(C++ evaluator or None, orientation sign) of a face's surface (once per face
+    within a rounding: a later pass checks the faces an earlier one did)."""
+    return call_cache.per_face("seam_native", face, _describe)
+
+
+def _describe(face):
     sign = -1.0 if face.Orientation == "Reversed" else 1.0
     surface = face.Surface                 # each access copies the geometry
     kind = type(surface).__name__

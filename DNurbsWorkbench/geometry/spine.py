@@ -14,7 +14,7 @@ import numpy as np
 
 from .contact import ContactFailure, solve_ball
 from .edge_kind import EdgeSides
-from .oriented_surface import OrientedSurface
+from .call_cache import oriented
 from .vec3 import vec, norm
 
 
@@ -45,7 +45,7 @@ class Spine:
             self.shape = self.sides.at(0.5 * (self.first + self.last))
             self.side = 1.0 if self.shape.convex else -1.0
         else:
-            self.s1, self.s2 = OrientedSurface(face1), OrientedSurface(face2)
+            self.s1, self.s2 = oriented(face1), oriented(face2)
             self.sides = None
             self.shape, self.side = None, float(side)
         self._params = []

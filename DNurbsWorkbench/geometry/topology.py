@@ -10,6 +10,7 @@ import math
 import numpy as np
 import Part
 
+from .call_cache import per_shapes
 from .errors import RoundError
 
 
@@ -37,6 +38,20 @@ class ElementIndex:
             if self.items[i].isSame(sub):
                 return i
         return None
+
+
+def index_in(shape, sub, kind):
+    """``element_index``, the shape's list indexed once per round_edges call (reading
+    ``shape.Vertexes`` alone builds every vertex anew)."""
+    return per_shapes("index " + kind, (shape,), lambda s: ElementIndex(s, kind))(sub)
+
+
+def ancestors(shape, sub, kind):
+    """``distinct(shape.ancestorsOfType(sub, kind))`` (kind: Part.Face, Part.Edge), asked
+    once per round_edges call: OpenCASCADE maps the whole shape's ancestors on every
+    call, and the chain, its ends and the corners ask the same vertices."""
+    return list(per_shapes("ancestors " + kind.__name__, (shape, sub),
+                           lambda a, b: distinct(a.ancestorsOfType(b, kind))))
 
 
 def resolve_edges(shape, edges):
@@ -82,7 +97,7 @@ def distinct(shapes):
 
 def edge_faces(shape, name, edge):
     """The two distinct faces along ``edge``; RoundError otherwise."""
-    faces = distinct(shape.ancestorsOfType(edge, Part.Face))
+    faces = ancestors(shape, edge, Part.Face)
     if len(faces) == 1:
         raise RoundError("is the seam of a closed face; there is no edge to round there", name)
     if len(faces) != 2:
@@ -128,9 +143,9 @@ def edge_ends(shape, name, edge, faces, only=None, sides=None):
     for vertex in edge.Vertexes:
         if only is not None and not vertex.isSame(only):
             continue
-        vname = "Vertex%d" % (element_index(shape, vertex, "Vertexes") + 1)
-        vfaces = distinct(shape.ancestorsOfType(vertex, Part.Face))
-        vedges = distinct(shape.ancestorsOfType(vertex, Part.Edge))
+        vname = "Vertex%d" % (index_in(shape, vertex, "Vertexes") + 1)
+        vfaces = ancestors(shape, vertex, Part.Face)
+        vedges = ancestors(shape, vertex, Part.Edge)
         others = [f for f in vfaces if not any(f.isSame(g) for g in faces)]
         param = edge.parameterAt(vertex)
         if len(vfaces) != 3 or len(vedges) != 3 or len(others) != 1:
@@ -144,8 +159,9 @@ def edge_ends(shape, name, edge, faces, only=None, sides=None):
         if sides is None:
             from .edge_kind import EdgeSides
             sides = EdgeSides(edge, faces[0], faces[1])
+        at_vertex = {"t": param}         # the edge's point and tangent there, made once
         for k, face in enumerate(faces):
-            if _reentrant(sides, k, vertex, vedges):
+            if _reentrant(sides, k, vertex, vedges, at_vertex):
                 index = element_index(shape, face, "Faces")
                 # only an end the blend runs into its end face needs the face's corner
                 end.refusal = RoundError(
@@ -166,19 +182,22 @@ def _direction_from(edge, vertex):
     return v if abs(t - first) <= abs(t - last) else -v
 
 
-def _reentrant(sides, k, vertex, vedges):
+def _reentrant(sides, k, vertex, vedges, at_vertex):
     """True when face ``k`` of ``sides`` (EdgeSides)'s corner at ``vertex`` (between
     the edge and its other edge there) is wider than 180 degrees: its other edge turns
-    away from the face's side."""
+    away from the face's side.  at_vertex : {"t": the edge's parameter at the vertex},
+    where the edge's point and unit tangent there are kept for the other face."""
     face, edge = sides.faces[k], sides.edge
     face_edges = face.Edges                 # each access builds the list anew
     others = [e for e in vedges if not e.isSame(edge) and any(e.isSame(f) for f in face_edges)]
     if len(others) != 1:
         return False
-    t = edge.parameterAt(vertex)
-    point = np.array(tuple(edge.valueAt(t)))
-    tangent = np.array(tuple(edge.tangentAt(t)))
-    tangent /= np.linalg.norm(tangent)
+    t = at_vertex["t"]
+    if "point" not in at_vertex:
+        tangent = np.array(tuple(edge.tangentAt(t)))
+        tangent /= np.linalg.norm(tangent)
+        at_vertex["point"], at_vertex["tangent"] = np.array(tuple(edge.valueAt(t))), tangent
+    point, tangent = at_vertex["point"], at_vertex["tangent"]
     # the vertex's parameters from the edge's curve on the face: exact, where a
     # projection onto a B-spline face costs about a millisecond
     inward, _ = sides.inward(k, point, tangent, t)
@@ -189,7 +208,7 @@ def tangent_continuations(shape, edge, vertex, tol_deg=1.0):
     """Edges other than ``edge`` at ``vertex`` that continue it tangentially."""
     out = []
     t0 = _tangent_at_vertex(edge, vertex)
-    for other in distinct(shape.ancestorsOfType(vertex, Part.Edge)):
+    for other in ancestors(shape, vertex, Part.Edge):
         if other.isSame(edge):
             continue
         t1 = _tangent_at_vertex(other, vertex)
