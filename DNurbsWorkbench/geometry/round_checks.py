@@ -63,10 +63,6 @@ def _inside(domain, surf, point, uv):
     return domain.contains(u, v)
 
 
-def _flat(surf):
-    return type(surf.surface).__name__ == "Plane"
-
-
 def _beyond(point, face):
     """True when ``point`` lies outside the solid across ``face``'s surface."""
     surface = oriented(face)
@@ -100,7 +96,7 @@ def _fits(edge, faces, radius, probes, spine=None, end_faces=(), domains=None):
                 if not _inside(domain, surf, p, uv) and \
                         not any(_beyond(p, end) for end in end_faces):
                     return False
-                if not _flat(surf) and min(1.0 + spine.side * radius * k
+                if not surf.flat and min(1.0 + spine.side * radius * k
                                            for k in surf.principal_curvatures(*uv)) < 1e-6:
                     return False
     except ContactFailure:
