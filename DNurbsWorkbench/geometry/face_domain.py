@@ -9,7 +9,12 @@ segments and whole circles, the face's parameter domain is exactly the region
 those curves bound (even-odd over all wires: the holes are inside the outer
 wire), so a point farther than a small margin from every boundary curve is
 classified here without OpenCASCADE; anything else, and every point outside or
-near the boundary, is handed to ``isPartOfDomain`` as before.
+near the boundary, is handed to ``isPartOfDomain`` as before.  A curved face
+whose curves on the surface are all straight (a torus, sphere or cylinder face
+bounded by isolines, its seam walked both ways) is classified the same way when
+those segments, in the order its wires walk them, close into loops: then they
+bound its parameter domain as OpenCASCADE's polygon does (a point a period away
+falls outside them and goes to OpenCASCADE, which wraps it).
 
 Only the answer "inside" is given here: OpenCASCADE counts points within its
 tolerance of the boundary (ON) as part of the domain, and that band depends on
@@ -64,7 +69,7 @@ def _boundary(face):
     boundary curves on the face, or (None, None) when another kind of face or curve
     (an arc, a spline) bounds it."""
     if not oriented(face).flat:            # the call's shared copy of face.Surface
-        return None, None
+        return _line_loops(face), []
     segments, circles = [], []
     for edge in face.Edges:
         try:
@@ -85,6 +90,34 @@ def _boundary(face):
         else:
             return None, None
     return segments, circles
+
+
+def _line_loops(face, tol=1e-9):
+    """Segments [(u0, v0, u1, v1)] of a face's curves on the surface, every edge of
+    every wire as the wire walks it (a seam twice, once per side), or None when one
+    is not a straight line or they do not close into loops within ``tol`` (relative
+    to the face's parameter box)."""
+    box = face.ParameterRange
+    close = tol * max(1.0, abs(box[0]), abs(box[1]), abs(box[2]), abs(box[3]))
+    segments = []
+    for wire in face.Wires:
+        loop = []
+        for edge in wire.OrderedEdges:
+            try:
+                found = face.curveOnSurface(edge)
+            except Exception:
+                found = None
+            if found is None or type(found[0]).__name__ not in ("Line2d", "Line2dSegment"):
+                return None
+            a, b = found[0].value(found[1]), found[0].value(found[2])
+            if edge.Orientation == "Reversed":
+                a, b = b, a
+            loop.append((a.x, a.y, b.x, b.y))
+        if not loop or any(abs(loop[k - 1][2] - loop[k][0]) > close or
+                           abs(loop[k - 1][3] - loop[k][1]) > close for k in range(len(loop))):
+            return None
+        segments += loop
+    return segments or None
 
 
 def _distance_to_segment(u, v, u0, v0, u1, v1):

@@ -33,7 +33,17 @@ def _solids():
     bossed = Part.makeBox(30, 30, 10).fuse(Part.makeCylinder(5, 6, V(15, 15, 10))).removeSplitter()
     slot = Part.makeBox(30, 20, 10).cut(Part.makeBox(10, 30, 4, V(10, -5, 6)))
     return [plate, bossed, slot, corpus.build_round_bracket(), corpus.l_shape(),
-            corpus.wedge(60.0)[0], corpus.wedge(120.0, convex=False)[0]]
+            corpus.wedge(60.0)[0], corpus.wedge(120.0, convex=False)[0]] + _curved()
+
+
+def _curved():
+    """Solids with curved faces bounded by isolines (their seams walked both ways) and
+    by other curves."""
+    cases = {c.name: c.shape for c in corpus.cases()}
+    quarter = Part.makeCylinder(5, 10, V(0, 0, 0), V(0, 0, 1), 90)
+    return [cases["torus_on_plate"], cases["sphere_on_plate"], cases["cylinder_end"],
+            quarter, Part.makeSphere(3), Part.makeCone(4, 1, 5), Part.makeTorus(5, 1.5),
+            Part.makeCylinder(3, 5).cut(Part.makeBox(2, 2, 10, V(2, -1, -1)))]
 
 
 class FaceDomainTest(unittest.TestCase):
@@ -65,13 +75,40 @@ class FaceDomainTest(unittest.TestCase):
             self.assertEqual(domain.contains(u, v), top.isPartOfDomain(u, v))
 
     def test_other_faces_ask_occt(self):
-        """Curved faces and faces bounded by arcs keep OpenCASCADE's answer only."""
+        """Plane faces bounded by arcs, and curved faces with a curve on the surface
+        that is not straight, keep OpenCASCADE's answer only."""
         cylinder = Part.makeCylinder(5, 10, V(0, 0, 0), V(0, 0, 1), 90)
         for face in cylinder.Faces:
             domain = FaceDomain(face)
-            if type(face.Surface).__name__ != "Plane" or any(
+            if type(face.Surface).__name__ == "Plane" and any(
                     type(face.curveOnSurface(e)[0]).__name__ == "Circle2d" for e in face.Edges):
                 self.assertIsNone(domain.segments)
+        # a box's corner cut by a sphere: the sphere face's curves are not isolines
+        ball = Part.makeSphere(3).common(Part.makeBox(5, 5, 5, V(-1, -1, -1)))
+        curved = [f for f in ball.Faces if type(f.Surface).__name__ == "Sphere"]
+        self.assertTrue(curved)
+        for face in curved:
+            kinds = {type(face.curveOnSurface(e)[0]).__name__ for e in face.Edges}
+            if kinds - {"Line2d", "Line2dSegment"}:
+                self.assertIsNone(FaceDomain(face).segments)
+
+    def test_curved_faces_bounded_by_isolines_are_polygons(self):
+        """The torus, sphere and cylinder faces of the corpus (seams walked both ways)
+        get the shortcut, and it is taken away from their boundary."""
+        cases = {c.name: c.shape for c in corpus.cases()}
+        for name, kind in (("torus_on_plate", "Toroid"), ("sphere_on_plate", "Sphere"),
+                           ("cylinder_end", "Cylinder")):
+            faces = [f for f in cases[name].Faces if type(f.Surface).__name__ == kind]
+            self.assertTrue(faces, name)
+            for face in faces:
+                domain = FaceDomain(face)
+                self.assertIsNotNone(domain.segments, name)
+                u0, u1, v0, v1 = face.ParameterRange
+                u, v = 0.5 * (u0 + u1), 0.5 * (v0 + v1)
+                self.assertTrue(domain._surely_inside(u, v), name)
+                self.assertTrue(face.isPartOfDomain(u, v), name)
+                # a period away: not claimed here (OpenCASCADE wraps it)
+                self.assertFalse(domain._surely_inside(u + 2 * math.pi, v), name)
 
 
 if __name__ == "__main__":
