@@ -12,7 +12,7 @@ import Part
 from .contact import ContactFailure
 from .errors import RadiusTooLarge, RoundError
 from .face_domain import FaceDomain
-from .oriented_surface import OrientedSurface
+from .call_cache import oriented, per_face
 from .spine import Spine
 
 CONTINUITIES = ("G1", "G2")
@@ -56,18 +56,16 @@ def check_edge_shape(link):
 
 def _inside(domain, surf, point, uv):
     """True when ``point`` (the contact, whose parameters ``uv`` Newton found on the
-    unbounded surface) lies on the trimmed face (``domain``: its FaceDomain)."""
-    u, v = surf.parameter(point, near=uv)
+    unbounded surface) lies on the trimmed face (``domain``: its FaceDomain).  On a
+    plane those are the parameters already (the projection gives them back to
+    round-off); other surfaces wrap them into the face's period or refine them."""
+    u, v = (float(uv[0]), float(uv[1])) if surf.flat else surf.parameter(point, near=uv)
     return domain.contains(u, v)
-
-
-def _flat(surf):
-    return type(surf.surface).__name__ == "Plane"
 
 
 def _beyond(point, face):
     """True when ``point`` lies outside the solid across ``face``'s surface."""
-    surface = OrientedSurface(face)
+    surface = oriented(face)
     u, v = surface.parameter(point)
     return float((point - surface.value(u, v)).dot(surface.normal(u, v))) > 0.0
 
@@ -98,7 +96,7 @@ def _fits(edge, faces, radius, probes, spine=None, end_faces=(), domains=None):
                 if not _inside(domain, surf, p, uv) and \
                         not any(_beyond(p, end) for end in end_faces):
                     return False
-                if not _flat(surf) and min(1.0 + spine.side * radius * k
+                if not surf.flat and min(1.0 + spine.side * radius * k
                                            for k in surf.principal_curvatures(*uv)) < 1e-6:
                     return False
     except ContactFailure:
@@ -129,7 +127,7 @@ def radius_limit(link, radius, span=None, end_faces=()):
     hi = 0.02 if abs(last - b) < 1e-12 * max(1.0, abs(b)) or span is None else 0.0
     probes = first + (last - first) * np.linspace(lo, 1.0 - hi, 9)
     # the chain's own spine: its solved sections seed the blend's sampling later
-    domains = [FaceDomain(f) for f in link.faces]
+    domains = [per_face("domain", f, FaceDomain) for f in link.faces]
     if _fits(link.edge, link.faces, radius, probes, link.spine, end_faces, domains):
         return
     lo, hi = 0.0, radius
