@@ -22,6 +22,7 @@ from .dnurbs_blend import V_DEGREE, relax_blend
 from .end_trim import EndCut
 from .errors import RoundError
 from .revolved import revolved_source
+from .translated import translated_source
 
 
 def _extension(blend):
@@ -76,11 +77,13 @@ def build_surface(blend, continuity, tol, shortcuts=True, method="dnurbs", shape
     """
     chain = blend.chain
     links = chain.links
+    ext = [0.0, 0.0] if chain.closed else _extension(blend)
     if shortcuts:
-        turned = revolved_source(blend.source)
+        # one ball solve for the whole blend: a rim turned about its axis, a straight
+        # edge between extrusions moved along it (probed over the extended range)
+        turned = revolved_source(blend.source) or translated_source(blend.source, ext)
         if turned is not None:
             blend.source = turned
-    ext = [0.0, 0.0] if chain.closed else _extension(blend)
     periodic = chain.closed and len(links) == 1
 
     def patch_for(i, lo, hi, params=None):
