@@ -19,6 +19,7 @@ box edge).
 """
 
 import numpy as np
+import FreeCAD
 
 from .chain import ChainSource
 from .contact import ContactFailure
@@ -26,7 +27,7 @@ from .section import SectionEnds
 from .vec3 import cross, norm, vec
 
 # where along the built range [lo, hi] the probes are moved to (fractions)
-_PROBE_FRACTIONS = (0.0, 0.31, 0.67, 1.0)
+_PROBE_FRACTIONS = (0.0, 0.55, 1.0)
 
 
 def straight(curve, tol):
@@ -64,18 +65,21 @@ def line_of(chain, tol):
     return link if straight(link.edge.Curve, tol) else None
 
 
-def invariant(surface, points, shifts, tol):
+def invariant(surface, points, shifts, tol, near=None):
     """True when ``surface`` (OrientedSurface) is unchanged by the ``shifts`` ((3,) each).
 
     Tested on the surface points nearest to ``points``: each moved by every shift
-    must lie on the surface again, with the same unit normal.
+    must lie on the surface again, with the same unit normal.  near : (u, v) near
+    the points (the contact's), where the projections start.
     """
     for point in points:
-        uv = surface.parameter(point)
+        uv = surface.parameter(point, near=near)
         p, n = surface.value(*uv), surface.normal(*uv)
         for shift in shifts:
             q = p + shift
-            uq = surface.parameter(q, near=uv)
+            # projected from where the parameters would run on an extrusion
+            w = _uv_rate(surface, uv, shift)
+            uq = surface.parameter(q, near=(uv[0] + w[0], uv[1] + w[1]))
             if norm(surface.value(*uq) - q) > tol or norm(surface.normal(*uq) - n) > tol:
                 return False
     return True
@@ -100,12 +104,14 @@ def elementary_invariant(surface, direction, reach, tol):
 
 
 def _uv_rate(surface, uv, direction):
-    """d(u, v) / d(length along the unit ``direction``) at ``uv``: [S_u S_v] w =
-    direction solved in least squares (exact on planes, cylinders and extrusions,
-    whose parameters run linearly along their lines; a start for Newton elsewhere)."""
-    su, sv = surface.derivatives(*uv)[:2]
+    """d(u, v) / d(length along the unit ``direction``) at ``uv`` (for any vector
+    ``direction``: the parameter step along it): [S_u S_v] w = direction solved in
+    least squares (exact on planes, cylinders and extrusions, whose parameters run
+    linearly along their lines; a start for Newton elsewhere)."""
+    su, sv = surface.surface.getDN(uv[0], uv[1], 1, 0), surface.surface.getDN(uv[0], uv[1], 0, 1)
     e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
-    p, q = direction.dot(su), direction.dot(sv)
+    d = FreeCAD.Vector(float(direction[0]), float(direction[1]), float(direction[2]))
+    p, q = d.dot(su), d.dot(sv)
     det = e * g - f * f
     if not det > 0.0:
         raise ArithmeticError("degenerate surface point")
@@ -197,9 +203,9 @@ def _shifts(link, ext, origin0):
             for f in _PROBE_FRACTIONS]
 
 
-def _face_invariant(surface, probes, shifts, direction, tol):
+def _face_invariant(surface, probes, uv, shifts, direction, tol):
     found = elementary_invariant(surface, direction, max(norm(d) for d in shifts), tol)
-    return invariant(surface, probes, shifts, tol) if found is None else found
+    return invariant(surface, probes, shifts, tol, near=uv) if found is None else found
 
 
 def translated_source(source, ext):
@@ -225,8 +231,8 @@ def translated_source(source, ext):
     probes1 = [ends.p1, ends.p1 + r * ends.d1, ends.p1 - r * ends.d1]
     probes2 = [ends.p2, ends.p2 + r * ends.d2, ends.p2 - r * ends.d2]
     try:
-        ok = (_face_invariant(link.surfaces[0], probes1, shifts, direction, tol) and
-              _face_invariant(link.surfaces[1], probes2, shifts, direction, tol))
+        ok = (_face_invariant(link.surfaces[0], probes1, ends.uv1, shifts, direction, tol) and
+              _face_invariant(link.surfaces[1], probes2, ends.uv2, shifts, direction, tol))
         return TranslatedSource(source) if ok else None
     except ArithmeticError:
         return None
