@@ -241,9 +241,17 @@ class TestDynamicWeights(SculptModeTestCase):
         rest = mode.session.model.evaluate(spring.u, spring.v)
         pulled = np.linalg.norm(spring.target - rest)
         # how many steps ran during the drag depends on the machine's timing (the solver
-        # steps on its own thread while the mouse moves), so give the slower dynamic-
-        # weight motion enough steps after it to get there on a loaded machine too
-        self.assertTrue(wait_steps(mode, 60))
+        # steps on its own thread while the mouse moves; on a loaded machine 60 steps
+        # after it were not always enough), so let the slower dynamic-weight motion run
+        # until the point is there, for at most 400 more steps
+        last = mode.frames_shown + 400
+
+        def there_or_done():
+            point = mode.session.model.evaluate(spring.u, spring.v)
+            return (np.linalg.norm(spring.target - point) < 0.6 * pulled
+                    or mode.frames_shown >= last)
+
+        wait_until(there_or_done, 120.0)
         point = mode.session.model.evaluate(spring.u, spring.v)
         self.assertLess(np.linalg.norm(spring.target - point), 0.6 * pulled)
         weights = mode.session.p[3::4]
