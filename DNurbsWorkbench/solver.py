@@ -22,7 +22,7 @@ import os
 
 import numpy as np
 
-ABI_VERSION = 3
+ABI_VERSION = 4
 _core_module = None
 
 

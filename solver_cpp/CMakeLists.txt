@@ -18,7 +18,7 @@ add_library(dnurbs_core STATIC
     src/springs.cpp src/constraints.cpp src/reduce.cpp src/energy.cpp src/simulation.cpp
     src/spatial.cpp src/analytic_surface.cpp src/ball_contact.cpp src/corner_ball.cpp
     src/spline_surface.cpp src/surface_projection.cpp src/boundary_errors.cpp
-    src/bspline_surface.cpp src/foot_point.cpp src/seam_check.cpp)
+    src/bspline_surface.cpp src/foot_point.cpp src/seam_check.cpp src/contact_surface.cpp)
 target_include_directories(dnurbs_core PUBLIC include)
 target_link_libraries(dnurbs_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Parallelism is ours (over elements); Eigen must not nest its own in small GEMMs.

@@ -16,11 +16,14 @@ spine back onto each surface along its normal.  Every surface type Part offers
 goes through this one system; no analytic shortcut is needed for accuracy (Newton
 converges to round-off), only for the first guess.
 
-Between two elementary surfaces (plane, cylinder, cone, sphere, torus) the same
-system runs in C++ with the same damped Newton rules (solver_cpp/src/ball_contact.cpp)
-on the surfaces' closed forms: each Python evaluation costs a dozen FreeCAD calls,
-and a rounding solves the system hundreds of times.  Both paths take the same steps
-and agree to round-off.
+Between any two elementary (plane, cylinder, cone, sphere, torus) or B-spline
+surfaces the same system runs in C++ with the same damped Newton rules
+(solver_cpp/src/ball_contact.cpp) on the surfaces' closed forms or the core's
+B-spline evaluator (OrientedSurface.native): each Python evaluation costs a dozen
+FreeCAD calls, and a rounding solves the system hundreds of times.  Both paths take
+the same steps and agree to round-off.  Outside a B-spline's knot range both
+evaluate the end spans continued (OpenCASCADE's getDN does, and so does the core),
+so a Newton step that leaves the parameter box sees the same surface on both.
 """
 
 import math
@@ -106,9 +109,10 @@ def solve_ball(s1, s2, radius, side, origin, axis, guess, tol=1e-12, max_iter=40
     guess : (4,) initial (u1, v1, u2, v2).
     tol : residual tolerance relative to max(1, radius) (mm).
     Returns (BallContact, x (4,)); raises ContactFailure, ValueError for NaN or
-    infinite input.  Two elementary surfaces go to the C++ solver.
+    infinite input.  Two surfaces with a C++ evaluator (elementary or B-spline, any
+    mix) go to the C++ solver.
     """
-    a1, a2 = s1.analytic, s2.analytic
+    a1, a2 = s1.native, s2.native
     if a1 is not None and a2 is not None:
         return _solve_native(a1, a2, float(radius), float(side), origin, axis, guess, tol,
                              max_iter)

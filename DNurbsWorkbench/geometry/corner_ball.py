@@ -50,12 +50,13 @@ def corner_ball(surfaces, radius, side, guesses, tol=1e-12, max_iter=40):
     side : +1 (convex corner, the ball inside the material) or -1 (concave).
     guesses : three (u, v) starting parameters (e.g. the edges' own contacts).
     Raises ArithmeticError when Newton's method does not converge, ValueError for
-    NaN or infinite guesses.  Three elementary surfaces go to the C++ solver.
+    NaN or infinite guesses.  Three surfaces with a C++ evaluator (elementary or
+    B-spline) go to the C++ solver.
     """
     x = np.array([c for uv in guesses for c in uv], dtype=float)
     if not np.all(np.isfinite(x)):
         raise ValueError("corner_ball: guess contains NaN or infinite values")
-    native = [s.analytic for s in surfaces]
+    native = [s.native for s in surfaces]
     if all(a is not None for a in native):
         return _corner_ball_native(native, float(radius), float(side), x, tol, max_iter)
     return corner_ball_python(surfaces, radius, side, x, tol, max_iter)

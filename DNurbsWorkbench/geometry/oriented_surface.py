@@ -11,7 +11,7 @@ import math
 
 import FreeCAD
 
-from . import analytic_surface
+from . import analytic_surface, native_surface
 from .vec3 import vec
 
 # surfaces whose projection OpenCASCADE does not clamp to a parameter box
@@ -34,6 +34,7 @@ class OrientedSurface:
         # a plane's second derivatives are exactly zero: every normal curvature is 0
         self.flat = kind == "Plane"
         self._analytic = False          # not asked yet (None: there is none)
+        self._native = False
 
     @property
     def analytic(self):
@@ -44,6 +45,15 @@ class OrientedSurface:
         if self._analytic is False:
             self._analytic = analytic_surface.describe(self.surface, self.sign)
         return self._analytic
+
+    @property
+    def native(self):
+        """The C++ evaluator the contact solvers use: ``analytic`` for an
+        elementary surface, ``_dnurbs.OrientedBSplineSurface`` for a B-spline
+        surface, else None; made on first use."""
+        if self._native is False:
+            self._native = native_surface.describe(self.surface, self.sign, self.analytic)
+        return self._native
 
     # The arithmetic runs on FreeCAD vectors (C++) and floats: on (3,) numpy arrays
     # every operation costs about a microsecond, the evaluation itself a third of that.

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// pybind11 glue of the analytic surfaces, the rolling-ball contact and the
-// corner ball (analytic_surface.hpp, ball_contact.hpp, corner_ball.hpp).
+// pybind11 glue of the analytic surfaces, the oriented B-spline surfaces, the
+// rolling-ball contact and the corner ball (analytic_surface.hpp,
+// contact_surface.hpp, ball_contact.hpp, corner_ball.hpp).
+// A contact surface is an AnalyticSurface or an OrientedBSplineSurface (a
+// BSplineSurface with the face's orientation sign); any mix of the two.
 // Shapes at this boundary:
 //   origin, x, y, z, axis   (3,) float
 //   derivatives, frame      (6, 3) float: rows S, S_u, S_v, S_uu, S_uv, S_vv /
@@ -18,6 +21,7 @@
 
 #include "dnurbs/analytic_surface.hpp"
 #include "dnurbs/ball_contact.hpp"
+#include "dnurbs/contact_surface.hpp"
 #include "dnurbs/corner_ball.hpp"
 #include "dnurbs/errors.hpp"
 
@@ -60,6 +64,21 @@ void check_ball(double radius, double side, double tol, int max_iter, bool guess
     require(max_iter >= 0, name + ": max_iter must be >= 0");
 }
 
+// The AnalyticSurface or OrientedBSplineSurface behind a Python object (it
+// stays alive for the call: the caller holds it).
+ContactSurface contact_surface(py::handle s, const char* what) {
+    if (py::isinstance<AnalyticSurface>(s)) return ContactSurface(s.cast<const AnalyticSurface&>());
+    if (py::isinstance<OrientedBSpline>(s)) return ContactSurface(s.cast<const OrientedBSpline&>());
+    throw InvalidArgument(std::string(what) + ": expected an AnalyticSurface or an OrientedBSplineSurface");
+}
+
+Rows6 frame_rows(const OrientedFrame& f) {
+    Rows6 out;
+    out << f.s.transpose(), f.n.transpose(), f.su.transpose(), f.sv.transpose(), f.nu.transpose(),
+        f.nv.transpose();
+    return out;
+}
+
 }  // namespace
 
 void register_contact(py::module_& m) {
@@ -84,18 +103,27 @@ void register_contact(py::module_& m) {
         .def("frame", [](const AnalyticSurface& s, double u, double v) -> py::object {
             OrientedFrame f;
             if (!s.frame(u, v, f)) return py::none();
-            Rows6 out;
-            out << f.s.transpose(), f.n.transpose(), f.su.transpose(), f.sv.transpose(), f.nu.transpose(),
-                f.nv.transpose();
-            return py::cast(out);
+            return py::cast(frame_rows(f));
         }, py::arg("u"), py::arg("v"), "(6, 3): S, n, S_u, S_v, n_u, n_v (outward n); None where S_u x S_v = 0");
 
-    m.def("solve_ball", [](const AnalyticSurface& s1, const AnalyticSurface& s2, double radius, double side,
+    py::class_<OrientedBSpline>(m, "OrientedBSplineSurface",
+                                "a BSplineSurface with a face's orientation (the contact solvers' evaluator)")
+        .def(py::init([](const BSplineSurface& s, double sign) { return OrientedBSpline(s, sign); }),
+             py::arg("surface"), py::arg("sign") = 1.0, "sign -1 on a Reversed face (the surface is copied)")
+        .def_property_readonly("sign", &OrientedBSpline::sign)
+        .def("frame", [](const OrientedBSpline& s, double u, double v) -> py::object {
+            OrientedFrame f;
+            if (!s.frame(u, v, f)) return py::none();
+            return py::cast(frame_rows(f));
+        }, py::arg("u"), py::arg("v"), "(6, 3): S, n, S_u, S_v, n_u, n_v (outward n); None where S_u x S_v = 0");
+
+    m.def("solve_ball", [](py::handle s1, py::handle s2, double radius, double side,
                            const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, const Eigen::Vector4d& guess,
                            double tol, int max_iter) {
         require(origin.allFinite() && axis.allFinite(), "solve_ball: origin and axis must be finite");
         check_ball(radius, side, tol, max_iter, guess.allFinite(), "solve_ball");
-        const BallContactResult r = solve_ball(s1, s2, radius, side, origin, axis, guess, tol, max_iter);
+        const BallContactResult r = solve_ball(contact_surface(s1, "solve_ball: s1"),
+                                               contact_surface(s2, "solve_ball: s2"), radius, side, origin, axis, guess, tol, max_iter);
         Rows5 points;
         if (r.newton.status == NewtonStatus::Converged)
             points << r.center.transpose(), r.p1.transpose(), r.n1.transpose(), r.p2.transpose(), r.n2.transpose();
@@ -106,11 +134,13 @@ void register_contact(py::module_& m) {
        py::arg("guess"), py::arg("tol"), py::arg("max_iter"),
        "(status, x (4,), |residual|, points (5, 3): centre, p1, n1, p2, n2); tol absolute (mm)");
 
-    m.def("solve_corner_ball", [](const AnalyticSurface& s1, const AnalyticSurface& s2, const AnalyticSurface& s3,
+    m.def("solve_corner_ball", [](py::handle s1, py::handle s2, py::handle s3,
                                   double radius, double side, const Eigen::Matrix<double, 6, 1>& guess, double tol,
                                   int max_iter) {
         check_ball(radius, side, tol, max_iter, guess.allFinite(), "corner_ball");
-        const CornerBallResult r = solve_corner_ball({&s1, &s2, &s3}, radius, side, guess, tol, max_iter);
+        const CornerBallResult r = solve_corner_ball(
+            {contact_surface(s1, "corner_ball: s1"), contact_surface(s2, "corner_ball: s2"),
+             contact_surface(s3, "corner_ball: s3")}, radius, side, guess, tol, max_iter);
         Eigen::Matrix<double, 7, 3, Eigen::RowMajor> points;
         points.setConstant(std::nan(""));
         if (r.newton.status == NewtonStatus::Converged) {

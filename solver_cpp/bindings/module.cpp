@@ -96,7 +96,7 @@ PYBIND11_MODULE(_dnurbs, m) {
     // system and faulting them in again on the next step.
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    m.attr("ABI_VERSION") = 3;
+    m.attr("ABI_VERSION") = 4;
     register_spatial(m);
     register_trimming(m);
     register_contact(m);

@@ -110,14 +110,11 @@ SurfaceDerivatives AnalyticSurface::derivatives(double u, double v) const {
     return d;
 }
 
-bool AnalyticSurface::frame(double u, double v, OrientedFrame& out) const {
-    const SurfaceDerivatives d = derivatives(u, v);
-    // The same formulas, in the same order, as OrientedSurface.frame_vectors:
-    // the two paths then agree to round-off.
+bool oriented_frame(const SurfaceDerivatives& d, double sign, OrientedFrame& out) {
     const Eigen::Vector3d normal = d.su.cross(d.sv);
     const double length = normal.norm();
     if (!(length >= 1e-14)) return false;
-    const double k = sign_ / length;
+    const double k = sign / length;
     out.s = d.s;
     out.su = d.su;
     out.sv = d.sv;
@@ -130,11 +127,19 @@ bool AnalyticSurface::frame(double u, double v, OrientedFrame& out) const {
     return true;
 }
 
-bool AnalyticSurface::offset_frame(double u, double v, double offset, OffsetFrame& out) const {
-    if (!frame(u, v, out.f)) return false;
+void fill_offset(double offset, OffsetFrame& out) {
     out.c = out.f.s - out.f.n * offset;
     out.cu = out.f.su - out.f.nu * offset;
     out.cv = out.f.sv - out.f.nv * offset;
+}
+
+bool AnalyticSurface::frame(double u, double v, OrientedFrame& out) const {
+    return oriented_frame(derivatives(u, v), sign_, out);
+}
+
+bool AnalyticSurface::offset_frame(double u, double v, double offset, OffsetFrame& out) const {
+    if (!frame(u, v, out.f)) return false;
+    fill_offset(offset, out);
     return true;
 }
 

@@ -3,7 +3,7 @@
 
 namespace dnurbs {
 
-BallContactResult solve_ball(const AnalyticSurface& s1, const AnalyticSurface& s2, double radius, double side,
+BallContactResult solve_ball(const ContactSurface& s1, const ContactSurface& s2, double radius, double side,
                              const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
                              const Eigen::Vector4d& guess, double tol, int max_iter) noexcept {
     const double offset = side * radius;

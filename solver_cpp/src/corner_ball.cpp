@@ -3,7 +3,7 @@
 
 namespace dnurbs {
 
-CornerBallResult solve_corner_ball(const std::array<const AnalyticSurface*, 3>& surfaces, double radius,
+CornerBallResult solve_corner_ball(const std::array<ContactSurface, 3>& surfaces, double radius,
                                    double side, const Eigen::Matrix<double, 6, 1>& guess, double tol,
                                    int max_iter) noexcept {
     using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -13,7 +13,7 @@ CornerBallResult solve_corner_ball(const std::array<const AnalyticSurface*, 3>& 
     // The system of corner_ball.py: rows 0-2 c1 - c2, rows 3-5 c1 - c3.
     auto system = [&](const Vec6& x, Vec6& r, Mat6& j) {
         for (int i = 0; i < 3; ++i)
-            if (!surfaces[size_t(i)]->offset_frame(x(2 * i), x(2 * i + 1), offset, f[size_t(i)])) return false;
+            if (!surfaces[size_t(i)].offset_frame(x(2 * i), x(2 * i + 1), offset, f[size_t(i)])) return false;
         r.head<3>() = f[0].c - f[1].c;
         r.tail<3>() = f[0].c - f[2].c;
         j.setZero();

@@ -20,7 +20,7 @@ TEST(CornerBall, BoxCorner) {
     guess << -1, -2, -1.5, -0.5, -2, -1;
     for (double side : {1.0, -1.0}) {
         const double r = 3;
-        const CornerBallResult b = solve_corner_ball({&fx, &fy, &fz}, r, side, guess, 1e-12, 40);
+        const CornerBallResult b = solve_corner_ball({fx, fy, fz}, r, side, guess, 1e-12, 40);
         ASSERT_EQ(b.newton.status, NewtonStatus::Converged);
         // convex: r inside the material; concave (the same faces as a pocket's
         // corner): r outside
@@ -30,6 +30,6 @@ TEST(CornerBall, BoxCorner) {
     }
     // two parallel faces: no corner, an exactly singular system
     const AnalyticSurface back(SurfaceKind::Plane, Vector3d(0, 20, 20), ey, ez, zero, 0, 0, -1);
-    const CornerBallResult b = solve_corner_ball({&fx, &back, &fz}, 3, 1.0, guess, 1e-12, 40);
+    const CornerBallResult b = solve_corner_ball({fx, back, fz}, 3, 1.0, guess, 1e-12, 40);
     EXPECT_EQ(b.newton.status, NewtonStatus::Singular);
 }

@@ -10,7 +10,7 @@ import FreeCAD
 import Part
 
 from DNurbsWorkbench import solver
-from DNurbsWorkbench.geometry import contact
+from DNurbsWorkbench.geometry import bspline_native, contact
 from DNurbsWorkbench.geometry.contact import ContactFailure
 from DNurbsWorkbench.geometry.oriented_surface import OrientedSurface
 from DNurbsWorkbench.geometry.spine import Spine
@@ -256,6 +256,159 @@ class TestCompiledAgainstPython(unittest.TestCase):
                 with self.assertRaises(ValueError) as ctx:
                     solve(spine.s1, spine.s2, radius, spine.side, o, a, g)
                 self.assertIn(word, str(ctx.exception))
+
+
+# Edges of the analytic corpus whose shape, converted to B-spline faces
+# (BRepBuilderAPI_NurbsConvert keeps the topology's numbering), gives rational
+# (cylinder, sphere, torus) and polynomial (plane) B-spline pairs, convex and concave.
+_CONVERTED = ("box_edge", "l_inner", "cylinder_rim", "boss_on_plate", "pocket_floor",
+              "sphere_on_plate", "torus_on_plate")
+# the corpus cases with B-spline faces of their own (a loft, a converted box, a
+# B-spline-topped prism; extrusion_top's face is a SurfaceOfExtrusion, Python path)
+_FREE_FORM = ("bspline_face", "nurbs_box", "bspline_prism")
+
+
+def _bspline_pairs():
+    """(label, spine, analytic case or None) for edges with a B-spline face on at
+    least one side."""
+    cases = _cases()
+    out = [(name, _spine(cases[name])[0], None) for name in _FREE_FORM]
+    for name in _CONVERTED:
+        case = cases[name]
+        nurbs = case.shape.toNurbs()
+        out.append(("nurbs " + name, _spine(corpus.Case("", nurbs, case.edges, case.radius, ""))[0],
+                    case))
+    return out
+
+
+def _agree(test, ours, theirs, label, tol=1e-12):
+    (ball, x), (ref, x_ref) = ours, theirs
+    test.assertLess(np.abs(x - x_ref).max(), tol, label)
+    for field in FIELDS:
+        test.assertLess(np.abs(getattr(ball, field) - getattr(ref, field)).max(), tol,
+                        "%s %s" % (label, field))
+
+
+@unittest.skipUnless(solver.available(), "compiled solver not built")
+class TestCompiledBSplineAgainstPython(unittest.TestCase):
+    """A B-spline face has a C++ evaluator too (OrientedSurface.native): any pair of
+    elementary and B-spline faces goes to the C++ solver, which ends where FreeCAD's
+    getDN evaluation does, also past the face's parameter box (both continue the end
+    spans), for the same reasons when it fails."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.pairs = _bspline_pairs()
+
+    def test_native_evaluators(self):
+        core = solver._core()
+        for label, spine, _ in self.pairs:
+            kinds = {type(s.native) for s in (spine.s1, spine.s2)}
+            self.assertIn(core.OrientedBSplineSurface, kinds, label)
+            self.assertNotIn(type(None), kinds, label)
+            for s in (spine.s1, spine.s2):
+                if isinstance(s.native, core.OrientedBSplineSurface):
+                    self.assertIsNone(s.analytic, label)     # blend_patch's elementary-only key
+                    self.assertEqual(s.native.sign, s.sign)
+        rational = [label for label, spine, _ in self.pairs
+                    if any(isinstance(s.surface, Part.BSplineSurface) and s.surface.isURational()
+                           or isinstance(s.surface, Part.BSplineSurface) and s.surface.isVRational()
+                           for s in (spine.s1, spine.s2))]
+        self.assertGreaterEqual(len(rational), 4, rational)
+
+    def test_frames_match_freecad(self):
+        """The C++ frame (S, n, S_u, S_v, n_u, n_v) is OrientedSurface.frame_vectors'
+        to round-off, inside the knot range and past it."""
+        for label, spine, _ in self.pairs:
+            for s in (spine.s1, spine.s2):
+                if not isinstance(s.surface, Part.BSplineSurface):
+                    continue
+                u0, u1, v0, v1 = s.surface.bounds()
+                for fu, fv in ((0.3, 0.6), (-0.05, 0.5), (0.5, 1.05), (1.1, -0.1)):
+                    u, v = u0 + fu * (u1 - u0), v0 + fv * (v1 - v0)
+                    ours = s.native.frame(u, v)
+                    if ours is None:
+                        continue
+                    theirs = np.array([tuple(w) for w in s.frame_vectors(u, v)])
+                    scale = max(1.0, np.abs(theirs).max())
+                    self.assertLess(np.abs(ours - theirs).max(), 1e-12 * scale, label)
+
+    def test_same_contacts(self):
+        for label, spine, _ in self.pairs:
+            span = spine.last - spine.first
+            for t in np.linspace(spine.first - 0.1 * span, spine.last + 0.1 * span, 7):
+                ours, theirs = _both(spine, t)
+                if isinstance(theirs, Exception):
+                    self.assertEqual(type(ours), type(theirs), label)
+                    self.assertEqual(str(ours), str(theirs), label)
+                    continue
+                _agree(self, ours, theirs, "%s t=%g" % (label, t))
+
+    def test_converted_faces_touch_the_analytic_ones(self):
+        """The ball on the converted (B-spline) faces touches the original elementary
+        faces: its centre is r from each along the face normal (OCCT's projection)."""
+        for label, spine, case in self.pairs:
+            if case is None:
+                continue
+            original = _spine(case)[0]
+            for t in np.linspace(spine.first, spine.last, 4):
+                ball, _ = _both(spine, t)[0]
+                for face in (original.face1, original.face2):
+                    u, v = face.Surface.parameter(V(*ball.center))
+                    foot = np.array(tuple(face.Surface.value(u, v)))
+                    self.assertAlmostEqual(np.linalg.norm(ball.center - foot), spine.radius,
+                                           places=9, msg=label)
+
+    def test_past_the_parameter_box(self):
+        """Guesses outside a B-spline face's knot range: both paths evaluate the
+        continued end spans and agree (converged or not)."""
+        spine = _spine(_cases()["nurbs_box"])[0]
+        t = spine.first
+        guess = spine._first_guess(t)
+        u0, u1, v0, v1 = spine.s1.surface.bounds()
+        guess[:2] += (-0.2 * (u1 - u0), -0.2 * (v1 - v0))
+        ours, theirs = _both(spine, t, guess=guess)
+        if isinstance(theirs, Exception):
+            self.assertEqual(str(ours), str(theirs))
+        else:
+            _agree(self, ours, theirs, "past the box")
+
+    def test_stalled(self):
+        spine = _spine(_cases()["bspline_face"])[0]
+        t = 0.5 * (spine.first + spine.last)
+        ours, theirs = _both(spine, t, guess=spine._first_guess(t) + 0.3, max_iter=2)
+        self.assertIsInstance(theirs, ContactFailure)
+        self.assertIsInstance(ours, ContactFailure)
+        self.assertIn("did not converge", str(ours))
+        self.assertEqual(str(ours), str(theirs))
+
+    def test_degenerate_start(self):
+        """At a converted sphere's pole (a collapsed row of poles: S_u = 0) both paths
+        raise the frame's ArithmeticError."""
+        sphere = Part.makeSphere(3).toNurbs()
+        cap = sphere.Faces[0]
+        s1 = OrientedSurface(cap)
+        self.assertIsInstance(s1.native, solver._core().OrientedBSplineSurface)
+        u0, u1, v0, v1 = cap.Surface.bounds()
+        pole = cap.Surface.value(u0, v1)
+        origin, axis = np.array(tuple(pole)), np.array([1.0, 0.0, 0.0])
+        messages = []
+        for solve in (contact.solve_ball, contact.solve_ball_python):
+            with self.assertRaises(ArithmeticError) as ctx:
+                solve(s1, s1, 0.5, 1.0, origin, axis, np.array([u0, v1, 0.5 * (u0 + u1), v0]))
+            self.assertNotIsInstance(ctx.exception, ContactFailure)
+            messages.append(str(ctx.exception))
+        self.assertEqual(messages, ["degenerate surface point"] * 2)
+
+    def test_bad_surface_argument(self):
+        with self.assertRaises(ValueError) as ctx:
+            solver._core().solve_ball("plane", "plane", 1.0, 1.0, np.zeros(3), np.array([0, 0, 1.0]),
+                                      np.zeros(4), 1e-12, 40)
+        self.assertIn("AnalyticSurface or an OrientedBSplineSurface", str(ctx.exception))
+        spline = bspline_native.describe(Part.makeSphere(3).toNurbs().Faces[0].Surface)
+        with self.assertRaises(ValueError) as ctx:
+            solver._core().OrientedBSplineSurface(spline, 0.5)
+        self.assertIn("sign", str(ctx.exception))
 
 
 if __name__ == "__main__":

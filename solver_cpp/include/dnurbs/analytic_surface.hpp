@@ -35,6 +35,17 @@ struct OffsetFrame {
     Eigen::Vector3d c, cu, cv;
 };
 
+// The oriented frame of any parametric surface from its derivatives: false
+// where |S_u x S_v| < 1e-14 (a pole or an apex).  sign (+1 / -1) turns
+// S_u x S_v into the outward normal.  The formulas and their order are
+// OrientedSurface.frame_vectors', so the C++ and Python paths agree to
+// round-off on every surface kind.
+bool oriented_frame(const SurfaceDerivatives& d, double sign, OrientedFrame& out);
+
+// out.c = S - offset n and its derivatives from the frame out.f
+// (OrientedSurface.offset_frame).
+void fill_offset(double offset, OffsetFrame& out);
+
 class AnalyticSurface {
 public:
     // radius: R (unused for a plane); second: the torus' minor radius r or

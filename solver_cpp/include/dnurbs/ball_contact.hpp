@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The rolling ball of a rounding in one cross-section plane (the C++ path of
-// geometry/contact.py for two analytic surfaces).  The ball's centre lies on
+// geometry/contact.py for two elementary or B-spline surfaces).  The ball's centre lies on
 // both offset surfaces c_i = S_i - side r n_i and in the plane (origin, axis):
 // Newton's method on x = (u1, v1, u2, v2) for
 //   c1(u1, v1) - c2(u2, v2) = 0          (3 equations)
@@ -9,7 +9,7 @@
 #pragma once
 #include <Eigen/Dense>
 
-#include "dnurbs/analytic_surface.hpp"
+#include "dnurbs/contact_surface.hpp"
 #include "dnurbs/damped_newton.hpp"
 
 namespace dnurbs {
@@ -20,7 +20,7 @@ struct BallContactResult {
 };
 
 // tol: absolute (mm); contact.py passes tol * max(1, radius).  Never throws.
-BallContactResult solve_ball(const AnalyticSurface& s1, const AnalyticSurface& s2, double radius, double side,
+BallContactResult solve_ball(const ContactSurface& s1, const ContactSurface& s2, double radius, double side,
                              const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
                              const Eigen::Vector4d& guess, double tol, int max_iter) noexcept;
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The ball of the rounding radius touching three faces at a vertex (the C++
-// path of geometry/corner_ball.py for three analytic surfaces).  Its centre
+// path of geometry/corner_ball.py for three elementary or B-spline surfaces).  Its centre
 // lies on the three offset surfaces c_i = S_i - side r n_i: Newton's method on
 // x = (u1, v1, u2, v2, u3, v3) for
 //   c1 - c2 = 0,  c1 - c3 = 0            (6 equations)
@@ -9,7 +9,7 @@
 #include <Eigen/Dense>
 #include <array>
 
-#include "dnurbs/analytic_surface.hpp"
+#include "dnurbs/contact_surface.hpp"
 #include "dnurbs/damped_newton.hpp"
 
 namespace dnurbs {
@@ -22,7 +22,7 @@ struct CornerBallResult {
 };
 
 // tol: absolute (mm); corner_ball.py passes tol * max(1, radius).  Never throws.
-CornerBallResult solve_corner_ball(const std::array<const AnalyticSurface*, 3>& surfaces, double radius,
+CornerBallResult solve_corner_ball(const std::array<ContactSurface, 3>& surfaces, double radius,
                                    double side, const Eigen::Matrix<double, 6, 1>& guess, double tol,
                                    int max_iter) noexcept;
 
