@@ -18,9 +18,10 @@ from tests.geometry import corpus
 V = FreeCAD.Vector
 
 
-def _recorded_corners(names):
+def _recorded_corners(names, nurbs=False):
     """(case name, surfaces, radius, side, guesses) of every corner ball that
-    rounding the vertex cases ``names`` asks for."""
+    rounding the vertex cases ``names`` asks for; nurbs: of the cases' shapes
+    converted to B-spline faces (the topology's numbering kept)."""
     calls = []
 
     def spy(surfaces, radius, side, guesses, *args, **kwargs):
@@ -33,7 +34,8 @@ def _recorded_corners(names):
     try:
         for name in names:
             case = cases[name]
-            round_edges(case.shape, case.edges, case.radius, "G1")
+            shape = case.shape.toNurbs().Solids[0] if nurbs else case.shape
+            round_edges(shape, case.edges, case.radius, "G1")
     finally:
         vertex_plan.corner_ball = saved
     return calls
@@ -76,6 +78,26 @@ class TestCornerBall(unittest.TestCase):
         # convex and concave corners, one of them with a cylinder
         self.assertEqual({side for _, side in kinds}, {1.0, -1.0})
         self.assertIn("quarter_cylinder_corner", {name for name, _ in kinds})
+
+    def test_compiled_against_python_on_bspline_faces(self):
+        """Corners whose faces are B-spline surfaces (rational on the cylinder) go
+        to the C++ solver too (OrientedSurface.native) and end where FreeCAD's
+        evaluation does."""
+        calls = _recorded_corners(("cube_corner", "quarter_cylinder_corner", "pocket_all_edges"),
+                                  nurbs=True)
+        core = solver._core()
+        sides = set()
+        for name, surfaces, radius, side, guesses in calls:
+            self.assertTrue(all(isinstance(s.native, core.OrientedBSplineSurface)
+                                for s in surfaces), name)
+            sides.add(side)
+            ours = cb.corner_ball(surfaces, radius, side, guesses)
+            ref = cb.corner_ball_python(surfaces, radius, side, _guess(guesses))
+            self.assertLess(np.abs(ours.centre - ref.centre).max(), 1e-12, name)
+            for field in ("points", "uvs", "normals"):
+                for a, b in zip(getattr(ours, field), getattr(ref, field)):
+                    self.assertLess(np.abs(a - b).max(), 1e-12, "%s %s" % (name, field))
+        self.assertEqual(sides, {1.0, -1.0})
 
     def test_failures_alike(self):
         """Out of iterations, or starting where a surface has no normal: the
