@@ -11,7 +11,8 @@ Newton's method on (u1, v1, u2, v2, u3, v3):
 
     c_1 - c_2 = 0,  c_1 - c_3 = 0,   c_i = S_i(u_i, v_i) - side r n_i(u_i, v_i).
 
-On three elementary surfaces the same steps run in C++ (solver_cpp/src/corner_ball.cpp),
+On three surfaces with a C++ evaluator (elementary or B-spline, OrientedSurface.native)
+the same steps run in C++ (solver_cpp/src/corner_ball.cpp),
 as the edges' ball contacts do (contact.py).
 """
 

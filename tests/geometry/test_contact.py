@@ -315,6 +315,9 @@ class TestCompiledBSplineAgainstPython(unittest.TestCase):
                            or isinstance(s.surface, Part.BSplineSurface) and s.surface.isVRational()
                            for s in (spine.s1, spine.s2))]
         self.assertGreaterEqual(len(rational), 4, rational)
+        # a surface of extrusion has no C++ evaluator: that face stays with Python
+        spine = _spine(_cases()["extrusion_top"])[0]
+        self.assertEqual({s.native is None for s in (spine.s1, spine.s2)}, {True, False})
 
     def test_frames_match_freecad(self):
         """The C++ frame (S, n, S_u, S_v, n_u, n_v) is OrientedSurface.frame_vectors'
