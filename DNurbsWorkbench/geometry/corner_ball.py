@@ -11,7 +11,8 @@ Newton's method on (u1, v1, u2, v2, u3, v3):
 
     c_1 - c_2 = 0,  c_1 - c_3 = 0,   c_i = S_i(u_i, v_i) - side r n_i(u_i, v_i).
 
-On three elementary surfaces the same steps run in C++ (solver_cpp/src/corner_ball.cpp),
+On three surfaces with a C++ evaluator (elementary or B-spline, OrientedSurface.native)
+the same steps run in C++ (solver_cpp/src/corner_ball.cpp),
 as the edges' ball contacts do (contact.py).
 """
 
@@ -50,12 +51,13 @@ def corner_ball(surfaces, radius, side, guesses, tol=1e-12, max_iter=40):
     side : +1 (convex corner, the ball inside the material) or -1 (concave).
     guesses : three (u, v) starting parameters (e.g. the edges' own contacts).
     Raises ArithmeticError when Newton's method does not converge, ValueError for
-    NaN or infinite guesses.  Three elementary surfaces go to the C++ solver.
+    NaN or infinite guesses.  Three surfaces with a C++ evaluator (elementary or
+    B-spline) go to the C++ solver.
     """
     x = np.array([c for uv in guesses for c in uv], dtype=float)
     if not np.all(np.isfinite(x)):
         raise ValueError("corner_ball: guess contains NaN or infinite values")
-    native = [s.analytic for s in surfaces]
+    native = [s.native for s in surfaces]
     if all(a is not None for a in native):
         return _corner_ball_native(native, float(radius), float(side), x, tol, max_iter)
     return corner_ball_python(surfaces, radius, side, x, tol, max_iter)
