@@ -85,10 +85,14 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
     nears = (section.uv1, section.uv2) if section is not None else (None, None)
     for v, face, curv, near in ((0.0, surf1, curv1, nears[0]), (1.0, surf2, curv2, nears[1])):
         x = surface.value(t, v)
-        uf, vf = face.parameter((x.x, x.y, x.z), near=near)
-        geometry = face.surface
-        foot = geometry.value(uf, vf)
-        n_face = geometry.getDN(uf, vf, 1, 0).cross(geometry.getDN(uf, vf, 0, 1))
+        reach = None
+        if near is None and face.last_foot is not None and not face.unbounded:
+            # no contact uv (turned sections of a rim): start from the previous
+            # sample's foot; the blend boundary lies on the face to the gap, so
+            # a foot farther than a fraction of the radius is not the nearest one
+            near, reach = face.last_foot, 0.01 * radius
+        uf, vf, foot, fu, fv = face.foot(x, near=near, reach=reach)
+        n_face = fu.cross(fv)
         n_face.normalize()
         n_face = n_face * face.sign
         su, sv = surface.getDN(t, v, 1, 0), surface.getDN(t, v, 0, 1)

@@ -19,6 +19,13 @@ _UNBOUNDED = ("Plane", "Cylinder", "Cone", "Sphere", "Toroid")
 
 
 
+def _grown(box, w):
+    """(lo, hi): ``box`` taking in ``w``, widened by 5 % of its size on both sides."""
+    lo, hi = min(box[0], w), max(box[1], w)
+    margin = 0.05 * (box[1] - box[0])
+    return lo - margin, hi + margin
+
+
 class OrientedSurface:
     """The surface of ``face`` with outward unit normals.
 
@@ -33,7 +40,16 @@ class OrientedSurface:
         self.unbounded = kind in _UNBOUNDED
         # a plane's second derivatives are exactly zero: every normal curvature is 0
         self.flat = kind == "Plane"
+        # an offset surface's getDN(u, v, 1, 0) is wrong in FreeCAD 0.20 / OCCT 7.6
+        # (order 1 off finite differences of value(); getDN(u, v, 0, 1) agrees):
+        # Newton's method cannot work on it; its projections keep the former path
+        self.offset = kind == "OffsetSurface"
+        self.revolution = kind == "SurfaceOfRevolution"
         self._analytic = False          # not asked yet (None: there is none)
+        # the last foot point ``foot`` found: the start of the next projection
+        # when a caller projects a sequence of points and has no better guess
+        self.last_foot = None
+        self._box = None                # parameter box for Newton's acceptance test
 
     @property
     def analytic(self):
@@ -141,18 +157,125 @@ class OrientedSurface:
         near : (u, v) of a nearby foot point (the previous one of a sequence);
             Newton's method then starts there and OpenCASCADE's projection (about
             a millisecond on a B-spline surface, which builds a search grid on
-            every call) is needed only when that start does not converge.
+            every call; 90 us on a surface of revolution) is needed only when
+            that start does not pass ``_newton``'s test.  In a periodic direction
+            the answer may then differ from OpenCASCADE's by whole periods.
+        """
+        return self.foot(point, tol, max_iter, near)[:2]
+
+    def foot(self, point, tol=1e-13, max_iter=12, near=None, reach=None):
+        """(u, v, S, S_u, S_v) of the projection of ``point`` (see ``parameter``):
+        the foot point and its first derivatives (FreeCAD.Vector) come with it,
+        as Newton's method has them anyway.  Sets ``last_foot``.
+
+        reach : the largest |S - x| accepted from Newton's method started at
+            ``near`` (None: any); with a mere guess for ``near`` (``last_foot``)
+            a bound on the distance keeps a local foot on another fold of the
+            surface from being taken for the nearest one.
         """
         x = FreeCAD.Vector(float(point[0]), float(point[1]), float(point[2]))
+        found = None
         if near is not None and not self.unbounded:
-            found = self._refine(x, near[0], near[1], tol, 3 * max_iter)
-            if found is not None:
-                return found
-        u, v = self.surface.parameter(x)
-        if self.unbounded:
+            if self.offset:
+                found = self._refine(x, near[0], near[1], tol, 3 * max_iter)
+                if found is not None:
+                    found = self._with_derivatives(*found)
+            else:
+                found = self._newton(x, near[0], near[1], tol)
+            if found is not None and reach is not None and \
+                    found[2].distanceToPoint(x) > reach:
+                found = None
+        if found is None:
+            u, v = self.surface.parameter(x)
+            if not self.unbounded:
+                refined = self._refine(x, u, v, tol, max_iter)
+                if refined is not None:
+                    u, v = refined
+            found = self._with_derivatives(u, v)
+        self.last_foot = found[:2]
+        return found
+
+    def _with_derivatives(self, u, v):
+        s = self.surface
+        return u, v, s.value(u, v), s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
+
+    def _parameter_box(self):
+        """((lo, hi) or None per direction): the bounds Newton's foot must stay in,
+        None in a periodic direction (any u is the same point modulo the period)."""
+        if self._box is None:
+            s = self.surface
+            u0, u1, v0, v1 = s.bounds()
+            self._box = (None if s.isUPeriodic() else (u0, u1),
+                         None if s.isVPeriodic() else (v0, v1))
+        return self._box
+
+    def _start(self, x, u, v):
+        """Newton's start from the guess (u, v): on a surface of revolution (u the
+        angle about its axis) the guess is first turned about the axis to the
+        azimuth of ``x``, which leaves the profile parameter v to Newton."""
+        if not self.revolution:
             return u, v
-        found = self._refine(x, u, v, tol, max_iter)
-        return found if found is not None else (u, v)
+        s = self.surface
+        axis, origin = s.Direction, s.Location
+        p = s.value(u, v) - origin
+        q = x - origin
+        p = p - axis * p.dot(axis)
+        q = q - axis * q.dot(axis)
+        scale = max(1.0, x.Length)
+        if p.Length < 1e-9 * scale or q.Length < 1e-9 * scale:
+            return u, v                 # on the axis: no azimuth
+        return u + math.atan2(p.cross(q).dot(axis), p.dot(q)), v
+
+    def _newton(self, x, u, v, tol, max_iter=8):
+        """(u, v, S, S_u, S_v) of the foot of ``x`` by Newton's method on
+        f = |S(u, v) - x|^2 / 2 from (u, v), or None unless it passes a strict test:
+        f falls at every step, the step becomes negligible (3D length below
+        ``tol`` max(1, |x|)) within ``max_iter`` steps, S - x is then orthogonal
+        to S_u and S_v, and (u, v) stays inside the box of the non-periodic
+        directions, grown to take in the start (the caller's contact may already
+        lie on the continued surface past the face's edge) and a twentieth of its
+        size: OpenCASCADE's projection, the fallback, decides anywhere else."""
+        s = self.surface
+        u, v = self._start(x, u, v)
+        scale = tol * max(1.0, x.Length)
+        box_u, box_v = (None if box is None else _grown(box, w)
+                        for box, w in zip(self._parameter_box(), (u, v)))
+        foot = s.value(u, v)
+        r = foot - x
+        dist = r.Length
+        for _ in range(max_iter):
+            su, sv = s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
+            e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
+            p, q = -r.dot(su), -r.dot(sv)
+            det = e * g - f * f
+            if det <= 1e-24 * e * g:
+                return None
+            # the Gauss-Newton step (curvature terms dropped) measures convergence:
+            # it differs from Newton's by a factor 1 + O(|S - x| kappa)
+            du, dv = (g * p - f * q) / det, (e * q - f * p) / det
+            if abs(du) * math.sqrt(e) + abs(dv) * math.sqrt(g) < scale:
+                # orthogonality of the residual, relative to the surface's size
+                if (abs(p) / math.sqrt(e) + abs(q) / math.sqrt(g)) > 1e-10 * max(1.0, x.Length):
+                    return None
+                if (box_u is not None and not box_u[0] <= u <= box_u[1]) or \
+                        (box_v is not None and not box_v[0] <= v <= box_v[1]):
+                    return None
+                return u, v, foot, su, sv
+            # Newton's step: the Hessian of f adds the curvature terms (S - x) . S_ij
+            a = e + r.dot(s.getDN(u, v, 2, 0))
+            b = f + r.dot(s.getDN(u, v, 1, 1))
+            c = g + r.dot(s.getDN(u, v, 0, 2))
+            det = a * c - b * b
+            if a <= 0.0 or det <= 0.0:
+                return None             # not near a minimum of the distance
+            du, dv = (c * p - b * q) / det, (a * q - b * p) / det
+            foot_new = s.value(u + du, v + dv)
+            r_new = foot_new - x
+            d_new = r_new.Length
+            if d_new > dist + scale:
+                return None
+            u, v, foot, r, dist = u + du, v + dv, foot_new, r_new, d_new
+        return None
 
     def _refine(self, x, u, v, tol, max_iter):
         """Gauss-Newton on |S(u, v) - x|^2 from (u, v), each step kept only while the
