@@ -77,8 +77,11 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
     sides : (surface 1, surface 2, curvature 1, curvature 2) from the source.
     section : the SectionEnds at t, whose contacts start the projections.
     The foot point on each face is found by projection (as an independent checker
-    would); the blend's curvature is taken across its boundary isoline.  (FreeCAD
-    vectors and floats: this runs for every sample of every blend.)
+    would), started at the section's contact or else at the face's previous foot
+    (``OrientedSurface.foot``: Newton's method, OpenCASCADE's projection where
+    that start fails); the blend's curvature is taken across its boundary
+    isoline.  (FreeCAD vectors and floats: this runs for every sample of every
+    blend.)
     """
     worst = [0.0, 0.0, 0.0]
     surf1, surf2, curv1, curv2 = sides
@@ -106,7 +109,7 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
             across = n_face.cross(su)
             across.normalize()
             k_face = curv((uf, vf), foot, across)
-            k_blend = _surface_curvature(surface, t, v, across, n_b)
+            k_blend = _surface_curvature(surface, t, v, across, n_b, su, sv)
             worst[2] = max(worst[2], radius * abs(k_face - k_blend))
     return worst
 
@@ -207,10 +210,9 @@ def midpoint_checks(surface, spline, ts, source, link, continuity):
     return out
 
 
-def _surface_curvature(surface, u, v, direction, normal):
+def _surface_curvature(surface, u, v, direction, normal, su, sv):
     """Normal curvature of ``surface`` at (u, v) along the tangent ``direction``
-    (FreeCAD vectors), signed by ``normal``."""
-    su, sv = surface.getDN(u, v, 1, 0), surface.getDN(u, v, 0, 1)
+    (FreeCAD vectors), signed by ``normal``; su, sv: its first derivatives there."""
     e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
     p, q = su.dot(direction), sv.dot(direction)
     det = e * g - f * f

@@ -19,13 +19,6 @@ _UNBOUNDED = ("Plane", "Cylinder", "Cone", "Sphere", "Toroid")
 
 
 
-def _grown(box, w):
-    """(lo, hi): ``box`` taking in ``w``, widened by 5 % of its size on both sides."""
-    lo, hi = min(box[0], w), max(box[1], w)
-    margin = 0.05 * (box[1] - box[0])
-    return lo - margin, hi + margin
-
-
 class OrientedSurface:
     """The surface of ``face`` with outward unit normals.
 
@@ -161,60 +154,68 @@ class OrientedSurface:
             that start does not pass ``_newton``'s test.  In a periodic direction
             the answer may then differ from OpenCASCADE's by whole periods.
         """
-        return self.foot(point, tol, max_iter, near)[:2]
+        found = self._project(point, tol, max_iter, near, None)
+        return found if len(found) == 2 else found[:2]
 
     def foot(self, point, tol=1e-13, max_iter=12, near=None, reach=None):
         """(u, v, S, S_u, S_v) of the projection of ``point`` (see ``parameter``):
         the foot point and its first derivatives (FreeCAD.Vector) come with it,
-        as Newton's method has them anyway.  Sets ``last_foot``.
+        as Newton's method has them anyway.
 
         reach : the largest |S - x| accepted from Newton's method started at
             ``near`` (None: any); with a mere guess for ``near`` (``last_foot``)
             a bound on the distance keeps a local foot on another fold of the
             surface from being taken for the nearest one.
         """
-        x = FreeCAD.Vector(float(point[0]), float(point[1]), float(point[2]))
-        found = None
-        if near is not None and not self.unbounded:
-            if self.offset:
-                found = self._refine(x, near[0], near[1], tol, 3 * max_iter)
-                if found is not None:
-                    found = self._with_derivatives(*found)
-            else:
-                found = self._newton(x, near[0], near[1], tol)
-            if found is not None and reach is not None and \
-                    found[2].distanceToPoint(x) > reach:
-                found = None
-        if found is None:
-            u, v = self.surface.parameter(x)
-            if not self.unbounded:
-                refined = self._refine(x, u, v, tol, max_iter)
-                if refined is not None:
-                    u, v = refined
-            found = self._with_derivatives(u, v)
-        self.last_foot = found[:2]
+        found = self._project(point, tol, max_iter, near, reach)
+        if len(found) == 2:
+            u, v = found
+            s = self.surface
+            return u, v, s.value(u, v), s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
         return found
 
-    def _with_derivatives(self, u, v):
-        s = self.surface
-        return u, v, s.value(u, v), s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
+    def _project(self, point, tol, max_iter, near, reach):
+        """``_newton``'s (u, v, S, S_u, S_v) when it passes, else (u, v) from
+        OpenCASCADE's projection (refined where bounded); sets ``last_foot``."""
+        x = FreeCAD.Vector(float(point[0]), float(point[1]), float(point[2]))
+        if near is not None and not self.unbounded:
+            # (an offset surface: the former Gauss-Newton refinement, see __init__)
+            found = (self._refine(x, near[0], near[1], tol, 3 * max_iter) if self.offset
+                     else self._newton(x, near[0], near[1], tol))
+            if found is not None and reach is not None and \
+                    self.surface.value(found[0], found[1]).distanceToPoint(x) > reach:
+                found = None
+            if found is not None:
+                self.last_foot = (found[0], found[1])
+                return found
+        u, v = self.surface.parameter(x)
+        if not self.unbounded:
+            refined = self._refine(x, u, v, tol, max_iter)
+            if refined is not None:
+                u, v = refined
+        self.last_foot = (u, v)
+        return u, v
 
-    def _parameter_box(self):
-        """((lo, hi) or None per direction): the bounds Newton's foot must stay in,
-        None in a periodic direction (any u is the same point modulo the period)."""
+    def _inside(self, u, v, u_start, v_start):
+        """True when (u, v) lies in the parameter box of the non-periodic directions
+        (any u is the same point modulo a period) grown to take in the start and
+        by 5 % of its size on every side."""
         if self._box is None:
             s = self.surface
             u0, u1, v0, v1 = s.bounds()
-            self._box = (None if s.isUPeriodic() else (u0, u1),
-                         None if s.isVPeriodic() else (v0, v1))
-        return self._box
+            mu, mv = 0.05 * (u1 - u0), 0.05 * (v1 - v0)
+            self._box = (None if s.isUPeriodic() else (u0 - mu, u1 + mu, mu),
+                         None if s.isVPeriodic() else (v0 - mv, v1 + mv, mv))
+        for w, w_start, box in ((u, u_start, self._box[0]), (v, v_start, self._box[1])):
+            if box is not None and not (min(box[0], w_start - box[2]) <= w
+                                        <= max(box[1], w_start + box[2])):
+                return False
+        return True
 
     def _start(self, x, u, v):
-        """Newton's start from the guess (u, v): on a surface of revolution (u the
-        angle about its axis) the guess is first turned about the axis to the
+        """Newton's start on a surface of revolution (u the angle about its axis)
+        from the guess (u, v): the guess is turned about the axis to the
         azimuth of ``x``, which leaves the profile parameter v to Newton."""
-        if not self.revolution:
-            return u, v
         s = self.surface
         axis, origin = s.Direction, s.Location
         p = s.value(u, v) - origin
@@ -236,10 +237,12 @@ class OrientedSurface:
         lie on the continued surface past the face's edge) and a twentieth of its
         size: OpenCASCADE's projection, the fallback, decides anywhere else."""
         s = self.surface
-        u, v = self._start(x, u, v)
+        if self.revolution:
+            u, v = self._start(x, u, v)
         scale = tol * max(1.0, x.Length)
-        box_u, box_v = (None if box is None else _grown(box, w)
-                        for box, w in zip(self._parameter_box(), (u, v)))
+        hessian = False                 # Gauss-Newton steps while they contract fast
+        last = math.inf
+        u_start, v_start = u, v
         foot = s.value(u, v)
         r = foot - x
         dist = r.Length
@@ -253,22 +256,29 @@ class OrientedSurface:
             # the Gauss-Newton step (curvature terms dropped) measures convergence:
             # it differs from Newton's by a factor 1 + O(|S - x| kappa)
             du, dv = (g * p - f * q) / det, (e * q - f * p) / det
-            if abs(du) * math.sqrt(e) + abs(dv) * math.sqrt(g) < scale:
+            root_e, root_g = math.sqrt(e), math.sqrt(g)
+            step = abs(du) * root_e + abs(dv) * root_g
+            if step < scale:
                 # orthogonality of the residual, relative to the surface's size
-                if (abs(p) / math.sqrt(e) + abs(q) / math.sqrt(g)) > 1e-10 * max(1.0, x.Length):
+                if abs(p) / root_e + abs(q) / root_g > 1e3 * scale:
                     return None
-                if (box_u is not None and not box_u[0] <= u <= box_u[1]) or \
-                        (box_v is not None and not box_v[0] <= v <= box_v[1]):
+                if not self._inside(u, v, u_start, v_start):
                     return None
                 return u, v, foot, su, sv
-            # Newton's step: the Hessian of f adds the curvature terms (S - x) . S_ij
-            a = e + r.dot(s.getDN(u, v, 2, 0))
-            b = f + r.dot(s.getDN(u, v, 1, 1))
-            c = g + r.dot(s.getDN(u, v, 0, 2))
-            det = a * c - b * b
-            if a <= 0.0 or det <= 0.0:
-                return None             # not near a minimum of the distance
-            du, dv = (c * p - b * q) / det, (a * q - b * p) / det
+            # Gauss-Newton converges linearly at the rate |S - x| kappa: fast near
+            # the surface or where it is flat, without S_ij; once a step is not
+            # 1/1000 of the one before, Newton's step (the Hessian of f adds the
+            # curvature terms (S - x) . S_ij) converges quadratically
+            hessian = hessian or step > 1e-3 * last
+            last = step
+            if hessian:
+                a = e + r.dot(s.getDN(u, v, 2, 0))
+                b = f + r.dot(s.getDN(u, v, 1, 1))
+                c = g + r.dot(s.getDN(u, v, 0, 2))
+                det = a * c - b * b
+                if a <= 0.0 or det <= 0.0:
+                    return None         # not near a minimum of the distance
+                du, dv = (c * p - b * q) / det, (a * q - b * p) / det
             foot_new = s.value(u + du, v + dv)
             r_new = foot_new - x
             d_new = r_new.Length
