@@ -232,10 +232,11 @@ class OrientedSurface:
         f = |S(u, v) - x|^2 / 2 from (u, v), or None unless it passes a strict test:
         f falls at every step, the step becomes negligible (3D length below
         ``tol`` max(1, |x|)) within ``max_iter`` steps, S - x is then orthogonal
-        to S_u and S_v, and (u, v) stays inside the box of the non-periodic
-        directions, grown to take in the start (the caller's contact may already
-        lie on the continued surface past the face's edge) and a twentieth of its
-        size: OpenCASCADE's projection, the fallback, decides anywhere else."""
+        to S_u and S_v, f has a minimum there (not a maximum), and (u, v) stays
+        inside the box of the non-periodic directions, grown to take in the start
+        (the caller's contact may already lie on the continued surface past the
+        face's edge) and a twentieth of its size: OpenCASCADE's projection, the
+        fallback, decides anywhere else."""
         s = self.surface
         if self.revolution:
             u, v = self._start(x, u, v)
@@ -264,6 +265,12 @@ class OrientedSurface:
                     return None
                 if not self._inside(u, v, u_start, v_start):
                     return None
+                # a minimum of the distance, not a maximum or saddle (the far side
+                # of a closed surface): the Hessian of f positive definite; it
+                # differs from the first fundamental form by |S - x| kappa
+                if dist > 1e-6 * max(1.0, x.Length) and \
+                        not self._hessian_positive(u, v, r, e, f, g):
+                    return None
                 return u, v, foot, su, sv
             # Gauss-Newton converges linearly at the rate |S - x| kappa: fast near
             # the surface or where it is flat, without S_ij; once a step is not
@@ -272,9 +279,7 @@ class OrientedSurface:
             hessian = hessian or step > 1e-3 * last
             last = step
             if hessian:
-                a = e + r.dot(s.getDN(u, v, 2, 0))
-                b = f + r.dot(s.getDN(u, v, 1, 1))
-                c = g + r.dot(s.getDN(u, v, 0, 2))
+                a, b, c = self._hessian(u, v, r, e, f, g)
                 det = a * c - b * b
                 if a <= 0.0 or det <= 0.0:
                     return None         # not near a minimum of the distance
@@ -286,6 +291,17 @@ class OrientedSurface:
                 return None
             u, v, foot, r, dist = u + du, v + dv, foot_new, r_new, d_new
         return None
+
+    def _hessian(self, u, v, r, e, f, g):
+        """The Hessian (a, b, c) = [[a, b], [b, c]] of f = |S - x|^2 / 2 at (u, v):
+        the first fundamental form (e, f, g) plus (S - x) . S_ij, r = S - x."""
+        s = self.surface
+        return (e + r.dot(s.getDN(u, v, 2, 0)), f + r.dot(s.getDN(u, v, 1, 1)),
+                g + r.dot(s.getDN(u, v, 0, 2)))
+
+    def _hessian_positive(self, u, v, r, e, f, g):
+        a, b, c = self._hessian(u, v, r, e, f, g)
+        return a > 0.0 and a * c - b * b > 0.0
 
     def _refine(self, x, u, v, tol, max_iter):
         """Gauss-Newton on |S(u, v) - x|^2 from (u, v), each step kept only while the

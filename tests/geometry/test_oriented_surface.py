@@ -163,6 +163,17 @@ class TestNewtonFoot(unittest.TestCase):
         self.assertEqual(found, oriented.parameter(x))
         self.assert_same_foot(surface, x, found, "cylinder")
 
+        # the exact far side of a circular extrusion: S - x is normal to the
+        # surface there (a maximum of the distance along u), the first step is nil
+        circle = Part.Circle(V(0, 0, 0), V(0, 0, 1), 5.0)
+        surface = Part.SurfaceOfExtrusion(circle, V(0, 0, 1))
+        oriented = _oriented(surface)
+        x = surface.value(1.0, 2.0) + surface.normal(1.0, 2.0) * 0.5
+        found = oriented.parameter(x, near=(1.0 + math.pi, 2.0))
+        self.assertEqual(oriented.surface.projections, 1)
+        self.assertAlmostEqual(found[0], 1.0, delta=1e-9)
+        self.assert_same_foot(surface, x, found, "extruded circle")
+
         surface = surfaces()["bspline"][0]
         oriented = _oriented(surface)
         # far past the u = 1 edge: Newton walks out of the (grown) box
