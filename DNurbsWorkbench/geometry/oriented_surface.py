@@ -196,21 +196,27 @@ class OrientedSurface:
         self.last_foot = (u, v)
         return u, v
 
-    def _inside(self, u, v, u_start, v_start):
-        """True when (u, v) lies in the parameter box of the non-periodic directions
-        (any u is the same point modulo a period) grown to take in the start and
-        by 5 % of its size on every side."""
+    def _grown_box(self):
+        """(u_lo, u_hi, v_lo, v_hi, margin_u, margin_v): the parameter box grown by
+        5 % of its size on every side, infinite in a periodic direction (any u is
+        the same point modulo a period)."""
         if self._box is None:
             s = self.surface
             u0, u1, v0, v1 = s.bounds()
             mu, mv = 0.05 * (u1 - u0), 0.05 * (v1 - v0)
-            self._box = (None if s.isUPeriodic() else (u0 - mu, u1 + mu, mu),
-                         None if s.isVPeriodic() else (v0 - mv, v1 + mv, mv))
-        for w, w_start, box in ((u, u_start, self._box[0]), (v, v_start, self._box[1])):
-            if box is not None and not (min(box[0], w_start - box[2]) <= w
-                                        <= max(box[1], w_start + box[2])):
-                return False
-        return True
+            if s.isUPeriodic():
+                u0, u1, mu = -math.inf, math.inf, 0.0
+            if s.isVPeriodic():
+                v0, v1, mv = -math.inf, math.inf, 0.0
+            self._box = (u0 - mu, u1 + mu, v0 - mv, v1 + mv, mu, mv)
+        return self._box
+
+    def _inside(self, u, v, u_start, v_start):
+        """True when (u, v) lies in the grown parameter box (``_grown_box``) or
+        no farther outside it than the start and the margin."""
+        lo_u, hi_u, lo_v, hi_v, mu, mv = self._grown_box()
+        return (min(lo_u, u_start - mu) <= u <= max(hi_u, u_start + mu) and
+                min(lo_v, v_start - mv) <= v <= max(hi_v, v_start + mv))
 
     def _start(self, x, u, v):
         """Newton's start on a surface of revolution (u the angle about its axis)
@@ -247,7 +253,7 @@ class OrientedSurface:
         foot = s.value(u, v)
         r = foot - x
         dist = r.Length
-        for _ in range(max_iter):
+        for k in range(max_iter):
             su, sv = s.getDN(u, v, 1, 0), s.getDN(u, v, 0, 1)
             e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
             p, q = -r.dot(su), -r.dot(sv)
@@ -263,12 +269,16 @@ class OrientedSurface:
                 # orthogonality of the residual, relative to the surface's size
                 if abs(p) / root_e + abs(q) / root_g > 1e3 * scale:
                     return None
-                if not self._inside(u, v, u_start, v_start):
+                box = self._box or self._grown_box()
+                if not (box[0] <= u <= box[1] and box[2] <= v <= box[3]) and \
+                        not self._inside(u, v, u_start, v_start):
                     return None
                 # a minimum of the distance, not a maximum or saddle (the far side
-                # of a closed surface): the Hessian of f positive definite; it
-                # differs from the first fundamental form by |S - x| kappa
-                if dist > 1e-6 * max(1.0, x.Length) and \
+                # of a closed surface): the Hessian of f positive definite.  Steps
+                # that contracted show it (Gauss-Newton's rate |S - x| kappa < 1e-3,
+                # Newton's steps test it), so only a start taken as it is needs
+                # the test, and not near the surface (H = I + O(|S - x| kappa))
+                if k == 0 and dist > 1e-6 * max(1.0, x.Length) and \
                         not self._hessian_positive(u, v, r, e, f, g):
                     return None
                 return u, v, foot, su, sv
