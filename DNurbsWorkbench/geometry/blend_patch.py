@@ -77,18 +77,25 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
     sides : (surface 1, surface 2, curvature 1, curvature 2) from the source.
     section : the SectionEnds at t, whose contacts start the projections.
     The foot point on each face is found by projection (as an independent checker
-    would); the blend's curvature is taken across its boundary isoline.  (FreeCAD
-    vectors and floats: this runs for every sample of every blend.)
+    would), started at the section's contact or else at the face's previous foot
+    (``OrientedSurface.foot``: Newton's method, OpenCASCADE's projection where
+    that start fails); the blend's curvature is taken across its boundary
+    isoline.  (FreeCAD vectors and floats: this runs for every sample of every
+    blend.)
     """
     worst = [0.0, 0.0, 0.0]
     surf1, surf2, curv1, curv2 = sides
     nears = (section.uv1, section.uv2) if section is not None else (None, None)
     for v, face, curv, near in ((0.0, surf1, curv1, nears[0]), (1.0, surf2, curv2, nears[1])):
         x = surface.value(t, v)
-        uf, vf = face.parameter((x.x, x.y, x.z), near=near)
-        geometry = face.surface
-        foot = geometry.value(uf, vf)
-        n_face = geometry.getDN(uf, vf, 1, 0).cross(geometry.getDN(uf, vf, 0, 1))
+        reach = None
+        if near is None and face.last_foot is not None and not face.unbounded:
+            # no contact uv (turned sections of a rim): start from the previous
+            # sample's foot; the blend boundary lies on the face to the gap, so
+            # a foot farther than a fraction of the radius is not the nearest one
+            near, reach = face.last_foot, 0.01 * radius
+        uf, vf, foot, fu, fv = face.foot(x, near=near, reach=reach)
+        n_face = fu.cross(fv)
         n_face.normalize()
         n_face = n_face * face.sign
         su, sv = surface.getDN(t, v, 1, 0), surface.getDN(t, v, 0, 1)
@@ -102,7 +109,7 @@ def boundary_errors(surface, t, sides, continuity, radius, section=None):
             across = n_face.cross(su)
             across.normalize()
             k_face = curv((uf, vf), foot, across)
-            k_blend = _surface_curvature(surface, t, v, across, n_b)
+            k_blend = _surface_curvature(surface, t, v, across, n_b, su, sv)
             worst[2] = max(worst[2], radius * abs(k_face - k_blend))
     return worst
 
@@ -203,10 +210,9 @@ def midpoint_checks(surface, spline, ts, source, link, continuity):
     return out
 
 
-def _surface_curvature(surface, u, v, direction, normal):
+def _surface_curvature(surface, u, v, direction, normal, su, sv):
     """Normal curvature of ``surface`` at (u, v) along the tangent ``direction``
-    (FreeCAD vectors), signed by ``normal``."""
-    su, sv = surface.getDN(u, v, 1, 0), surface.getDN(u, v, 0, 1)
+    (FreeCAD vectors), signed by ``normal``; su, sv: its first derivatives there."""
     e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
     p, q = su.dot(direction), sv.dot(direction)
     det = e * g - f * f
