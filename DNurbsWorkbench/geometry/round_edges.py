@@ -111,8 +111,10 @@ def round_edges(shape, edges, radius, continuity="G2", fullness=1.0, tension=0.0
         fully determined quintic sections (the relaxation's starting net).
     poles_across : (option) control points across the blend, >= 6 (default 8).
     shortcuts : (option) on rims of solids of revolution, solve the rolling ball
-        once and turn that section round the axis (default True); False solves
-        every section.
+        once and turn that section round the axis (revolved.py); on a straight edge
+        between faces that are unchanged along it (planes, cylinders and extrusions
+        parallel to it), solve it once and move it along the edge (translated.py).
+        Default True; False solves every section.
 
     Returns a Part.Solid.  Raises RoundError (a ValueError) naming the edge or
     vertex and the reason when rounding is impossible as asked.
