@@ -66,7 +66,10 @@ def per_key(table, key, make):
 
 
 def oriented(face):
-    """The face's OrientedSurface, shared within the call (it holds no state that
-    depends on its users: its surface, sign and lazily made evaluator)."""
+    """The face's OrientedSurface, shared within the call: its surface, sign and
+    lazily made evaluator, and ``last_foot``, the foot point its last projection
+    found, whoever asked.  That one is only a start for Newton's method (taken when
+    a caller has no uv of its own, and kept only if it converges within reach to the
+    nearest foot), so which user projected last changes no result beyond round-off."""
     from .oriented_surface import OrientedSurface      # it needs analytic_surface, which needs this
     return per_face("oriented", face, OrientedSurface)
