@@ -18,6 +18,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "derivative_rows.hpp"
 #include "dnurbs/boundary_errors.hpp"
 #include "dnurbs/errors.hpp"
 #include "dnurbs/surface_projection.hpp"
@@ -97,10 +98,7 @@ void register_boundary_errors(py::module_& m) {
         require(std::isfinite(u) && std::isfinite(v), "spline_surface_derivatives: u and v must be finite");
         const SurfaceDerivatives d =
             blend_surface(poles, u_knots, u_degree, u_periodic, v_knots, v_degree).derivatives(u, v);
-        Eigen::Matrix<double, 6, 3, Eigen::RowMajor> out;
-        out << d.s.transpose(), d.su.transpose(), d.sv.transpose(), d.suu.transpose(), d.suv.transpose(),
-            d.svv.transpose();
-        return out;
+        return dnurbs_bindings::derivative_rows(d);
     }, py::arg("poles"), py::arg("u_knots"), py::arg("u_degree"), py::arg("u_periodic"), py::arg("v_knots"),
        py::arg("v_degree"), py::arg("u"), py::arg("v"), "(6, 3): S, S_u, S_v, S_uu, S_uv, S_vv of the blend net");
 

@@ -19,6 +19,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 
+#include "derivative_rows.hpp"
 #include "dnurbs/analytic_surface.hpp"
 #include "dnurbs/ball_contact.hpp"
 #include "dnurbs/contact_surface.hpp"
@@ -30,7 +31,8 @@ using namespace dnurbs;
 
 namespace {
 
-using Rows6 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
+using dnurbs_bindings::Rows6;
+using dnurbs_bindings::derivative_rows;
 using Rows5 = Eigen::Matrix<double, 5, 3, Eigen::RowMajor>;
 
 // FreeCAD's type names (type(face.Surface).__name__).
@@ -94,11 +96,7 @@ void register_contact(py::module_& m) {
              "second: the torus' minor radius or the cone's semi-angle (rad); sign -1 on a Reversed face")
         .def_property_readonly("sign", &AnalyticSurface::sign)
         .def("derivatives", [](const AnalyticSurface& s, double u, double v) {
-            const SurfaceDerivatives d = s.derivatives(u, v);
-            Rows6 out;
-            out << d.s.transpose(), d.su.transpose(), d.sv.transpose(), d.suu.transpose(), d.suv.transpose(),
-                d.svv.transpose();
-            return out;
+            return derivative_rows(s.derivatives(u, v));
         }, py::arg("u"), py::arg("v"), "(6, 3): S, S_u, S_v, S_uu, S_uv, S_vv")
         .def("frame", [](const AnalyticSurface& s, double u, double v) -> py::object {
             OrientedFrame f;

@@ -18,6 +18,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "derivative_rows.hpp"
 #include "dnurbs/analytic_surface.hpp"
 #include "dnurbs/bspline_surface.hpp"
 #include "dnurbs/errors.hpp"
@@ -29,7 +30,7 @@ using namespace dnurbs;
 
 namespace {
 
-using Rows6 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
+using dnurbs_bindings::derivative_rows;
 
 double as_double(PyObject* o, const std::string& what) {
     const double x = PyFloat_AsDouble(o);
@@ -177,11 +178,7 @@ void register_seam_check(py::module_& m) {
              "getUMultiplicities(); degree at most 25, a periodic direction at most 5")
         .def_property_readonly("rational", &BSplineSurface::rational)
         .def("derivatives", [](const BSplineSurface& s, double u, double v) {
-            const SurfaceDerivatives d = s.derivatives(u, v);
-            Rows6 out;
-            out << d.s.transpose(), d.su.transpose(), d.sv.transpose(), d.suu.transpose(), d.suv.transpose(),
-                d.svv.transpose();
-            return out;
+            return derivative_rows(s.derivatives(u, v));
         }, py::arg("u"), py::arg("v"), "(6, 3): S, S_u, S_v, S_uu, S_uv, S_vv");
 
     m.def("foot_point", [](py::handle surface, const Eigen::Vector3d& x, double u, double v) -> py::object {
