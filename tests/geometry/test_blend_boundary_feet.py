@@ -8,6 +8,7 @@ for every foot point."""
 import math
 import unittest
 
+from DNurbsWorkbench.geometry.continuity import normal_curvature
 from DNurbsWorkbench.geometry.blend_patch import boundary_errors, build_patch
 from DNurbsWorkbench.geometry.chain import ChainSource, build_chain
 from DNurbsWorkbench.geometry.revolved import revolved_source
@@ -44,15 +45,8 @@ def _projected_errors(surface, t, sides, continuity, radius):
             across = n_face.cross(su)
             across.normalize()
             k_face = curv((u, w), foot, across)
-            # the blend's normal curvature across, from its second fundamental form
-            e, f, g = su.dot(su), su.dot(sv), sv.dot(sv)
-            p, q = su.dot(across), sv.dot(across)
-            det = e * g - f * f
-            a, b = (g * p - f * q) / det, (e * q - f * p) / det
-            second = (a * a * surface.getDN(t, v, 2, 0).dot(n_b)
-                      + 2 * a * b * surface.getDN(t, v, 1, 1).dot(n_b)
-                      + b * b * surface.getDN(t, v, 0, 2).dot(n_b))
-            k_blend = second / (a * a * e + 2 * a * b * f + b * b * g)
+            # the blend's normal curvature across, by the independent seam checker
+            k_blend = normal_curvature(surface, t, v, across, n_b, (su, sv))
             worst[2] = max(worst[2], radius * abs(k_face - k_blend))
     return worst
 
